@@ -469,7 +469,8 @@ pub struct ContactTracker {
 }
 
 /// [`ContactTracker`]: below this motion of the wheel relative to the rail since the last
-/// refinement (lateral and vertical \[m\], yaw \[rad\]) the candidates' minima are not refined
+/// refinement (lateral, and vertical through the axle's roll \[m\]; yaw \[rad\]; the rail
+/// moving vertically does not count: it shifts all gaps alike) the candidates' minima are not refined
 /// again, only their gaps evaluated: the minimum moves by about the motion over the curvature
 /// difference, and the gap changes by the square of that (below 1e-9 m).
 pub const TRACK_STILL: f64 = 1e-6;
@@ -512,7 +513,9 @@ impl ContactTracker {
         let (lo, hi) = (wheel.profile.curve.y_min(), wheel.profile.curve.y_max());
         let h = 2.5e-4;
         let mut cands = Cands::new();
-        let here = (dy, dz, pose.axle.x);
+        // a rail moving vertically shifts every gap alike and leaves the minima where they
+        // are: only the lateral offset, the roll and the yaw move them
+        let here = (dy, lift.z, pose.axle.x);
         let still = self.refine_position.is_some_and(|(y, z, a)| {
             (here.0 - y).abs() < TRACK_STILL
                 && (here.1 - z).abs() < TRACK_STILL

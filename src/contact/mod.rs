@@ -110,12 +110,38 @@ pub fn implicit_approaches(
             .map(|(i, &d)| implicit_approaches(&[d], &[stiffness[i]], &|_, _| compliance(i, i))[0])
             .collect();
     }
+    if n == 1 {
+        // s + c K s^{3/2} = δ: Newton from above, starting at the smaller of the two bounds
+        // s ≤ δ and s ≤ (δ / c K)^{2/3} (both terms are positive)
+        let (d, ck) = (approach_m[0], compliance(0, 0) * stiffness[0]);
+        if !(d > 0.0) {
+            return smallvec::smallvec![0.0];
+        }
+        let mut s = if ck > 0.0 {
+            d.min((d / ck).powf(2.0 / 3.0))
+        } else {
+            d
+        };
+        for _ in 0..50 {
+            let r = s.sqrt();
+            let step = (s + ck * s * r - d) / (1.0 + 1.5 * ck * r);
+            s = (s - step).max(0.0);
+            if !(step.abs() >= 1e-7 * d) {
+                break;
+            }
+        }
+        return smallvec::smallvec![s];
+    }
     // unknowns: the approaches s_i; h_i(s) = s_i + Σ_j C_ij K_j s_j^{3/2} − δ_i = 0, convex
-    // and increasing, so Newton's method from s = δ comes down monotonically
-    let mut c = [[0.0f64; 4]; 4];
-    for (i, row) in c.iter_mut().enumerate().take(n) {
+    // and increasing, so Newton's method from s = δ comes down monotonically. Its error
+    // squares each step (relative error after a step ≤ ¼ of the square of the step's relative
+    // size), so a step below 1e-7 of the approach leaves an error below 1e-14.
+    let mut ck = [[0.0f64; 4]; 4];
+    let mut positive = true;
+    for (i, row) in ck.iter_mut().enumerate().take(n) {
         for (j, e) in row.iter_mut().enumerate().take(n) {
-            *e = compliance(i, j);
+            *e = compliance(i, j) * stiffness[j];
+            positive &= *e >= 0.0;
         }
     }
     let mut s: SmallVec<[f64; 4]> = approach_m.iter().map(|&d| d.max(0.0)).collect();
@@ -123,25 +149,46 @@ pub fn implicit_approaches(
     if scale == 0.0 {
         return s;
     }
+    if positive {
+        // with no negative coupling each s_i is also below (δ_i / C_ii K_i)^{2/3}
+        for (i, si) in s.iter_mut().enumerate() {
+            if ck[i][i] > 0.0 {
+                *si = si.min((*si / ck[i][i]).powf(2.0 / 3.0));
+            }
+        }
+    }
     for _ in 0..50 {
         let mut jac = [[0.0f64; 4]; 4];
         let mut r = [0.0f64; 4];
+        let mut sq = [0.0f64; 4];
+        for j in 0..n {
+            sq[j] = s[j].max(0.0).sqrt();
+        }
         for i in 0..n {
             r[i] = s[i] - approach_m[i];
             for j in 0..n {
-                let sj = s[j].max(0.0);
-                r[i] += c[i][j] * stiffness[j] * sj * sj.sqrt();
-                jac[i][j] =
-                    if i == j { 1.0 } else { 0.0 } + 1.5 * c[i][j] * stiffness[j] * sj.sqrt();
+                r[i] += ck[i][j] * s[j].max(0.0) * sq[j];
+                jac[i][j] = 1.5 * ck[i][j] * sq[j];
             }
+            jac[i][i] += 1.0;
         }
-        let dx = solve_small(&mut jac, &mut r, n);
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        let dx = if n == 2 && det.abs() > 1e-12 {
+            [
+                (r[0] * jac[1][1] - r[1] * jac[0][1]) / det,
+                (r[1] * jac[0][0] - r[0] * jac[1][0]) / det,
+                0.0,
+                0.0,
+            ]
+        } else {
+            solve_small(&mut jac, &mut r, n)
+        };
         let mut largest: f64 = 0.0;
         for i in 0..n {
             s[i] = (s[i] - dx[i]).max(0.0);
             largest = largest.max(dx[i].abs());
         }
-        if largest < 1e-12 * scale {
+        if !(largest >= 1e-7 * scale) {
             break;
         }
     }
@@ -427,5 +474,37 @@ impl ContactModel {
 impl Default for ContactModel {
     fn default() -> Self {
         Self::new(ContactMaterial::default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::implicit_approaches;
+
+    #[test]
+    fn implicit_approaches_solve_their_equations() {
+        // s_i + Σ_j C_ij K_j s_j^{3/2} = δ_i, from soft to stiff rails, one and two points
+        let k = 8e10; // a Hertz constant of the coach's contact [N/m^{3/2}]
+        for c in [0.0, 1e-9, 1e-8, 1e-7, 1e-6] {
+            for d in [1e-7, 5e-5, 2e-4] {
+                let s = implicit_approaches(&[d], &[k], &|_, _| c)[0];
+                let r = s + c * k * s * s.sqrt() - d;
+                assert!(
+                    s >= 0.0 && r.abs() < 1e-10 * d,
+                    "c {c} δ {d}: s {s}, residual {r}"
+                );
+                let cc = [[c, 0.3 * c], [0.3 * c, 2.0 * c]];
+                let two = implicit_approaches(&[d, 0.5 * d], &[k, 2.0 * k], &|i, j| cc[i][j]);
+                for i in 0..2 {
+                    let r = two[i]
+                        + (0..2)
+                            .map(|j| cc[i][j] * [k, 2.0 * k][j] * two[j] * two[j].sqrt())
+                            .sum::<f64>()
+                        - [d, 0.5 * d][i];
+                    assert!(r.abs() < 1e-10 * d, "two points: residual {r}");
+                }
+            }
+        }
+        assert_eq!(implicit_approaches(&[-1e-5], &[k], &|_, _| 1e-8)[0], 0.0);
     }
 }

@@ -267,12 +267,16 @@ fn pair_mul2(
 ) {
     let (x1, x2, y) = (&x[0][..n], &x[1][..n], &mut y[..n]);
     let (p1, p2, q) = (&p[0][..n], &p[1][..n], &mut q[..n]);
-    y.fill(0.0);
-    q.fill(0.0);
     for (k, [d1, d2]) in diags.iter().enumerate() {
         let m = n - k;
         let (d1, d2) = (&d1[..m], &d2[..m]);
-        {
+        if k == 0 {
+            // the main diagonal first, written rather than added (no clearing pass)
+            for i in 0..m {
+                y[i] = d1[i] * x1[i] + d2[i] * x2[i];
+                q[i] = d1[i] * p1[i] + d2[i] * p2[i];
+            }
+        } else {
             // upper: y[i] += d(i) · x[i + k]
             let (yu, a, b) = (&mut y[..m], &x1[k..], &x2[k..]);
             let (qu, e, f) = (&mut q[..m], &p1[k..], &p2[k..]);
@@ -306,6 +310,11 @@ pub struct BandedLdl<T> {
 }
 
 impl<T: ComplexField<RealField = f64> + Copy> BandedLdl<T> {
+    /// Half-bandwidth.
+    pub fn bandwidth(&self) -> usize {
+        self.b
+    }
+
     /// Solves `A x = r` and `A y = s` in place at once (twice the work in little more than the
     /// time of one: the substitutions are latency-bound).
     pub fn solve2(&self, x: &mut [T], y: &mut [T]) {
@@ -408,6 +417,177 @@ impl<T: ComplexField<RealField = f64> + Copy> BandedLdl<T> {
     }
 }
 
+/// Two LDLᵀ factorisations laid out for substitutions on four right-hand sides at once as
+/// the four lanes of one SIMD register: lanes 0–1 with the first (the left and right rail of
+/// one plane share their matrices), lanes 2–3 with the second, both padded to a common size
+/// and half-bandwidth (padding rows are identity, padding band entries zero).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct QuadLdl {
+    n: [usize; 2],
+    b: usize,
+    /// Row i: l_{i, i−b} … l_{i, i−1} per lane.
+    rows: Vec<[f64; 4]>,
+    /// Column j: l_{j+1, j} … l_{j+b, j} per lane.
+    cols: Vec<[f64; 4]>,
+    d_inv: Vec<[f64; 4]>,
+}
+
+/// Widest half-bandwidth [`QuadLdl`] takes.
+pub const QUAD_MAX_BAND: usize = 8;
+
+impl QuadLdl {
+    /// `f` on lanes 0–1 and `g` on lanes 2–3; `None` if the wider band exceeds
+    /// [`QUAD_MAX_BAND`].
+    pub fn new(f: &BandedLdl<f64>, g: &BandedLdl<f64>) -> Option<QuadLdl> {
+        let b = f.b.max(g.b).max(1);
+        if b > QUAD_MAX_BAND {
+            return None;
+        }
+        let n = f.n.max(g.n);
+        // l_ij of one factorisation (zero outside its band and size)
+        let entry = |m: &BandedLdl<f64>, i: usize, j: usize| -> f64 {
+            if i < m.n && i > j && i - j <= m.b {
+                m.l[j * (m.b + 1) + (i - j)]
+            } else {
+                0.0
+            }
+        };
+        let lanes = |v: [f64; 2]| [v[0], v[0], v[1], v[1]];
+        let mut rows = vec![[0.0; 4]; n * b];
+        let mut cols = vec![[0.0; 4]; n * b];
+        let mut d_inv = vec![[1.0; 4]; n];
+        for i in 0..n {
+            for k in 0..b {
+                if let Some(j) = (i + k).checked_sub(b) {
+                    rows[i * b + k] = lanes([entry(f, i, j), entry(g, i, j)]);
+                }
+                cols[i * b + k] = lanes([entry(f, i + k + 1, i), entry(g, i + k + 1, i)]);
+            }
+            let d = |m: &BandedLdl<f64>| m.d_inv.get(i).copied().unwrap_or(1.0);
+            d_inv[i] = lanes([d(f), d(g)]);
+        }
+        Some(QuadLdl {
+            n: [f.n, g.n],
+            b,
+            rows,
+            cols,
+            d_inv,
+        })
+    }
+
+    /// Sizes of the two systems.
+    pub fn sizes(&self) -> [usize; 2] {
+        self.n
+    }
+
+    /// Padded half-bandwidth.
+    pub fn bandwidth(&self) -> usize {
+        self.b
+    }
+
+    /// Solves `A x = r`, `A y = s` (A the first factorisation) and `C p = t`, `C q = w` (C the
+    /// second) in place, the four as lanes of one vector. `scratch` holds the padded lane
+    /// buffer between calls.
+    pub fn solve(
+        &self,
+        [x, y]: [&mut [f64]; 2],
+        [p, q]: [&mut [f64]; 2],
+        scratch: &mut Vec<[f64; 4]>,
+    ) {
+        let (b, n) = (self.b, self.n[0].max(self.n[1]));
+        scratch.resize(n + 2 * b, [0.0; 4]);
+        // zeros in the padding and past the end of the shorter pair (everything else is
+        // written below)
+        scratch[..b].fill([0.0; 4]);
+        scratch[b + n..].fill([0.0; 4]);
+        for o in &mut scratch[b + x.len().min(y.len()).min(n)..b + n] {
+            o[0] = 0.0;
+            o[1] = 0.0;
+        }
+        for o in &mut scratch[b + p.len().min(q.len()).min(n)..b + n] {
+            o[2] = 0.0;
+            o[3] = 0.0;
+        }
+        let body = &mut scratch[b..b + n];
+        for (o, (&u, &v)) in body.iter_mut().zip(x.iter().zip(y.iter())) {
+            o[0] = u;
+            o[1] = v;
+        }
+        for (o, (&u, &v)) in body.iter_mut().zip(p.iter().zip(q.iter())) {
+            o[2] = u;
+            o[3] = v;
+        }
+        quad_dispatch(self, scratch);
+        let body = &scratch[b..b + n];
+        for (o, (u, v)) in body.iter().zip(x.iter_mut().zip(y.iter_mut())) {
+            *u = o[0];
+            *v = o[1];
+        }
+        for (o, (u, v)) in body.iter().zip(p.iter_mut().zip(q.iter_mut())) {
+            *u = o[2];
+            *v = o[3];
+        }
+    }
+}
+
+/// The four-lane kernels for each half-bandwidth, compiled for AVX2 too and picked at run time.
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+sse4.1"))]
+fn quad_dispatch(f: &QuadLdl, xp: &mut [[f64; 4]]) {
+    match f.b {
+        1 => quad_kernel::<1>(f, xp),
+        2 => quad_kernel::<2>(f, xp),
+        3 => quad_kernel::<3>(f, xp),
+        4 => quad_kernel::<4>(f, xp),
+        5 => quad_kernel::<5>(f, xp),
+        6 => quad_kernel::<6>(f, xp),
+        7 => quad_kernel::<7>(f, xp),
+        _ => quad_kernel::<8>(f, xp),
+    }
+}
+
+/// Forward substitution L z = r (farthest term first, so only the last waits on row i − 1),
+/// then D Lᵀ x = z (nearest term last), on the buffer with B padding entries at each end.
+#[inline(always)]
+fn quad_kernel<const B: usize>(f: &QuadLdl, xp: &mut [[f64; 4]]) {
+    let n = f.n[0].max(f.n[1]);
+    for i in 0..n {
+        let Ok(row) = <&[[f64; 4]; B]>::try_from(&f.rows[i * B..i * B + B]) else {
+            return;
+        };
+        let (head, tail) = xp[i..i + B + 1].split_at_mut(B);
+        let Ok(win) = <&[[f64; 4]; B]>::try_from(&*head) else {
+            return;
+        };
+        let mut s = tail[0];
+        for k in 0..B {
+            for l in 0..4 {
+                s[l] -= row[k][l] * win[k][l];
+            }
+        }
+        tail[0] = s;
+    }
+    for j in (0..n).rev() {
+        let Ok(col) = <&[[f64; 4]; B]>::try_from(&f.cols[j * B..j * B + B]) else {
+            return;
+        };
+        let (head, tail) = xp[B + j..B + j + B + 1].split_at_mut(1);
+        let Ok(win) = <&[[f64; 4]; B]>::try_from(&*tail) else {
+            return;
+        };
+        let d = f.d_inv[j];
+        let mut s = head[0];
+        for l in 0..4 {
+            s[l] *= d[l];
+        }
+        for k in (0..B).rev() {
+            for l in 0..4 {
+                s[l] -= col[k][l] * win[k][l];
+            }
+        }
+        head[0] = s;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -475,5 +655,31 @@ mod tests {
             assert!((y[i] - rhs[i]).norm() < 1e-10);
         }
         let _ = dense;
+    }
+
+    #[test]
+    fn quad_solve_matches_the_scalar_solve() {
+        for (n1, b1, n2, b2) in [(37, 5, 23, 4), (20, 3, 20, 3), (11, 1, 30, 6)] {
+            let (a, _) = random_band(n1, b1, 11);
+            let (c, _) = random_band(n2, b2, 5);
+            let (fa, fc) = (a.factor().unwrap(), c.factor().unwrap());
+            let quad = QuadLdl::new(&fa, &fc).unwrap();
+            let v = |n: usize, k: f64| (0..n).map(|i| (k * i as f64).sin()).collect::<Vec<f64>>();
+            let (mut x, mut y, mut p, mut q) = (v(n1, 0.3), v(n1, 1.1), v(n2, 0.7), v(n2, 2.3));
+            let mut scratch = Vec::new();
+            quad.solve([&mut x, &mut y], [&mut p, &mut q], &mut scratch);
+            for (got, n, k, f) in [
+                (&x, n1, 0.3, &fa),
+                (&y, n1, 1.1, &fa),
+                (&p, n2, 0.7, &fc),
+                (&q, n2, 2.3, &fc),
+            ] {
+                let mut want = v(n, k);
+                f.solve(&mut want);
+                for (g, w) in got.iter().zip(&want) {
+                    assert!((g - w).abs() < 1e-12 * (1.0 + w.abs()), "{g} vs {w}");
+                }
+            }
+        }
     }
 }

@@ -28,7 +28,7 @@
 //! mesh frequencies that the trapezoidal rule keeps. A 60 m window then agrees with a 150 m
 //! fixed track to 1e-13 m at 350 km/h.
 
-use super::banded::{BandedLdl, BandedSym, PairDiagonals};
+use super::banded::{BandedLdl, BandedSym, PairDiagonals, QuadLdl};
 
 /// Properties of the rail at one station.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,6 +87,13 @@ pub struct BeamLayer {
     /// Scratch for the operator's inputs.
     z: [Vec<f64>; 2],
     eff: Option<BandedLdl<f64>>,
+    /// `eff` with another layer's (on lanes 2–3) for the four-lane substitutions of
+    /// [`BeamLayer::predict_quad`], with the other's factorisation generation it was built from.
+    quad_eff: Option<(QuadLdl, u64, u64)>,
+    /// Counts this layer's factorisations (to tell when `quad_eff` is stale).
+    generation: u64,
+    /// Scratch of the four-lane substitutions.
+    quad_scratch: Vec<[f64; 4]>,
     dt: f64,
     /// Displacements, velocities, accelerations of every degree of freedom.
     u: Vec<f64>,
@@ -275,6 +282,9 @@ impl BeamLayer {
             free_operator: Default::default(),
             z: [vec![0.0; n], vec![0.0; n]],
             eff: None,
+            quad_eff: None,
+            generation: 0,
+            quad_scratch: Vec::new(),
             dt: 0.0,
             u: vec![0.0; n],
             v: vec![0.0; n],
@@ -451,6 +461,7 @@ impl BeamLayer {
         self.c = c;
         self.k = k;
         self.eff = None;
+        self.generation += 1;
         self.predicted = None;
     }
 
@@ -471,6 +482,7 @@ impl BeamLayer {
             .combine(&self.c, (1.0 - af) * gamma * dt / (1.0 - am))
             .combine(&self.k, (1.0 - af) * beta * dt * dt / (1.0 - am));
         self.eff = eff.factor();
+        self.generation += 1;
         self.dt = dt;
         // the free step's right-hand side (α_m = 0): −[K (u + c₂ v + c₃ a) + C (v + c₁ a)]
         debug_assert!(am == 0.0);
@@ -716,13 +728,25 @@ impl BeamLayer {
         self.free_rhs_pair(other, dt);
         p.free_rhs_pair(q, dt);
         if let (Some(e1), Some(e2)) = (&self.eff, &p.eff) {
-            e1.solve2_with(
-                &mut self.a_free,
-                &mut other.a_free,
-                e2,
-                &mut p.a_free,
-                &mut q.a_free,
-            );
+            // the four substitutions as the lanes of one vector
+            let key = (self.generation, p.generation);
+            if self.quad_eff.as_ref().map(|q| (q.1, q.2)) != Some(key) {
+                self.quad_eff = QuadLdl::new(e1, e2).map(|q| (q, key.0, key.1));
+            }
+            match &self.quad_eff {
+                Some((quad, _, _)) => quad.solve(
+                    [&mut self.a_free, &mut other.a_free],
+                    [&mut p.a_free, &mut q.a_free],
+                    &mut self.quad_scratch,
+                ),
+                None => e1.solve2_with(
+                    &mut self.a_free,
+                    &mut other.a_free,
+                    e2,
+                    &mut p.a_free,
+                    &mut q.a_free,
+                ),
+            }
         }
         for l in [self, other, p, q] {
             l.predicted = Some(dt);
@@ -754,16 +778,7 @@ impl BeamLayer {
         let [z1, z2] = &mut self.z;
         z1.resize(self.n, 0.0);
         z2.resize(self.n, 0.0);
-        for ((((z1, z2), &u), &v), &a) in z1
-            .iter_mut()
-            .zip(z2.iter_mut())
-            .zip(&self.u)
-            .zip(&self.v)
-            .zip(&self.a)
-        {
-            *z1 = u + c2 * v + c3 * a;
-            *z2 = v + c1 * a;
-        }
+        operator_inputs_loop(z1, z2, &self.u, &self.v, &self.a, [c1, c2, c3]);
     }
 
     /// Whether two layers share their matrices (same window, sections, supports, integrator).
@@ -897,17 +912,13 @@ impl BeamLayer {
             dt * (1.0 - gamma),
             dt * gamma,
         );
-        for (((u, v), a), &a_new) in self
-            .u
-            .iter_mut()
-            .zip(&mut self.v)
-            .zip(&mut self.a)
-            .zip(&self.a_free)
-        {
-            *u += dt * *v + c1 * *a + c2 * a_new;
-            *v += c3 * *a + c4 * a_new;
-            *a = a_new;
-        }
+        finish_loop(
+            &mut self.u,
+            &mut self.v,
+            &mut self.a,
+            &self.a_free,
+            [dt, c1, c2, c3, c4],
+        );
     }
 
     /// Static deflection under the forces added since the last step (cleared): sets u, with v =
@@ -981,5 +992,48 @@ impl BeamLayer {
         self.m.mul(&self.v, &mut mv);
         0.5 * (self.u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>()
             + self.v.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>())
+    }
+}
+
+/// The end of an HHT-α step on every degree of freedom: u += dt v + c₁ a + c₂ a⁺,
+/// v += c₃ a + c₄ a⁺, a = a⁺ (`c = [dt, c₁, c₂, c₃, c₄]`). Indexed slices of one length, so
+/// the compiler vectorises it (AVX2 picked at run time).
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+sse4.1"))]
+#[allow(clippy::needless_range_loop)]
+fn finish_loop(u: &mut [f64], v: &mut [f64], a: &mut [f64], a_new: &[f64], c: [f64; 5]) {
+    let n = u.len().min(v.len()).min(a.len()).min(a_new.len());
+    let (u, v, a, a_new) = (&mut u[..n], &mut v[..n], &mut a[..n], &a_new[..n]);
+    let [dt, c1, c2, c3, c4] = c;
+    for i in 0..n {
+        let an = a_new[i];
+        u[i] += dt * v[i] + c1 * a[i] + c2 * an;
+        v[i] += c3 * a[i] + c4 * an;
+        a[i] = an;
+    }
+}
+
+/// The free operator's inputs z₁ = u + c₂ v + c₃ a, z₂ = v + c₁ a (`c = [c₁, c₂, c₃]`),
+/// vectorised like [`finish_loop`].
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+sse4.1"))]
+#[allow(clippy::needless_range_loop)]
+fn operator_inputs_loop(
+    z1: &mut [f64],
+    z2: &mut [f64],
+    u: &[f64],
+    v: &[f64],
+    a: &[f64],
+    c: [f64; 3],
+) {
+    let n = z1
+        .len()
+        .min(z2.len())
+        .min(u.len())
+        .min(v.len())
+        .min(a.len());
+    let (z1, z2, u, v, a) = (&mut z1[..n], &mut z2[..n], &u[..n], &v[..n], &a[..n]);
+    let [c1, c2, c3] = c;
+    for i in 0..n {
+        z1[i] = u[i] + c2 * v[i] + c3 * a[i];
+        z2[i] = v[i] + c1 * a[i];
     }
 }
