@@ -659,7 +659,9 @@ impl RailProfile {
         }
     }
 
-    /// Lateral range `(y_min, y_max)` of the part of the head above `depth_m` below the top.
+    /// Lateral range `(y_min, y_max)` of the section above `depth_m` below its highest point:
+    /// from the first to the last point above, so that every running surface of the section
+    /// is searched (the nose and the wing rail of a crossing, either side of a flangeway).
     pub fn search_range(&self, depth_m: f64) -> (f64, f64) {
         if depth_m == DEFAULT_SEARCH_DEPTH_M {
             self.default_range
@@ -711,17 +713,18 @@ impl RailProfile {
 pub const DEFAULT_SEARCH_DEPTH_M: f64 = 0.025;
 
 fn range_above(c: &Curve, depth_m: f64) -> (f64, f64) {
+    // from the first to the last point above the floor: every running surface of the
+    // section, e.g. the nose and the wing rail of a crossing either side of a flangeway
     let (top, top_z) = c.highest();
     let floor = top_z - depth_m;
     let step = 5e-4;
-    let mut lo = top;
-    while lo - step > c.y_min() && c.z(lo - step) > floor {
-        lo -= step;
-    }
-    let mut hi = top;
-    while hi + step < c.y_max() && c.z(hi + step) > floor {
-        hi += step;
-    }
+    let n = ((c.y_max() - c.y_min()) / step).ceil().max(1.0) as usize;
+    let above = |i: usize| {
+        let y = (c.y_min() + i as f64 * step).min(c.y_max());
+        (c.z(y) > floor).then_some(y)
+    };
+    let lo = (0..=n).find_map(above).unwrap_or(top).min(top);
+    let hi = (0..=n).rev().find_map(above).unwrap_or(top).max(top);
     ((lo - step).max(c.y_min()), (hi + step).min(c.y_max()))
 }
 
