@@ -326,35 +326,6 @@ impl<T: ComplexField<RealField = f64> + Copy> BandedLdl<T> {
         }
     }
 
-    /// Solves two pairs of systems at once: `self` for `x` and `y`, `other` for `p` and `q`
-    /// (four independent substitutions interleaved to hide their latency).
-    pub fn solve2_with(
-        &self,
-        x: &mut [T],
-        y: &mut [T],
-        other: &BandedLdl<T>,
-        p: &mut [T],
-        q: &mut [T],
-    ) {
-        let n = self.n.max(other.n);
-        for i in 0..n {
-            if i < self.n {
-                self.forward_row(i, x, y);
-            }
-            if i < other.n {
-                other.forward_row(i, p, q);
-            }
-        }
-        for j in (0..n).rev() {
-            if j < self.n {
-                self.backward_row(j, x, y);
-            }
-            if j < other.n {
-                other.backward_row(j, p, q);
-            }
-        }
-    }
-
     /// Row i of the forward substitution L z = r for two right-hand sides.
     #[inline(always)]
     fn forward_row(&self, i: usize, x: &mut [T], y: &mut [T]) {
@@ -417,13 +388,13 @@ impl<T: ComplexField<RealField = f64> + Copy> BandedLdl<T> {
     }
 }
 
-/// Two LDLᵀ factorisations laid out for substitutions on four right-hand sides at once as
-/// the four lanes of one SIMD register: lanes 0–1 with the first (the left and right rail of
-/// one plane share their matrices), lanes 2–3 with the second, both padded to a common size
-/// and half-bandwidth (padding rows are identity, padding band entries zero).
+/// Four LDLᵀ factorisations laid out for substitutions on four right-hand sides at once as
+/// the four lanes of one SIMD register (one system per lane; the left and right rail of a
+/// uniform plane share their matrix), padded to a common size and half-bandwidth (padding rows
+/// are identity, padding band entries zero).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct QuadLdl {
-    n: [usize; 2],
+    n: [usize; 4],
     b: usize,
     /// Row i: l_{i, i−b} … l_{i, i−1} per lane.
     rows: Vec<[f64; 4]>,
@@ -439,11 +410,16 @@ impl QuadLdl {
     /// `f` on lanes 0–1 and `g` on lanes 2–3; `None` if the wider band exceeds
     /// [`QUAD_MAX_BAND`].
     pub fn new(f: &BandedLdl<f64>, g: &BandedLdl<f64>) -> Option<QuadLdl> {
-        let b = f.b.max(g.b).max(1);
+        QuadLdl::new4([f, f, g, g])
+    }
+
+    /// One factorisation per lane; `None` if the widest band exceeds [`QUAD_MAX_BAND`].
+    pub fn new4(fs: [&BandedLdl<f64>; 4]) -> Option<QuadLdl> {
+        let b = fs.iter().map(|f| f.b).max().unwrap_or(1).max(1);
         if b > QUAD_MAX_BAND {
             return None;
         }
-        let n = f.n.max(g.n);
+        let n = fs.iter().map(|f| f.n).max().unwrap_or(0);
         // l_ij of one factorisation (zero outside its band and size)
         let entry = |m: &BandedLdl<f64>, i: usize, j: usize| -> f64 {
             if i < m.n && i > j && i - j <= m.b {
@@ -452,22 +428,20 @@ impl QuadLdl {
                 0.0
             }
         };
-        let lanes = |v: [f64; 2]| [v[0], v[0], v[1], v[1]];
         let mut rows = vec![[0.0; 4]; n * b];
         let mut cols = vec![[0.0; 4]; n * b];
         let mut d_inv = vec![[1.0; 4]; n];
         for i in 0..n {
             for k in 0..b {
                 if let Some(j) = (i + k).checked_sub(b) {
-                    rows[i * b + k] = lanes([entry(f, i, j), entry(g, i, j)]);
+                    rows[i * b + k] = fs.map(|f| entry(f, i, j));
                 }
-                cols[i * b + k] = lanes([entry(f, i + k + 1, i), entry(g, i + k + 1, i)]);
+                cols[i * b + k] = fs.map(|f| entry(f, i + k + 1, i));
             }
-            let d = |m: &BandedLdl<f64>| m.d_inv.get(i).copied().unwrap_or(1.0);
-            d_inv[i] = lanes([d(f), d(g)]);
+            d_inv[i] = fs.map(|f| f.d_inv.get(i).copied().unwrap_or(1.0));
         }
         Some(QuadLdl {
-            n: [f.n, g.n],
+            n: fs.map(|f| f.n),
             b,
             rows,
             cols,
@@ -475,8 +449,8 @@ impl QuadLdl {
         })
     }
 
-    /// Sizes of the two systems.
-    pub fn sizes(&self) -> [usize; 2] {
+    /// Sizes of the four systems.
+    pub fn sizes(&self) -> [usize; 4] {
         self.n
     }
 
@@ -486,46 +460,39 @@ impl QuadLdl {
     }
 
     /// Solves `A x = r`, `A y = s` (A the first factorisation) and `C p = t`, `C q = w` (C the
-    /// second) in place, the four as lanes of one vector. `scratch` holds the padded lane
-    /// buffer between calls.
+    /// second) in place, as built by [`QuadLdl::new`].
     pub fn solve(
         &self,
         [x, y]: [&mut [f64]; 2],
         [p, q]: [&mut [f64]; 2],
         scratch: &mut Vec<[f64; 4]>,
     ) {
-        let (b, n) = (self.b, self.n[0].max(self.n[1]));
+        self.solve4([x, y, p, q], scratch);
+    }
+
+    /// Solves the four systems in place, each right-hand side on its lane. `scratch` holds
+    /// the padded lane buffer between calls.
+    pub fn solve4(&self, xs: [&mut [f64]; 4], scratch: &mut Vec<[f64; 4]>) {
+        let (b, n) = (self.b, self.n.iter().copied().max().unwrap_or(0));
         scratch.resize(n + 2 * b, [0.0; 4]);
-        // zeros in the padding and past the end of the shorter pair (everything else is
+        // zeros in the padding and past the end of each shorter system (everything else is
         // written below)
         scratch[..b].fill([0.0; 4]);
         scratch[b + n..].fill([0.0; 4]);
-        for o in &mut scratch[b + x.len().min(y.len()).min(n)..b + n] {
-            o[0] = 0.0;
-            o[1] = 0.0;
-        }
-        for o in &mut scratch[b + p.len().min(q.len()).min(n)..b + n] {
-            o[2] = 0.0;
-            o[3] = 0.0;
-        }
-        let body = &mut scratch[b..b + n];
-        for (o, (&u, &v)) in body.iter_mut().zip(x.iter().zip(y.iter())) {
-            o[0] = u;
-            o[1] = v;
-        }
-        for (o, (&u, &v)) in body.iter_mut().zip(p.iter().zip(q.iter())) {
-            o[2] = u;
-            o[3] = v;
+        for (l, x) in xs.iter().enumerate() {
+            let m = x.len().min(n);
+            for (o, &v) in scratch[b..b + m].iter_mut().zip(x.iter()) {
+                o[l] = v;
+            }
+            for o in &mut scratch[b + m..b + n] {
+                o[l] = 0.0;
+            }
         }
         quad_dispatch(self, scratch);
-        let body = &scratch[b..b + n];
-        for (o, (u, v)) in body.iter().zip(x.iter_mut().zip(y.iter_mut())) {
-            *u = o[0];
-            *v = o[1];
-        }
-        for (o, (u, v)) in body.iter().zip(p.iter_mut().zip(q.iter_mut())) {
-            *u = o[2];
-            *v = o[3];
+        for (l, x) in xs.into_iter().enumerate() {
+            for (o, v) in scratch[b..b + n].iter().zip(x.iter_mut()) {
+                *v = o[l];
+            }
         }
     }
 }
@@ -549,7 +516,7 @@ fn quad_dispatch(f: &QuadLdl, xp: &mut [[f64; 4]]) {
 /// then D Lᵀ x = z (nearest term last), on the buffer with B padding entries at each end.
 #[inline(always)]
 fn quad_kernel<const B: usize>(f: &QuadLdl, xp: &mut [[f64; 4]]) {
-    let n = f.n[0].max(f.n[1]);
+    let n = f.n.iter().copied().max().unwrap_or(0);
     for i in 0..n {
         let Ok(row) = <&[[f64; 4]; B]>::try_from(&f.rows[i * B..i * B + B]) else {
             return;
@@ -663,8 +630,26 @@ mod tests {
             let (a, _) = random_band(n1, b1, 11);
             let (c, _) = random_band(n2, b2, 5);
             let (fa, fc) = (a.factor().unwrap(), c.factor().unwrap());
-            let quad = QuadLdl::new(&fa, &fc).unwrap();
             let v = |n: usize, k: f64| (0..n).map(|i| (k * i as f64).sin()).collect::<Vec<f64>>();
+            let quad = QuadLdl::new(&fa, &fc).unwrap();
+            let (e, _) = random_band(n2 + 3, b1.min(b2), 9);
+            let fe = e.factor().unwrap();
+            let four = QuadLdl::new4([&fc, &fa, &fe, &fa]).unwrap();
+            let (mut r0, mut r1, mut r2, mut r3) =
+                (v(n2, 0.2), v(n1, 0.4), v(n2 + 3, 0.6), v(n1, 0.8));
+            four.solve4([&mut r0, &mut r1, &mut r2, &mut r3], &mut Vec::new());
+            for (got, n, k, f) in [
+                (&r0, n2, 0.2, &fc),
+                (&r1, n1, 0.4, &fa),
+                (&r2, n2 + 3, 0.6, &fe),
+                (&r3, n1, 0.8, &fa),
+            ] {
+                let mut want = v(n, k);
+                f.solve(&mut want);
+                for (g, w) in got.iter().zip(&want) {
+                    assert!((g - w).abs() < 1e-12 * (1.0 + w.abs()), "four: {g} vs {w}");
+                }
+            }
             let (mut x, mut y, mut p, mut q) = (v(n1, 0.3), v(n1, 1.1), v(n2, 0.7), v(n2, 2.3));
             let mut scratch = Vec::new();
             quad.solve([&mut x, &mut y], [&mut p, &mut q], &mut scratch);

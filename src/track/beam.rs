@@ -87,9 +87,9 @@ pub struct BeamLayer {
     /// Scratch for the operator's inputs.
     z: [Vec<f64>; 2],
     eff: Option<BandedLdl<f64>>,
-    /// `eff` with another layer's (on lanes 2–3) for the four-lane substitutions of
-    /// [`BeamLayer::predict_quad`], with the other's factorisation generation it was built from.
-    quad_eff: Option<(QuadLdl, u64, u64)>,
+    /// The four layers' `eff` of [`BeamLayer::predict_quad`] as one four-lane factorisation,
+    /// with the four factorisation generations it was built from.
+    quad_eff: Option<(QuadLdl, [u64; 4])>,
     /// Counts this layer's factorisations (to tell when `quad_eff` is stale).
     generation: u64,
     /// Scratch of the four-lane substitutions.
@@ -720,32 +720,48 @@ impl BeamLayer {
         q: &mut BeamLayer,
         dt: f64,
     ) {
-        if !self.same_model(other) || !p.same_model(q) {
-            self.predict_pair(other, dt);
-            p.predict_pair(q, dt);
-            return;
+        // the free right-hand sides: a pair of the same model in one pass over its matrices
+        for (a, b) in [(&mut *self, &mut *other), (&mut *p, &mut *q)] {
+            if a.same_model(b) {
+                a.free_rhs_pair(b, dt);
+            } else {
+                a.free_rhs(dt);
+                b.free_rhs(dt);
+            }
         }
-        self.free_rhs_pair(other, dt);
-        p.free_rhs_pair(q, dt);
-        if let (Some(e1), Some(e2)) = (&self.eff, &p.eff) {
-            // the four substitutions as the lanes of one vector
-            let key = (self.generation, p.generation);
-            if self.quad_eff.as_ref().map(|q| (q.1, q.2)) != Some(key) {
-                self.quad_eff = QuadLdl::new(e1, e2).map(|q| (q, key.0, key.1));
+        // the four substitutions as the lanes of one vector
+        if let (Some(e0), Some(e1), Some(e2), Some(e3)) = (&self.eff, &other.eff, &p.eff, &q.eff) {
+            let key = [
+                self.generation,
+                other.generation,
+                p.generation,
+                q.generation,
+            ];
+            if self.quad_eff.as_ref().map(|q| q.1) != Some(key) {
+                self.quad_eff = QuadLdl::new4([e0, e1, e2, e3]).map(|q| (q, key));
             }
             match &self.quad_eff {
-                Some((quad, _, _)) => quad.solve(
-                    [&mut self.a_free, &mut other.a_free],
-                    [&mut p.a_free, &mut q.a_free],
+                Some((quad, _)) => quad.solve4(
+                    [
+                        &mut self.a_free,
+                        &mut other.a_free,
+                        &mut p.a_free,
+                        &mut q.a_free,
+                    ],
                     &mut self.quad_scratch,
                 ),
-                None => e1.solve2_with(
-                    &mut self.a_free,
-                    &mut other.a_free,
-                    e2,
-                    &mut p.a_free,
-                    &mut q.a_free,
-                ),
+                None => {
+                    e0.solve(&mut self.a_free);
+                    e1.solve(&mut other.a_free);
+                    e2.solve(&mut p.a_free);
+                    e3.solve(&mut q.a_free);
+                }
+            }
+        } else {
+            for l in [&mut *self, &mut *other, &mut *p, &mut *q] {
+                if let Some(e) = &l.eff {
+                    e.solve(&mut l.a_free);
+                }
             }
         }
         for l in [self, other, p, q] {
