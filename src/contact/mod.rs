@@ -172,8 +172,8 @@ pub fn implicit_approaches(
             }
             jac[i][i] += 1.0;
         }
-        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        let dx = if n == 2 && det.abs() > 1e-12 {
+        let det = (n == 2).then(|| jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0]);
+        let dx = if let Some(det) = det.filter(|d| d.abs() > 1e-12) {
             [
                 (r[0] * jac[1][1] - r[1] * jac[0][1]) / det,
                 (r[1] * jac[0][0] - r[0] * jac[1][0]) / det,

@@ -407,12 +407,6 @@ pub struct QuadLdl {
 pub const QUAD_MAX_BAND: usize = 8;
 
 impl QuadLdl {
-    /// `f` on lanes 0–1 and `g` on lanes 2–3; `None` if the wider band exceeds
-    /// [`QUAD_MAX_BAND`].
-    pub fn new(f: &BandedLdl<f64>, g: &BandedLdl<f64>) -> Option<QuadLdl> {
-        QuadLdl::new4([f, f, g, g])
-    }
-
     /// One factorisation per lane; `None` if the widest band exceeds [`QUAD_MAX_BAND`].
     pub fn new4(fs: [&BandedLdl<f64>; 4]) -> Option<QuadLdl> {
         let b = fs.iter().map(|f| f.b).max().unwrap_or(1).max(1);
@@ -447,27 +441,6 @@ impl QuadLdl {
             cols,
             d_inv,
         })
-    }
-
-    /// Sizes of the four systems.
-    pub fn sizes(&self) -> [usize; 4] {
-        self.n
-    }
-
-    /// Padded half-bandwidth.
-    pub fn bandwidth(&self) -> usize {
-        self.b
-    }
-
-    /// Solves `A x = r`, `A y = s` (A the first factorisation) and `C p = t`, `C q = w` (C the
-    /// second) in place, as built by [`QuadLdl::new`].
-    pub fn solve(
-        &self,
-        [x, y]: [&mut [f64]; 2],
-        [p, q]: [&mut [f64]; 2],
-        scratch: &mut Vec<[f64; 4]>,
-    ) {
-        self.solve4([x, y, p, q], scratch);
     }
 
     /// Solves the four systems in place, each right-hand side on its lane. `scratch` holds
@@ -631,7 +604,7 @@ mod tests {
             let (c, _) = random_band(n2, b2, 5);
             let (fa, fc) = (a.factor().unwrap(), c.factor().unwrap());
             let v = |n: usize, k: f64| (0..n).map(|i| (k * i as f64).sin()).collect::<Vec<f64>>();
-            let quad = QuadLdl::new(&fa, &fc).unwrap();
+            let quad = QuadLdl::new4([&fa, &fa, &fc, &fc]).unwrap();
             let (e, _) = random_band(n2 + 3, b1.min(b2), 9);
             let fe = e.factor().unwrap();
             let four = QuadLdl::new4([&fc, &fa, &fe, &fa]).unwrap();
@@ -652,7 +625,7 @@ mod tests {
             }
             let (mut x, mut y, mut p, mut q) = (v(n1, 0.3), v(n1, 1.1), v(n2, 0.7), v(n2, 2.3));
             let mut scratch = Vec::new();
-            quad.solve([&mut x, &mut y], [&mut p, &mut q], &mut scratch);
+            quad.solve4([&mut x, &mut y, &mut p, &mut q], &mut scratch);
             for (got, n, k, f) in [
                 (&x, n1, 0.3, &fa),
                 (&y, n1, 1.1, &fa),
