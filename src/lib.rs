@@ -51,26 +51,32 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analytical;
-pub mod cli;
 pub mod contact;
-pub mod output;
-pub mod scenario;
+pub mod profile;
 pub mod sim;
 pub mod suspension;
 pub mod track;
 pub mod vehicle;
 
+#[cfg(feature = "cli")]
+pub mod app;
+
 /// Standard gravitational acceleration used throughout [m/s²].
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;
+
+/// Standard gauge \[m\].
+pub const STANDARD_GAUGE_M: f64 = 1.435;
 
 /// The most used types, for `use rapier_rail::prelude::*`.
 pub mod prelude {
     pub use crate::analytical::{LinearModel, LinearModelOptions, Mode};
+    pub use crate::contact::{ContactMaterial, ContactModel, PatchModel, SearchOptions};
     pub use crate::sim::{
-        ColliderTag, Guidance, RailSystem, RailWorld, SimError, VehicleHandle, VehiclePlacement,
+        ColliderTag, Guidance, RailContactHooks, RailSystem, RailSystemBuilder, RailWorld,
+        SimError, VehicleHandle, VehiclePlacement,
     };
     pub use crate::suspension::{SpringDamper, SuspensionReading};
     pub use crate::track::flexible::FlexibleTrackConfig;
     pub use crate::track::{CosineDip, Level, Track, VerticalGeometry};
-    pub use crate::vehicle::{BodyModel, BodyRole, VehicleError, VehicleModel, WheelsetModel};
+    pub use crate::vehicle::{BodyRole, BodyModel, VehicleError, VehicleModel, WheelsetModel};
 }

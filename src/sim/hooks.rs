@@ -1,14 +1,10 @@
-//! rapier's contact between wheels and rails is replaced by ours: collider tags, the
-//! [`PhysicsHooks`] filter that drops exactly the wheel–rail pairs, and rail colliders along the
-//! track for the filter (and for anything else that may hit the rails).
+//! rapier's contact between wheels and rails is replaced by ours: collider tags and the
+//! [`PhysicsHooks`] filter that drops exactly the wheel–rail pairs, combined with a user's own
+//! hooks.
 
-use rapier3d_f64::geometry::{ColliderBuilder, ColliderHandle, ColliderSet, InteractionGroups};
-use rapier3d_f64::math::{Pose, Vector};
-use rapier3d_f64::pipeline::ActiveHooks;
-use rapier3d_f64::pipeline::{PairFilterContext, PhysicsHooks};
+use rapier3d_f64::geometry::ColliderHandle;
+use rapier3d_f64::pipeline::{ContactModificationContext, PairFilterContext, PhysicsHooks};
 use rapier3d_f64::prelude::SolverFlags;
-
-use crate::track::Track;
 
 /// What a collider is, stored in the upper 64 bits of its `user_data`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,53 +38,69 @@ impl ColliderTag {
 }
 
 /// Physics hooks that remove rapier's contact between wheelset and rail colliders, leaving every
-/// other pair (a box on the carbody, a buffer stop) to rapier. Colliders that need the filter
-/// carry [`ActiveHooks::FILTER_CONTACT_PAIRS`]; ours do.
+/// other pair (a box on the carbody, a buffer stop) to rapier — and to the user's own hooks `H`,
+/// which see every pair but the wheel–rail ones: [`RailContactHooks::wrap`] combines them.
+/// Colliders that need the filter carry [`ActiveHooks::FILTER_CONTACT_PAIRS`]; ours do.
+///
+/// [`ActiveHooks::FILTER_CONTACT_PAIRS`]: rapier3d_f64::pipeline::ActiveHooks::FILTER_CONTACT_PAIRS
 #[derive(Clone, Copy, Debug, Default)]
-pub struct RailContactHooks;
+pub struct RailContactHooks<H = ()> {
+    user: H,
+}
 
-impl PhysicsHooks for RailContactHooks {
-    fn filter_contact_pair(&self, ctx: &PairFilterContext) -> Option<SolverFlags> {
-        let tag = |h: ColliderHandle| {
-            ctx.colliders
-                .get(h)
-                .map_or(ColliderTag::Other, |c| ColliderTag::of(c.user_data))
-        };
-        match (tag(ctx.collider1), tag(ctx.collider2)) {
-            (ColliderTag::Wheelset, ColliderTag::Rail)
-            | (ColliderTag::Rail, ColliderTag::Wheelset) => None,
-            _ => Some(SolverFlags::COMPUTE_RIGID_IMPULSES),
-        }
+impl RailContactHooks<()> {
+    /// Our filter alone.
+    pub fn new() -> Self {
+        Self { user: () }
     }
 }
 
-/// Inserts fixed rail colliders (boxes of `piece_m` length following the alignment: head width
-/// 72 mm, height 172 mm, top at the rail top) from station `from_m` to `to_m`, tagged
-/// [`ColliderTag::Rail`]. Returns their handles.
-pub fn insert_rail_colliders(
-    track: &Track,
-    colliders: &mut ColliderSet,
-    from_m: f64,
-    to_m: f64,
-    piece_m: f64,
-) -> Vec<ColliderHandle> {
-    let mut out = Vec::new();
-    let n = ((to_m - from_m) / piece_m).ceil().max(1.0) as usize;
-    let len = (to_m - from_m) / n as f64;
-    for i in 0..n {
-        let s = from_m + (i as f64 + 0.5) * len;
-        let frame = track.frame(s);
-        for side in [1.0, -1.0] {
-            let centre = Vector::new(0.0, side * (0.5 * track.gauge_m + 0.036), -0.086);
-            let pose = Pose::from_parts(frame.to_world(centre), frame.rotation);
-            let c = ColliderBuilder::cuboid(0.5 * len, 0.036, 0.086)
-                .position(pose)
-                .collision_groups(InteractionGroups::all())
-                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
-                .user_data(ColliderTag::Rail.user_data(0))
-                .build();
-            out.push(colliders.insert(c));
+impl<H: PhysicsHooks> RailContactHooks<H> {
+    /// Our filter in front of the user's hooks: wheel–rail pairs are dropped, every other pair
+    /// goes to `user.filter_contact_pair`; intersection filters and contact modification are
+    /// the user's.
+    pub fn wrap(user: H) -> Self {
+        Self { user }
+    }
+
+    /// The user's hooks.
+    pub fn user(&self) -> &H {
+        &self.user
+    }
+
+    /// The user's hooks, taken back.
+    pub fn into_user(self) -> H {
+        self.user
+    }
+}
+
+/// Whether a pair is a wheelset's collider and a rail: rapier's contact for it is ours.
+fn is_wheel_rail_pair(ctx: &PairFilterContext) -> bool {
+    let tag = |h: ColliderHandle| {
+        ctx.colliders
+            .get(h)
+            .map_or(ColliderTag::Other, |c| ColliderTag::of(c.user_data))
+    };
+    matches!(
+        (tag(ctx.collider1), tag(ctx.collider2)),
+        (ColliderTag::Wheelset, ColliderTag::Rail) | (ColliderTag::Rail, ColliderTag::Wheelset)
+    )
+}
+
+impl<H: PhysicsHooks> PhysicsHooks for RailContactHooks<H> {
+    fn filter_contact_pair(&self, ctx: &PairFilterContext) -> Option<SolverFlags> {
+        if is_wheel_rail_pair(ctx) {
+            None
+        } else {
+            self.user.filter_contact_pair(ctx)
         }
     }
-    out
+
+    fn filter_intersection_pair(&self, ctx: &PairFilterContext) -> bool {
+        self.user.filter_intersection_pair(ctx)
+    }
+
+    fn modify_solver_contacts(&self, ctx: &mut ContactModificationContext) {
+        self.user.modify_solver_contacts(ctx)
+    }
 }

@@ -49,7 +49,7 @@ use std::path::{Path, PathBuf};
 use super::flexible::FlexibleTrackConfig;
 use super::turnout::{Route, Turnout, TurnoutSpec};
 use super::{Alignment, CosineDip, Level, Segment, Track, VerticalGeometry, STANDARD_GAUGE_M};
-use crate::contact::profile::RailProfile;
+use crate::profile::RailProfile;
 
 /// Errors reading a track file.
 #[derive(Debug, thiserror::Error)]

@@ -19,7 +19,7 @@ pub mod turnout;
 pub use alignment::{Alignment, Direction, Segment, TrackFrame};
 pub use file::{TrackError, TrackFile};
 
-use crate::contact::profile::{ProfileError, RailProfile};
+use crate::profile::{ProfileError, RailProfile};
 
 /// Vertical geometry of the rails: height of the rail top at distance x \[m\].
 pub trait VerticalGeometry: Send + Sync {
@@ -118,8 +118,7 @@ impl std::fmt::Debug for Track {
     }
 }
 
-/// Standard gauge \[m\].
-pub const STANDARD_GAUGE_M: f64 = 1.435;
+pub use crate::STANDARD_GAUGE_M;
 
 impl Track {
     /// A straight track with 60E1 rails inclined 1:40, standard gauge, and the given vertical

@@ -21,7 +21,7 @@
 
 use super::alignment::{Direction, Segment};
 use super::beam::{Section, SectionTable};
-use crate::contact::profile::RailProfile;
+use crate::profile::RailProfile;
 
 /// The route through the turnout.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]

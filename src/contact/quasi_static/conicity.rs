@@ -9,6 +9,8 @@
 //! wavelength in Klingel's formula `λ = 2π √(e r₀ / tan γe)`: `tan γe = e r₀ (2π/λ)²`, which does
 //! not depend on `e r₀`.
 
+use super::WheelsetOnRails;
+
 /// A rolling-radius difference function tabulated on increasing lateral shifts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RadiusDifference {
@@ -96,6 +98,68 @@ impl RadiusDifference {
         }
         let lambda = 2.0 * half;
         Some(((2.0 * std::f64::consts::PI / lambda).powi(2), y1))
+    }
+}
+
+/// Whether the wheelset's roll enters the rolling-radius difference.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Roll {
+    /// The exact geometry of rigid contact, the wheelset rolled (default).
+    #[default]
+    Included,
+    /// Each wheel's contact with the axle level: the simplification the EN 15302 benchmark's Δr
+    /// agree with (see [`WheelsetOnRails::rolling_radius_difference_without_roll`]).
+    LeftOut,
+}
+
+/// A pair's rolling-radius difference over ±10 mm (0.1 mm steps, as far as rigid contact is
+/// found) and its equivalent conicity from 0.5 to 8 mm amplitude (0.1 mm steps).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct ConicityCurve {
+    /// Amplitudes ŷ with a conicity \[m\].
+    pub amplitude_m: Vec<f64>,
+    /// Equivalent conicity tan γe at each amplitude [–].
+    pub conicity: Vec<f64>,
+    /// Lateral shifts where rigid contact was found \[m\].
+    pub y_m: Vec<f64>,
+    /// Rolling-radius difference r_left − r_right there \[m\].
+    pub dr_m: Vec<f64>,
+}
+
+impl ConicityCurve {
+    /// The curve of `pair`, with its roll as `roll` says.
+    pub fn of(pair: &WheelsetOnRails, roll: Roll) -> Self {
+        let mut y_m = Vec::new();
+        let mut dr_m = Vec::new();
+        for k in -100..=100 {
+            let y = k as f64 * 1e-4;
+            let d = match roll {
+                Roll::Included => pair.rolling_radius_difference(y),
+                Roll::LeftOut => pair.rolling_radius_difference_without_roll(y),
+            };
+            if let Ok(d) = d {
+                y_m.push(y);
+                dr_m.push(d);
+            }
+        }
+        let f = RadiusDifference {
+            y_m: y_m.clone(),
+            dr_m: dr_m.clone(),
+        };
+        let (mut amplitude_m, mut conicity) = (Vec::new(), Vec::new());
+        for k in 5..=80 {
+            let a = k as f64 * 1e-4;
+            if let Some(c) = f.equivalent_conicity(a) {
+                amplitude_m.push(a);
+                conicity.push(c);
+            }
+        }
+        Self {
+            amplitude_m,
+            conicity,
+            y_m,
+            dr_m,
+        }
     }
 }
 

@@ -19,12 +19,13 @@
 //! Two forms: [`on_ellipse`] (Hertz's pressure, strips across the ellipse, each with its own
 //! points from leading to trailing edge: the classic algorithm, used in the time loop when
 //! [`TangentialModel::Fastsim`](super::TangentialModel) is chosen) and [`on_grid`] (any
-//! pressure grid, e.g. the half-space solution of [`super::pressure`]: strips are the grid's
+//! pressure grid, e.g. the half-space solution of [`crate::contact::normal::half_space`]: strips are the grid's
 //! rows, a strip's contact starts wherever the pressure becomes positive). Forces are on the
 //! wheel, in the contact frame, with the sign convention of [`super::kalker`].
 
 use super::kalker::{CreepForces, KalkerCoefficients};
-use super::pressure::GapGrid;
+use super::Creepages;
+use crate::contact::normal::half_space::GapGrid;
 
 /// The three flexibilities [m/Pa].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,17 +47,6 @@ impl Flexibility {
             l3: std::f64::consts::PI * a * (a / b).sqrt() / (4.0 * k.c23 * g),
         }
     }
-}
-
-/// Creepages of a patch.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Creepages {
-    /// Longitudinal νx [–].
-    pub nu_x: f64,
-    /// Lateral νy [–].
-    pub nu_y: f64,
-    /// Spin φ [1/m].
-    pub phi: f64,
 }
 
 /// Traction distribution of a patch.
@@ -104,8 +94,8 @@ fn strip(
         let (x, dx) = (xs[i], dxs[i]);
         // the rigid slip at the middle of the step just traversed
         let xm = x + 0.5 * dx;
-        px -= dx * (c.nu_x / flex.l1 - c.phi * y / flex.l3);
-        py -= dx * (c.nu_y / flex.l2 + c.phi * xm / flex.l3);
+        px -= dx * (c.longitudinal / flex.l1 - c.spin_1pm * y / flex.l3);
+        py -= dx * (c.lateral / flex.l2 + c.spin_1pm * xm / flex.l3);
         let t = px.hypot(py);
         let g = bound[i];
         let slip = t > g;

@@ -21,6 +21,8 @@
 //! forces and the spin moment are scaled by `F'/F`, where
 //! `F' = μN (β − β²/3 + β³/27)` for β ≤ 3 and `F' = μN` beyond.
 
+use super::Creepages;
+
 /// Nodes of Kalker's table: a/b.
 pub const A_OVER_B: [f64; 19] = [
     0.1,
@@ -231,20 +233,18 @@ pub struct CreepForces {
     pub saturation: f64,
 }
 
-/// Linear Kalker forces for creepages `nu_x`, `nu_y` [–], spin `phi` [1/m], shear modulus `g`,
-/// semi-axes `a`, `b` \[m\], saturated with friction `mu` at normal force `n` \[N\].
-#[allow(clippy::too_many_arguments)]
+/// Linear Kalker forces for the creepages `c`, shear modulus `g` \[Pa\], semi-axes `a`, `b`
+/// \[m\], saturated with friction `mu` at normal force `n` \[N\].
 pub fn creep_forces(
     k: &KalkerCoefficients,
     g: f64,
     a: f64,
     b: f64,
-    nu_x: f64,
-    nu_y: f64,
-    phi: f64,
+    c: &Creepages,
     mu: f64,
     n: f64,
 ) -> CreepForces {
+    let (nu_x, nu_y, phi) = (c.longitudinal, c.lateral, c.spin_1pm);
     if !(n > 0.0 && a > 0.0 && b > 0.0) {
         return CreepForces {
             saturation: 1.0,
@@ -252,10 +252,10 @@ pub fn creep_forces(
         };
     }
     let c2 = a * b;
-    let c = c2.sqrt();
+    let c1 = c2.sqrt();
     let fx = -g * c2 * k.c11 * nu_x;
-    let fy = -g * c2 * k.c22 * nu_y - g * c2 * c * k.c23 * phi;
-    let mz = g * c2 * c * k.c23 * nu_y - g * c2 * c2 * k.c33 * phi;
+    let fy = -g * c2 * k.c22 * nu_y - g * c2 * c1 * k.c23 * phi;
+    let mz = g * c2 * c1 * k.c23 * nu_y - g * c2 * c2 * k.c33 * phi;
     let f = (fx * fx + fy * fy).sqrt();
     let limit = mu * n;
     let scale = if f <= 0.0 || limit <= 0.0 {
@@ -284,6 +284,14 @@ pub fn creep_forces(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn cr(longitudinal: f64, lateral: f64, spin_1pm: f64) -> Creepages {
+        Creepages {
+            longitudinal,
+            lateral,
+            spin_1pm,
+        }
+    }
 
     #[test]
     fn interpolation_passes_through_the_nodes() {
@@ -318,17 +326,17 @@ mod tests {
         let k = coefficients(1.0, 0.25);
         let (g, a, b, mu, n) = (8e10, 6e-3, 6e-3, 0.3, 1e5);
         // small creepage: linear
-        let f = creep_forces(&k, g, a, b, 1e-6, 0.0, 0.0, mu, n);
+        let f = creep_forces(&k, g, a, b, &cr(1e-6, 0.0, 0.0), mu, n);
         assert!((f.fx_n / (-g * a * b * k.c11 * 1e-6) - 1.0).abs() < 1e-3);
         // large: approaches μN and never exceeds it
-        let f = creep_forces(&k, g, a, b, 0.1, 0.0, 0.0, mu, n);
+        let f = creep_forces(&k, g, a, b, &cr(0.1, 0.0, 0.0), mu, n);
         assert!((f.fx_n.abs() - mu * n).abs() < 1e-9);
         for nux in [1e-4, 1e-3, 3e-3, 1e-2] {
-            let f = creep_forces(&k, g, a, b, nux, 0.0, 0.0, mu, n);
+            let f = creep_forces(&k, g, a, b, &cr(nux, 0.0, 0.0), mu, n);
             assert!(f.fx_n.abs() <= mu * n + 1e-9);
         }
         // no load, no force
-        let f = creep_forces(&k, g, 0.0, 0.0, 0.1, 0.1, 1.0, mu, 0.0);
+        let f = creep_forces(&k, g, 0.0, 0.0, &cr(0.1, 0.1, 1.0), mu, 0.0);
         assert_eq!((f.fx_n, f.fy_n, f.mz_nm), (0.0, 0.0, 0.0));
     }
 }

@@ -1,0 +1,11 @@
+//! The application (cargo feature `cli`, on by default): what the `rapier-rail` command runs on
+//! top of the physics library.
+//!
+//! * [`scenario`]: scenario files (one run) and study files (many, in parallel, sharded).
+//! * [`output`]: results — `wheels.csv`, `summary.json`, statistics — written atomically, and
+//!   the PNG plots ([`output::plot`]).
+//! * [`cli`]: the command line, one function per subcommand.
+
+pub mod cli;
+pub mod output;
+pub mod scenario;

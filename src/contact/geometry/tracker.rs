@@ -1,0 +1,161 @@
+//! The contact search carried from one time step to the next.
+
+use smallvec::SmallVec;
+
+use super::search::{finish, refine, scan, Cands};
+use super::slice::{iterations, slice};
+use super::zone::{RelativeMotion, ZoneCache};
+use super::{PlacedRail, Points, SearchOptions, Wheel, WheelsetPose};
+
+/// Every low minimum found by a scan is tracked, so a flange contact that closes in is followed
+/// before it touches.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ContactTracker {
+    candidates: SmallVec<[f64; 8]>,
+    evaluations_since_scan: u32,
+    scan_position: Option<(f64, f64)>,
+    scan_shape: (usize, i64),
+    /// Where the wheel was (relative to the rail, and its yaw) when the candidates were last
+    /// refined.
+    refine_position: Option<(f64, f64, f64)>,
+    /// Number of full scans done (for statistics).
+    pub scans: u64,
+    /// The zone search's memory (with [`PatchModel::Zones`](super::PatchModel::Zones)).
+    pub zones: ZoneCache,
+}
+
+/// [`ContactTracker`]: below this motion of the wheel relative to the rail since the last
+/// refinement (lateral, and vertical through the axle's roll \[m\]; yaw \[rad\]; the rail
+/// moving vertically does not count: it shifts all gaps alike) the candidates' minima are not refined
+/// again, only their gaps evaluated: the minimum moves by about the motion over the curvature
+/// difference, and the gap changes by the square of that (below 1e-9 m).
+pub const TRACK_STILL: f64 = 1e-6;
+
+impl ContactTracker {
+    /// Contact points for this pose, tracking the candidates of earlier evaluations.
+    pub fn contact_points(
+        &mut self,
+        wheel: &Wheel,
+        rail: &PlacedRail,
+        pose: &WheelsetPose,
+        opts: &SearchOptions,
+    ) -> Points {
+        let sg = wheel.side.sign();
+        // lateral position of the tread datum and its height over the axle centre (roll):
+        // what decides where on the profiles contact can be
+        let lift = pose.axle * (sg * wheel.datum_m);
+        // relative to the rail, which may move (a flexible rail) or change its shape along the
+        // track (a switch blade rising and widening)
+        let (dy, dz) = (
+            pose.centre_m.y + lift.y - sg * rail.origin_m,
+            lift.z - rail.height_m,
+        );
+        let shape = rail.shape_key();
+        let moved = self.scan_position.is_none_or(|(y, z)| {
+            (dy - y).abs() > opts.rescan_shift_m || (dz - z).abs() > opts.rescan_shift_m
+        }) || shape != self.scan_shape;
+        if moved || self.evaluations_since_scan >= opts.rescan_every {
+            let cands = scan(wheel, rail, pose, opts);
+            self.candidates = cands.iter().map(|c| c.0).collect();
+            self.evaluations_since_scan = 0;
+            self.scan_position = Some((dy, dz));
+            self.scan_shape = shape;
+            self.refine_position = Some((dy, dz, pose.axle.x));
+            self.scans += 1;
+            return finish(
+                wheel,
+                rail,
+                pose,
+                opts,
+                &cands,
+                Some((&mut self.zones, RelativeMotion::General)),
+            );
+        }
+        self.evaluations_since_scan += 1;
+        let iters = iterations(pose);
+        let (lo, hi) = (wheel.profile.curve.y_min(), wheel.profile.curve.y_max());
+        let h = 2.5e-4;
+        let mut cands = Cands::new();
+        // a rail moving vertically shifts every gap alike and leaves the minima where they
+        // are: only the lateral offset, the roll and the yaw move them
+        let here = (dy, lift.z, pose.axle.x);
+        let still = self.refine_position.is_some_and(|(y, z, a)| {
+            (here.0 - y).abs() < TRACK_STILL
+                && (here.1 - z).abs() < TRACK_STILL
+                && (here.2 - a).abs() < TRACK_STILL
+        });
+        if still {
+            for &s in &self.candidates {
+                let s0 = s.clamp(lo, hi);
+                cands.push((s0, slice(wheel, rail, pose, s0, iters)));
+            }
+            return finish(
+                wheel,
+                rail,
+                pose,
+                opts,
+                &cands,
+                Some((&mut self.zones, RelativeMotion::Vertical)),
+            );
+        }
+        self.refine_position = Some(here);
+        for s in self.candidates.iter_mut() {
+            let s0 = s.clamp(lo + h, hi - h);
+            let g0 = slice(wheel, rail, pose, s0, iters);
+            // a candidate well clear of the rail is only watched; it is refined again when it
+            // closes in (its gap falls below 0.2 mm) or at the next scan
+            if g0.gap > opts.max_gap_m + 2e-4 {
+                cands.push((s0, g0));
+                continue;
+            }
+            let (gm, gp) = (
+                slice(wheel, rail, pose, s0 - h, iters),
+                slice(wheel, rail, pose, s0 + h, iters),
+            );
+            let curv = gp.gap - 2.0 * g0.gap + gm.gap;
+            let refined = if curv > 0.0 {
+                let ds = (-0.5 * h * (gp.gap - gm.gap) / curv).clamp(-2.0 * h, 2.0 * h);
+                let sn = (s0 + ds).clamp(lo, hi);
+                let sl = slice(wheel, rail, pose, sn, iters);
+                if sl.gap <= g0.gap {
+                    (sn, sl)
+                } else {
+                    (s0, g0)
+                }
+            } else {
+                refine(
+                    wheel,
+                    rail,
+                    pose,
+                    (s0 - 4.0 * h).max(lo),
+                    (s0 + 4.0 * h).min(hi),
+                    iters,
+                )
+            };
+            *s = refined.0;
+            cands.push(refined);
+        }
+        // candidates that ran into each other are one
+        cands.sort_by(|a, b| a.0.total_cmp(&b.0));
+        cands.dedup_by(|b, a| {
+            if (b.0 - a.0).abs() < 5e-4 {
+                if b.1.gap < a.1.gap {
+                    *a = *b;
+                }
+                true
+            } else {
+                false
+            }
+        });
+        self.candidates = cands.iter().map(|c| c.0).collect();
+        finish(
+            wheel,
+            rail,
+            pose,
+            opts,
+            &cands,
+            Some((&mut self.zones, RelativeMotion::General)),
+        )
+    }
+}
+

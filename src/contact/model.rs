@@ -1,0 +1,276 @@
+//! The contact model: material, search settings and the normal and tangential laws, joined
+//! into the forces of a patch.
+
+use rapier3d_f64::math::Vector;
+
+use super::geometry::{ContactPoint, PatchModel, SearchOptions};
+use super::normal::{ConformalContact, HertzGeometry};
+use super::patch::{Patch, RailMotion, WheelsetMotion};
+use super::tangential::{CreepForces, Creepages, KalkerTable, TangentialModel};
+
+/// Material and friction data of the contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactMaterial {
+    /// Young's modulus of wheel and rail steel \[Pa\].
+    pub youngs_pa: f64,
+    /// Poisson's ratio.
+    pub poisson: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Hunt–Crossley normal damping α [s/m]: `N = K δ^{3/2} (1 + α δ̇)`, never negative.
+    /// 0 (default) is purely elastic. The ellipse always follows the elastic part.
+    pub normal_damping_s_per_m: f64,
+}
+
+impl Default for ContactMaterial {
+    fn default() -> Self {
+        Self {
+            youngs_pa: 2.1e11,
+            poisson: 0.28,
+            friction: 0.3,
+            normal_damping_s_per_m: 0.0,
+        }
+    }
+}
+
+impl ContactMaterial {
+    /// Contact modulus `E* = E / (2(1 − ν²))` \[Pa\].
+    pub fn e_star_pa(&self) -> f64 {
+        HertzGeometry::e_star(self.youngs_pa, self.poisson)
+    }
+    /// Shear modulus `G = E / (2(1 + ν))` \[Pa\].
+    pub fn shear_pa(&self) -> f64 {
+        self.youngs_pa / (2.0 * (1.0 + self.poisson))
+    }
+}
+
+/// Normal and tangential contact model: material, search settings, the creep-force model and
+/// the half-space laws for conformal points. Its settings are fixed at construction and changed
+/// only through the `with_*` methods, which re-derive what depends on them (Kalker's table for
+/// Poisson's ratio, E*, G).
+#[derive(Clone, Debug)]
+pub struct ContactModel {
+    conformal: Option<ConformalContact>,
+    material: ContactMaterial,
+    tangential: TangentialModel,
+    search: SearchOptions,
+    min_rolling_speed_m_s: f64,
+    kalker: KalkerTable,
+    e_star: f64,
+    shear: f64,
+}
+
+impl ContactModel {
+    /// A model for the given material: point patches ([`SearchOptions::default`]), Kalker's
+    /// theory saturated by Shen–Hedrick–Elkins, Hertz everywhere, a 5 m/s rolling-speed floor.
+    pub fn new(material: ContactMaterial) -> Self {
+        Self {
+            material,
+            tangential: TangentialModel::default(),
+            conformal: None,
+            search: SearchOptions::default(),
+            min_rolling_speed_m_s: 5.0,
+            kalker: KalkerTable::new(material.poisson),
+            e_star: material.e_star_pa(),
+            shear: material.shear_pa(),
+        }
+    }
+
+    /// The same model with another material (Kalker's table, E* and G derived anew).
+    pub fn with_material(self, material: ContactMaterial) -> Self {
+        Self {
+            kalker: KalkerTable::new(material.poisson),
+            e_star: material.e_star_pa(),
+            shear: material.shear_pa(),
+            material,
+            ..self
+        }
+    }
+
+    /// The same model with another friction coefficient.
+    pub fn with_friction(self, friction: f64) -> Self {
+        let material = ContactMaterial {
+            friction,
+            ..self.material
+        };
+        self.with_material(material)
+    }
+
+    /// The same model with another creep-force model.
+    pub fn with_tangential(self, tangential: TangentialModel) -> Self {
+        Self { tangential, ..self }
+    }
+
+    /// The same model with other search settings.
+    pub fn with_search(self, search: SearchOptions) -> Self {
+        Self { search, ..self }
+    }
+
+    /// The same model with points or zones as patches (see [`SearchOptions::patches`]).
+    pub fn with_patches(self, patches: PatchModel) -> Self {
+        let search = SearchOptions {
+            patches,
+            ..self.search
+        };
+        self.with_search(search)
+    }
+
+    /// The same model with half-space laws for conformal points (`None`: Hertz everywhere).
+    pub fn with_conformal(self, conformal: Option<ConformalContact>) -> Self {
+        Self { conformal, ..self }
+    }
+
+    /// The same model with another rolling-speed floor [m/s] (see
+    /// [`ContactModel::min_rolling_speed_m_s`]).
+    pub fn with_min_rolling_speed_m_s(self, min_rolling_speed_m_s: f64) -> Self {
+        Self {
+            min_rolling_speed_m_s,
+            ..self
+        }
+    }
+
+    /// Material and friction.
+    pub fn material(&self) -> &ContactMaterial {
+        &self.material
+    }
+
+    /// The creep-force model.
+    pub fn tangential(&self) -> TangentialModel {
+        self.tangential
+    }
+
+    /// Search settings.
+    pub fn search(&self) -> &SearchOptions {
+        &self.search
+    }
+
+    /// Half-space laws for conformal points (`None`, the default: Hertz everywhere).
+    pub fn conformal(&self) -> Option<ConformalContact> {
+        self.conformal
+    }
+
+    /// Rolling speeds below this are replaced by it in the creepage denominators [m/s]
+    /// (default 5). Linear creep acts on the wheelset like a viscous damper of coefficient
+    /// `G c² C / v`; explicit integration needs `c·dt/I < 2` for the spin (I ≈ 120 kg·m²), so the
+    /// floor keeps a standing or slow vehicle stable at dt = 1e-4 s. Below it creep forces are
+    /// those of the floor speed (weaker than Kalker's).
+    pub fn min_rolling_speed_m_s(&self) -> f64 {
+        self.min_rolling_speed_m_s
+    }
+
+    /// Contact modulus E* \[Pa\].
+    pub fn e_star_pa(&self) -> f64 {
+        self.e_star
+    }
+
+    /// Shear modulus G \[Pa\].
+    pub fn shear_pa(&self) -> f64 {
+        self.shear
+    }
+
+    /// Whether a point is conformal under [`ContactModel::conformal`].
+    pub fn is_conformal(&self, p: &ContactPoint) -> bool {
+        self.conformal
+            .is_some_and(|c| p.b_curv < c.flatness * p.a_curv)
+    }
+
+    /// Hertz geometry of a contact point.
+    pub fn hertz_geometry(&self, p: &ContactPoint) -> HertzGeometry {
+        HertzGeometry {
+            a_curv: p.a_curv,
+            b_curv: p.b_curv,
+            e_star_pa: self.e_star,
+        }
+    }
+
+    /// Normal force, ellipse, creepages and creep forces at a contact point of a wheelset with
+    /// centre `centre_m` moving as `motion`; `rolling_speed_m_s` is the speed the creepages are
+    /// referred to (the wheelset's forward speed).
+    pub fn patch(
+        &self,
+        point: &ContactPoint,
+        centre_m: Vector,
+        motion: &WheelsetMotion,
+        rolling_speed_m_s: f64,
+    ) -> Patch {
+        self.patch_on_moving_rail(
+            point,
+            centre_m,
+            motion,
+            rolling_speed_m_s,
+            &RailMotion::default(),
+        )
+    }
+
+    /// [`ContactModel::patch`] on a flexible rail moving as `rail`: creepages and the approach
+    /// rate are taken relative to the rail surface, and the normal approach may be given (the
+    /// implicit one of [`implicit_approaches`](super::normal::implicit_approaches)).
+    pub fn patch_on_moving_rail(
+        &self,
+        point: &ContactPoint,
+        centre_m: Vector,
+        motion: &WheelsetMotion,
+        rolling_speed_m_s: f64,
+        rail: &RailMotion,
+    ) -> Patch {
+        let n = point.normal;
+        let tx0 = Vector::X - n * n.x;
+        let tx = tx0.normalize_or(Vector::X);
+        let ty = n.cross(tx);
+        let q = point.rail_point_m;
+        let v_wheel = motion.velocity_m_s + motion.angular_velocity_rad_s.cross(q - centre_m)
+            - rail.velocity_m_s;
+        let v_ref = rolling_speed_m_s.abs().max(self.min_rolling_speed_m_s);
+        let delta = rail.approach_m.unwrap_or(-point.gap_m);
+        let hertz = match rail.hertz {
+            Some(h) if h.approach_m > 0.0 => h.at_approach(delta),
+            _ => self.hertz_geometry(point).at_approach(delta),
+        };
+        let approach_rate = -v_wheel.dot(n);
+        let normal = if hertz.normal_force_n > 0.0 {
+            (hertz.normal_force_n * (1.0 + self.material.normal_damping_s_per_m * approach_rate))
+                .max(0.0)
+        } else {
+            0.0
+        };
+        let creepage = Creepages {
+            longitudinal: v_wheel.dot(tx) / v_ref,
+            lateral: v_wheel.dot(ty) / v_ref,
+            spin_1pm: motion.angular_velocity_rad_s.dot(n) / v_ref,
+        };
+        let creep = if normal > 0.0 {
+            let k = self.kalker.at_ln(hertz.ln_a_over_b);
+            self.tangential.creep_forces(
+                &k,
+                self.shear,
+                hertz.a_m,
+                hertz.b_m,
+                &creepage,
+                self.material.friction,
+                normal,
+            )
+        } else {
+            CreepForces {
+                saturation: 1.0,
+                ..Default::default()
+            }
+        };
+        Patch {
+            point: *point,
+            hertz,
+            normal_force_n: normal,
+            creepage,
+            creep,
+            tangent_x: tx,
+            tangent_y: ty,
+            force_n: n * normal + tx * creep.fx_n + ty * creep.fy_n,
+            moment_nm: n * creep.mz_nm,
+        }
+    }
+}
+
+impl Default for ContactModel {
+    fn default() -> Self {
+        Self::new(ContactMaterial::default())
+    }
+}

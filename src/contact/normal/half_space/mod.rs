@@ -1,0 +1,152 @@
+//! Non-Hertzian normal contact: the pressure distribution and contact area of a patch on two
+//! elastic half-spaces, by the boundary-element method of Kalker's exact theory (as CONTACT).
+//!
+//! ## Method
+//! * The potential contact area is a grid of `nx × ny` rectangular elements of `dx × dy` in the
+//!   contact's tangent plane (x the rolling direction, y lateral), with the undeformed gap
+//!   `h(x, y)` between the surfaces at each element centre ([`GapGrid`]; from the real wheel and
+//!   rail profiles by [`gap_from_profiles`], not a quadratic fit).
+//! * Influence coefficients: the normal displacement at an element centre under a uniform unit
+//!   pressure on another element (Love 1929; Johnson, Contact Mechanics, eq. 3.25), for both
+//!   bodies together: `u = [h(x+a, y+b) − h(x+a, y−b) − h(x−a, y+b) + h(x−a, y−b)] / (π E*)`,
+//!   `h(X, Y) = X asinh(Y/|X|) + Y asinh(X/|Y|)`, a and b the element's half sizes, E* the
+//!   contact modulus.
+//! * Solution: "pressure ≥ 0, deformed gap ≥ 0, complementary", with the total load prescribed
+//!   (or the approach: [`solve_normal_approach`]) by the constrained conjugate-gradient method
+//!   of Polonsky & Keer (Wear 231, 1999). Each iteration needs two convolutions with the
+//!   influence kernel (the displacements of the pressure and of the search direction), by
+//!   real-to-complex FFTs on the grid padded to twice its size (the kernel's transform, real
+//!   since the kernel is even, computed once per grid). The iteration starts from a pressure
+//!   shaped like √(1 − gap/level) over the lowest quarter of the gap's range (or a given one) and
+//!   stops when the relative change of the pressure (Σ|Δp| / Σp) is below the tolerance.
+//!
+//! The result ([`PressureSolution`]) gives the pressure grid, the contact area, the maximum
+//!
+//! * [`grid`]: the potential contact area and its undeformed gap.
+//! * [`influence`]: Love's influence coefficients and their FFT convolution.
+//! * [`solver`]: the Polonsky–Keer constrained conjugate gradients.
+//! * [`gap`]: the undeformed gap from the real wheel and rail profiles.
+//! * [`patches`]: the contact search's patches solved on half-spaces, and the half-space law
+//!   the time loop uses for conformal points.
+
+pub mod gap;
+pub mod grid;
+pub mod influence;
+pub mod patches;
+mod solver;
+
+pub use gap::{gap_from_profiles, ProfileGap};
+pub use grid::GapGrid;
+pub use influence::love_influence;
+pub use patches::{half_space_law, solve_patch, solve_wheel, PatchPressure};
+
+use solver::{solve_core, Prescribed};
+
+/// Errors of the normal problem.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum PressureError {
+    /// An input is out of range.
+    #[error("pressure: invalid {what}: {value}")]
+    Invalid {
+        /// What.
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The contact reaches the edge of the potential contact area even after enlarging it.
+    #[error("pressure: the contact area reaches the edge of the {nx} × {ny} grid")]
+    GridTooSmall {
+        /// Elements along x.
+        nx: usize,
+        /// Elements along y.
+        ny: usize,
+    },
+}
+
+/// Solver settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PressureOptions {
+    /// Relative change of the pressure at which the iteration stops (default 1e-5).
+    pub tolerance: f64,
+    /// Iteration limit (default 500).
+    pub max_iterations: usize,
+}
+
+impl Default for PressureOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-5,
+            max_iterations: 500,
+        }
+    }
+}
+
+/// The solved normal problem of one patch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PressureSolution {
+    /// The grid (and its undeformed gap).
+    pub grid: GapGrid,
+    /// Pressure at each element, row-major as the grid \[Pa\].
+    pub pressure_pa: Vec<f64>,
+    /// Total normal force \[N\].
+    pub normal_force_n: f64,
+    /// Contact area: the elements carrying pressure \[m²\].
+    pub area_m2: f64,
+    /// Largest element pressure \[Pa\].
+    pub p_max_pa: f64,
+    /// Approach of the two bodies (the rigid-body interpenetration) \[m\].
+    pub approach_m: f64,
+    /// Centre of pressure in the grid's coordinates (x, y) \[m\].
+    pub centre_m: (f64, f64),
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// Relative change of the pressure at the last iteration.
+    pub residual: f64,
+    /// Whether the contact area touches the grid's edge (the grid was too small).
+    pub touches_edge: bool,
+}
+
+/// Solves the normal problem on `grid` for the total load `load_n` (Polonsky–Keer).
+pub fn solve_normal(
+    grid: GapGrid,
+    load_n: f64,
+    e_star_pa: f64,
+    opts: &PressureOptions,
+) -> Result<PressureSolution, PressureError> {
+    solve_normal_from(grid, load_n, e_star_pa, opts, None)
+}
+
+/// [`solve_normal`] from an initial pressure (one value per element; scaled to the load).
+pub fn solve_normal_from(
+    grid: GapGrid,
+    load_n: f64,
+    e_star_pa: f64,
+    opts: &PressureOptions,
+    initial: Option<Vec<f64>>,
+) -> Result<PressureSolution, PressureError> {
+    solve_core(grid, Prescribed::Load(load_n), e_star_pa, opts, initial)
+}
+
+/// Solves the normal problem on `grid` with the approach prescribed instead of the load:
+/// the bodies interpenetrate rigidly by `approach_m` beyond the grid's smallest gap (the
+/// fixed-approach form of Polonsky & Keer's method).
+pub fn solve_normal_approach(
+    grid: GapGrid,
+    approach_m: f64,
+    e_star_pa: f64,
+    opts: &PressureOptions,
+) -> Result<PressureSolution, PressureError> {
+    if !(approach_m.is_finite() && approach_m > 0.0) {
+        return Err(PressureError::Invalid {
+            what: "approach [m]",
+            value: approach_m,
+        });
+    }
+    solve_core(
+        grid,
+        Prescribed::Approach(approach_m),
+        e_star_pa,
+        opts,
+        None,
+    )
+}

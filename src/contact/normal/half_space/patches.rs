@@ -1,0 +1,273 @@
+//! The contact search's patches solved on half-spaces, and the half-space law of a conformal
+//! point for the time loop.
+
+use crate::contact::geometry::{ContactPoint, PlacedRail, Wheel, WheelsetPose};
+use crate::contact::normal::HertzContact;
+use crate::contact::Patch;
+
+use super::gap::{check_element, tangent};
+use super::{
+    solve_normal, solve_normal_approach, solve_normal_from, PressureError, PressureOptions,
+    PressureSolution, ProfileGap,
+};
+
+/// The normal contact law of a point on half-spaces, in the form of a [`HertzContact`] at the
+/// approach `approach_m` (the force, the equivalent ellipse of the contact area — a from its
+/// length in the rolling direction, b = area / (π a) —, the largest pressure as p₀), so that
+/// `at_approach` scales it as Hertz would (N ∝ δ^{3/2}). Used in the time loop for conformal
+/// points, where a single Hertz ellipse is far off (see [`ConformalContact`](super::ConformalContact)).
+/// `None` if the solve fails.
+pub fn half_space_law(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    point: &ContactPoint,
+    e_star_pa: f64,
+    element_m: f64,
+    approach_m: f64,
+) -> Option<HertzContact> {
+    check_element(element_m).ok()?;
+    let gap = ProfileGap::new(wheel, rail, pose, point);
+    let mut reach = 1.3 * approach_m;
+    for _ in 0..3 {
+        let ((lo, hi), xh) = gap.extent(reach, 0.25 * element_m);
+        let grid = gap.grid(
+            xh + element_m,
+            (lo - element_m, hi + element_m),
+            element_m,
+            10.0 * reach,
+        );
+        let s =
+            solve_normal_approach(grid, approach_m, e_star_pa, &PressureOptions::default()).ok()?;
+        if s.touches_edge {
+            reach *= 1.8;
+            continue;
+        }
+        if !(s.normal_force_n > 0.0) {
+            return None;
+        }
+        let g = &s.grid;
+        let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for ix in 0..g.nx {
+            for iy in 0..g.ny {
+                if s.pressure_pa[ix * g.ny + iy] > 0.0 {
+                    let (x, _) = g.centre(ix, iy);
+                    (x0, x1) = (x0.min(x), x1.max(x));
+                }
+            }
+        }
+        let a = 0.5 * (x1 - x0 + g.dx);
+        let b = s.area_m2 / (std::f64::consts::PI * a);
+        return Some(HertzContact {
+            normal_force_n: s.normal_force_n,
+            a_m: a,
+            b_m: b,
+            approach_m,
+            p0_pa: s.p_max_pa,
+            ln_a_over_b: (a / b).ln(),
+        });
+    }
+    None
+}
+
+/// A patch solved both ways: Hertz (as the time loop uses it) and on half-spaces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatchPressure {
+    /// The Hertz solution of the patch (of the most loaded one when several are merged).
+    pub hertz: HertzContact,
+    /// Indices of the contact search's patches this solution covers: Hertz patches whose
+    /// interpenetration zones join are one contact on half-spaces.
+    pub patches: Vec<usize>,
+    /// Largest Hertz peak pressure of those patches \[Pa\].
+    pub hertz_p0_pa: f64,
+    /// Sum of their Hertz ellipse areas π a b \[m²\].
+    pub hertz_area_m2: f64,
+    /// The boundary-element solution under the same normal force.
+    pub solution: PressureSolution,
+    /// Lateral position of the centre of pressure in the track frame \[m\].
+    pub centre_y_track_m: f64,
+    /// Wall time of the solve (grid, kernel and iteration) \[s\].
+    pub solve_time_s: f64,
+}
+
+/// Solves the normal problem of a patch found by the contact search, under the patch's normal
+/// force, on square elements of `element_m`, in two stages: a coarse solve (elements 3 × as
+/// large) over the region where the undeformed gap is below 1.3 times the Hertz approach
+/// (enlarged when the contact reaches its edge), then the fine solve over the coarse contact
+/// area plus a margin, started from the coarse pressure.
+pub fn solve_patch(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    patch: &Patch,
+    e_star_pa: f64,
+    element_m: f64,
+    opts: &PressureOptions,
+) -> Result<PatchPressure, PressureError> {
+    let gap = ProfileGap::new(wheel, rail, pose, &patch.point);
+    solve_group(
+        &gap,
+        std::slice::from_ref(patch),
+        &[0],
+        e_star_pa,
+        element_m,
+        opts,
+    )
+}
+
+/// The patches of one wheel on one rail on half-spaces: patches whose contact points lie in
+/// one connected region where the undeformed gap (about the most loaded one) is below 1.3
+/// times the largest Hertz approach are solved together, under their summed normal force;
+/// each solution lists the patches it covers. Most loaded first.
+pub fn solve_wheel(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    patches: &[Patch],
+    e_star_pa: f64,
+    element_m: f64,
+    opts: &PressureOptions,
+) -> Result<Vec<PatchPressure>, PressureError> {
+    check_element(element_m)?;
+    let mut order: Vec<usize> = (0..patches.len())
+        .filter(|&i| patches[i].normal_force_n > 0.0)
+        .collect();
+    order.sort_by(|&a, &b| {
+        patches[b]
+            .normal_force_n
+            .total_cmp(&patches[a].normal_force_n)
+    });
+    let reach = 1.3
+        * patches
+            .iter()
+            .map(|p| p.hertz.approach_m)
+            .fold(1e-7, f64::max);
+    let mut done = vec![false; patches.len()];
+    let mut out = Vec::new();
+    for &i in &order {
+        if done[i] {
+            continue;
+        }
+        let main = &patches[i];
+        let gap = ProfileGap::new(wheel, rail, pose, &main.point);
+        let ((lo, hi), _) = gap.extent(reach, 0.25 * element_m);
+        let (ty, tz, c) = tangent(&main.point);
+        let mut group = vec![i];
+        for &j in &order {
+            if j == i || done[j] {
+                continue;
+            }
+            let q = patches[j].point.rail_point_m;
+            let eta = (q.y - c.y) * ty + (q.z - c.z) * tz;
+            if eta >= lo && eta <= hi {
+                group.push(j);
+            }
+        }
+        for &j in &group {
+            done[j] = true;
+        }
+        let members: Vec<Patch> = group.iter().map(|&j| patches[j]).collect();
+        out.push(solve_group(
+            &gap, &members, &group, e_star_pa, element_m, opts,
+        )?);
+    }
+    Ok(out)
+}
+
+/// Solves a group of patches (the first the most loaded, whose tangent plane `gap` is about).
+fn solve_group(
+    gap: &ProfileGap,
+    members: &[Patch],
+    indices: &[usize],
+    e_star_pa: f64,
+    element_m: f64,
+    opts: &PressureOptions,
+) -> Result<PatchPressure, PressureError> {
+    check_element(element_m)?;
+    let t0 = std::time::Instant::now();
+    let patch = &members[0];
+    let load: f64 = members.iter().map(|p| p.normal_force_n).sum();
+    let hc = 3.0 * element_m;
+    let mut reach = 1.3
+        * members
+            .iter()
+            .map(|p| p.hertz.approach_m)
+            .fold(1e-7, f64::max);
+    let coarse_opts = PressureOptions {
+        tolerance: opts.tolerance.max(1e-3),
+        ..*opts
+    };
+    let mut coarse = None;
+    for _ in 0..4 {
+        let ((lo, hi), xh) = gap.extent(reach, 0.25 * element_m);
+        let grid = gap.grid(xh + hc, (lo - hc, hi + hc), hc, 10.0 * reach);
+        let s = solve_normal(grid, load, e_star_pa, &coarse_opts)?;
+        if !s.touches_edge {
+            coarse = Some(s);
+            break;
+        }
+        reach *= 1.8;
+    }
+    let Some(coarse) = coarse else {
+        return Err(PressureError::GridTooSmall { nx: 0, ny: 0 });
+    };
+    // the coarse contact's bounding box, one coarse element of margin
+    let g = &coarse.grid;
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for ix in 0..g.nx {
+        for iy in 0..g.ny {
+            if coarse.pressure_pa[ix * g.ny + iy] > 0.0 {
+                let (x, y) = g.centre(ix, iy);
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+            }
+        }
+    }
+    let mut margin = hc;
+    let mut last = (0, 0);
+    for _ in 0..3 {
+        let xh = x0.abs().max(x1.abs()) + margin;
+        let grid = gap.grid(xh, (y0 - margin, y1 + margin), element_m, 10.0 * reach);
+        last = (grid.nx, grid.ny);
+        // start from the coarse pressure at the fine elements' centres (nearest element)
+        let start: Vec<f64> = (0..grid.nx)
+            .flat_map(|ix| (0..grid.ny).map(move |iy| (ix, iy)))
+            .map(|(ix, iy)| {
+                let (x, y) = grid.centre(ix, iy);
+                let jx = ((x - g.x0) / g.dx).round();
+                let jy = ((y - g.y0) / g.dy).round();
+                if jx < 0.0 || jy < 0.0 || jx >= g.nx as f64 || jy >= g.ny as f64 {
+                    0.0
+                } else {
+                    coarse.pressure_pa[jx as usize * g.ny + jy as usize]
+                }
+            })
+            .collect();
+        let solution = solve_normal_from(grid, load, e_star_pa, opts, Some(start))?;
+        if !solution.touches_edge {
+            let (ty, _, c) = tangent(&patch.point);
+            let centre_y_track_m = c.y + solution.centre_m.1 * ty;
+            return Ok(PatchPressure {
+                hertz: patch.hertz,
+                patches: indices.to_vec(),
+                hertz_p0_pa: members.iter().map(|p| p.hertz.p0_pa).fold(0.0, f64::max),
+                hertz_area_m2: members
+                    .iter()
+                    .map(|p| std::f64::consts::PI * p.hertz.a_m * p.hertz.b_m)
+                    .sum(),
+                solution,
+                centre_y_track_m,
+                solve_time_s: t0.elapsed().as_secs_f64(),
+            });
+        }
+        margin *= 2.0;
+    }
+    Err(PressureError::GridTooSmall {
+        nx: last.0,
+        ny: last.1,
+    })
+}

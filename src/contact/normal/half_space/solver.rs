@@ -1,0 +1,327 @@
+//! The constrained conjugate-gradient method of Polonsky & Keer (Wear 231, 1999) for the
+//! normal problem on half-spaces, with the load or the approach prescribed.
+
+use super::influence::Convolution;
+use super::{GapGrid, PressureError, PressureOptions, PressureSolution};
+
+/// What the normal problem prescribes.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Prescribed {
+    /// The total load \[N\].
+    Load(f64),
+    /// The approach beyond the smallest gap \[m\].
+    Approach(f64),
+}
+
+/// Solves the normal problem on `grid` (see the [module documentation](super)).
+pub(super) fn solve_core(
+    mut grid: GapGrid,
+    prescribed: Prescribed,
+    e_star_pa: f64,
+    opts: &PressureOptions,
+    initial: Option<Vec<f64>>,
+) -> Result<PressureSolution, PressureError> {
+    let load_n = check(&grid, prescribed, e_star_pa)?;
+    let conv = Convolution::new(grid.nx, grid.ny, grid.dx, grid.dy, e_star_pa);
+    let area = grid.dx * grid.dy;
+    let h = std::mem::take(&mut grid.gap_m);
+    let mut cg = Iteration::new(h, area, prescribed, load_n, conv, initial);
+    let (mut iterations, mut residual) = (0, f64::INFINITY);
+    for it in 0..opts.max_iterations {
+        iterations = it + 1;
+        residual = cg.step(it == 0);
+        if residual < opts.tolerance {
+            break;
+        }
+    }
+    Ok(cg.finish(grid, iterations, residual))
+}
+
+/// The load the initial pressure carries \[N\], after checking the inputs: with the approach
+/// prescribed, roughly Hertz's force for it.
+fn check(grid: &GapGrid, prescribed: Prescribed, e_star_pa: f64) -> Result<f64, PressureError> {
+    let load_n = match prescribed {
+        Prescribed::Load(n) => n,
+        Prescribed::Approach(d) => {
+            let area0 = grid.dx * grid.dy * grid.gap_m.len() as f64;
+            e_star_pa * d * area0.sqrt() * 0.5
+        }
+    };
+    if !(load_n.is_finite() && load_n > 0.0) {
+        return Err(PressureError::Invalid {
+            what: "load [N]",
+            value: load_n,
+        });
+    }
+    if !(e_star_pa.is_finite() && e_star_pa > 0.0) {
+        return Err(PressureError::Invalid {
+            what: "contact modulus [Pa]",
+            value: e_star_pa,
+        });
+    }
+    let (nx, ny) = (grid.nx, grid.ny);
+    if nx < 2 || ny < 2 || grid.gap_m.len() != nx * ny || grid.gap_m.iter().any(|g| !g.is_finite())
+    {
+        return Err(PressureError::Invalid {
+            what: "grid (elements)",
+            value: (nx * ny) as f64,
+        });
+    }
+    Ok(load_n)
+}
+
+/// The initial pressure: the given one, or shaped like √(1 − gap/level) over the elements whose
+/// gap is below the lowest quarter of the grid's range; scaled to `load_n`.
+fn initial_pressure(h: &[f64], area: f64, load_n: f64, initial: Option<Vec<f64>>) -> Vec<f64> {
+    let n = h.len();
+    let hmin = h.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hmax = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let level = hmin + 0.25 * (hmax - hmin);
+    let mut p: Vec<f64> = match initial.filter(|v| v.len() == n && v.iter().any(|x| *x > 0.0)) {
+        Some(v) => v.into_iter().map(|x| x.max(0.0)).collect(),
+        None => h
+            .iter()
+            .map(|&g| {
+                if g < level {
+                    (1.0 - (g - hmin) / (level - hmin)).max(0.0).sqrt()
+                } else {
+                    0.0
+                }
+            })
+            .collect(),
+    };
+    let sum: f64 = p.iter().sum::<f64>() * area;
+    if sum <= 0.0 {
+        p.fill(load_n / (n as f64 * area));
+    } else {
+        p.iter_mut().for_each(|v| *v *= load_n / sum);
+    }
+    p
+}
+
+/// The state of the conjugate-gradient iteration.
+struct Iteration {
+    /// The undeformed gap (taken from the grid while the iteration runs) \[m\].
+    h: Vec<f64>,
+    prescribed: Prescribed,
+    load_n: f64,
+    area: f64,
+    hmin: f64,
+    conv: Convolution,
+    /// Pressure \[Pa\].
+    p: Vec<f64>,
+    /// Search direction.
+    t: Vec<f64>,
+    /// Displacements of the pressure.
+    u: Vec<f64>,
+    /// Displacements of the search direction.
+    r: Vec<f64>,
+    /// Deformed gap less its level.
+    g: Vec<f64>,
+    old: Vec<f64>,
+    g_old: f64,
+    delta: f64,
+    /// The deformed gap's level at the last step.
+    gbar: f64,
+}
+
+impl Iteration {
+    fn new(
+        h: Vec<f64>,
+        area: f64,
+        prescribed: Prescribed,
+        load_n: f64,
+        conv: Convolution,
+        initial: Option<Vec<f64>>,
+    ) -> Self {
+        let n = h.len();
+        Self {
+            prescribed,
+            load_n,
+            area,
+            hmin: h.iter().cloned().fold(f64::INFINITY, f64::min),
+            conv,
+            p: initial_pressure(&h, area, load_n, initial),
+            t: vec![0.0; n],
+            u: vec![0.0; n],
+            r: vec![0.0; n],
+            g: vec![0.0; n],
+            old: vec![0.0; n],
+            g_old: 1.0,
+            delta: 0.0,
+            gbar: 0.0,
+            h,
+        }
+    }
+
+    /// The deformed gap up to its level (the mean over the contact set, or the prescribed
+    /// approach) into `g`; returns Σ g² over the contact set.
+    fn deformed_gap(&mut self) -> f64 {
+        let (p, g, u, h) = (&self.p, &mut self.g, &self.u, &self.h);
+        let mut nc = 0usize;
+        let mut s = 0.0;
+        for i in 0..p.len() {
+            g[i] = u[i] + h[i];
+            if p[i] > 0.0 {
+                s += g[i];
+                nc += 1;
+            }
+        }
+        self.gbar = match self.prescribed {
+            Prescribed::Load(_) => {
+                if nc > 0 {
+                    s / nc as f64
+                } else {
+                    0.0
+                }
+            }
+            Prescribed::Approach(d) => self.hmin + d,
+        };
+        let mut gg = 0.0;
+        for i in 0..p.len() {
+            g[i] -= self.gbar;
+            if p[i] > 0.0 {
+                gg += g[i] * g[i];
+            }
+        }
+        gg
+    }
+
+    /// The step length τ along the search direction (its displacements `r` made mean-free on
+    /// the contact set under a prescribed load).
+    fn step_length(&mut self) -> f64 {
+        let (p, r, g, t) = (&self.p, &mut self.r, &self.g, &self.t);
+        let (mut rs, mut rc) = (0.0, 0usize);
+        for i in 0..p.len() {
+            if p[i] > 0.0 {
+                rs += r[i];
+                rc += 1;
+            }
+        }
+        let rbar = match self.prescribed {
+            Prescribed::Load(_) if rc > 0 => rs / rc as f64,
+            _ => 0.0,
+        };
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..p.len() {
+            if p[i] > 0.0 {
+                r[i] -= rbar;
+                num += g[i] * t[i];
+                den += r[i] * t[i];
+            }
+        }
+        if den > 0.0 {
+            num / den
+        } else {
+            0.0
+        }
+    }
+
+    /// One iteration; returns the relative change of the pressure (Σ|Δp| / Σp).
+    fn step(&mut self, first: bool) -> f64 {
+        let n = self.p.len();
+        self.conv.apply(&self.p, &mut self.u);
+        let gg = self.deformed_gap();
+        // the search direction on the contact set
+        let beta = if first {
+            0.0
+        } else {
+            self.delta * gg / self.g_old
+        };
+        for i in 0..n {
+            self.t[i] = if self.p[i] > 0.0 {
+                self.g[i] + beta * self.t[i]
+            } else {
+                0.0
+            };
+        }
+        self.g_old = gg.max(1e-300);
+        self.conv.apply(&self.t, &mut self.r);
+        let tau = self.step_length();
+        let (p, old, t, g) = (&mut self.p, &mut self.old, &self.t, &self.g);
+        let p_prev_sum: f64 = p.iter().sum();
+        old.copy_from_slice(p);
+        for i in 0..n {
+            if p[i] > 0.0 {
+                p[i] = (p[i] - tau * t[i]).max(0.0);
+            }
+        }
+        // overlap: free elements that penetrate join the contact set
+        let mut overlap = false;
+        for i in 0..n {
+            if old[i] <= 0.0 && g[i] < 0.0 {
+                p[i] = -tau * g[i];
+                overlap = true;
+            }
+        }
+        self.delta = if overlap { 0.0 } else { 1.0 };
+        let total: f64 = p.iter().sum::<f64>() * self.area;
+        if matches!(self.prescribed, Prescribed::Approach(_)) {
+            // nothing to rescale: the approach fixes the level
+        } else if total <= 0.0 {
+            p.fill(self.load_n / (n as f64 * self.area));
+        } else {
+            let k = self.load_n / total;
+            p.iter_mut().for_each(|v| *v *= k);
+        }
+        let mut change = 0.0;
+        for i in 0..n {
+            change += (p[i] - old[i]).abs();
+        }
+        change / p_prev_sum.max(1e-300)
+    }
+
+    /// The solution: the approach (the deformed gap's level on the contact set), the force,
+    /// area, peak and centre of pressure.
+    fn finish(mut self, mut grid: GapGrid, iterations: usize, residual: f64) -> PressureSolution {
+        self.conv.apply(&self.p, &mut self.u);
+        let (p, u, h) = (&self.p, &self.u, &self.h);
+        let (mut s, mut nc) = (0.0, 0usize);
+        for i in 0..p.len() {
+            if p[i] > 0.0 {
+                s += u[i] + h[i];
+                nc += 1;
+            }
+        }
+        let approach = if nc > 0 { s / nc as f64 } else { self.gbar };
+        let (nx, ny) = (grid.nx, grid.ny);
+        let (mut cx, mut cy, mut f, mut p_max) = (0.0, 0.0, 0.0, 0.0f64);
+        let mut touches = false;
+        for ix in 0..nx {
+            for iy in 0..ny {
+                let v = p[ix * ny + iy];
+                if v > 0.0 {
+                    let (x, y) = grid.centre(ix, iy);
+                    cx += v * x;
+                    cy += v * y;
+                    f += v;
+                    p_max = p_max.max(v);
+                    if ix == 0 || iy == 0 || ix == nx - 1 || iy == ny - 1 {
+                        touches = true;
+                    }
+                }
+            }
+        }
+        let area = self.area;
+        let hmin = self.hmin;
+        PressureSolution {
+            normal_force_n: f * area,
+            area_m2: nc as f64 * area,
+            p_max_pa: p_max,
+            approach_m: approach - hmin,
+            centre_m: if f > 0.0 {
+                (cx / f, cy / f)
+            } else {
+                (0.0, 0.0)
+            },
+            iterations,
+            residual,
+            touches_edge: touches,
+            pressure_pa: self.p,
+            grid: {
+                grid.gap_m = self.h;
+                grid
+            },
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! Errors of the simulation.
+
+use super::VehicleHandle;
+use crate::analytical::LinearModelError;
+use crate::contact::quasi_static::EquilibriumError;
+use crate::profile::ProfileError;
+use crate::track::flexible::ConfigError;
+
+/// Errors of the simulation.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The linear static solve for the preloads failed.
+    #[error(transparent)]
+    Static(#[from] LinearModelError),
+    /// A value given to the simulation is out of range.
+    #[error("invalid {what}: {value}")]
+    InvalidInput {
+        /// What the value is.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// The simulation went unstable.
+    #[error("simulation unstable at t = {time_s:.6} s (x = {x_m:.3} m): body `{body}` of vehicle `{vehicle}`: {what}")]
+    Unstable {
+        /// Simulated time \[s\].
+        time_s: f64,
+        /// Position of the vehicle along the track \[m\].
+        x_m: f64,
+        /// Vehicle name.
+        vehicle: String,
+        /// Body name.
+        body: String,
+        /// What was detected.
+        what: String,
+    },
+    /// A handle that is not in this system.
+    #[error("no vehicle with handle {0:?}")]
+    NoSuchVehicle(VehicleHandle),
+    /// rapier's integration parameters would integrate the force elements wrongly.
+    #[error("rapier's num_solver_iterations is {found}: rapier-rail's force elements need exactly 1 (with substeps rapier holds external forces constant across them, which is not symplectic: stiff elements gain energy); use rapier_rail::sim::integration_parameters")]
+    SolverIterations {
+        /// The value found.
+        found: usize,
+    },
+    /// A wheel profile named by the vehicle could not be loaded.
+    #[error("vehicle `{vehicle}`, wheelset `{wheelset}`: {source}")]
+    WheelProfile {
+        /// Vehicle name.
+        vehicle: String,
+        /// Wheelset link name.
+        wheelset: String,
+        /// Cause.
+        source: Box<ProfileError>,
+    },
+    /// The static contact of a wheelset could not be found.
+    #[error("vehicle `{vehicle}`, wheelset `{wheelset}`: no static wheel–rail contact: {source}")]
+    StaticContact {
+        /// Vehicle name.
+        vehicle: String,
+        /// Wheelset link name.
+        wheelset: String,
+        /// Cause.
+        source: EquilibriumError,
+    },
+    /// The track's flexible-rail parameters are out of range.
+    #[error(transparent)]
+    FlexibleTrack(#[from] ConfigError),
+    /// An axle is no longer inside the modelled window of flexible rail.
+    #[error("at t = {time_s:.6} s an axle at x = {x_m:.3} m is outside the flexible track window {start_m:.1}…{end_m:.1} m (vehicles running backwards or spreading apart are not followed)")]
+    OutsideFlexibleTrack {
+        /// Simulated time \[s\].
+        time_s: f64,
+        /// Station of the axle \[m\].
+        x_m: f64,
+        /// Window start \[m\].
+        start_m: f64,
+        /// Window end \[m\].
+        end_m: f64,
+    },
+}

@@ -1,0 +1,216 @@
+//! One evaluation of a wheelset's contact: its pose in the local track frame, each wheel's
+//! contact points on the stock rail and a switch blade, the normal approaches implicit in a
+//! flexible rail's motion, and the patches' forces.
+
+use rapier3d_f64::dynamics::{RigidBody, RigidBodySet};
+use rapier3d_f64::math::Vector;
+use smallvec::SmallVec;
+
+use super::ContactWheelset;
+use crate::contact::geometry::{ContactPoint, PlacedRail, Side, Wheel, WheelsetPose};
+use crate::contact::normal::{implicit_approaches, HertzContact};
+use crate::contact::{ContactModel, RailMotion, WheelsetMotion};
+use crate::track::flexible::{FlexibleTrack, RailDeflection};
+use crate::track::Track;
+
+/// Where a contact point lies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RailKind {
+    /// The running (stock) rail.
+    Stock,
+    /// A turnout's switch blade.
+    Blade,
+}
+
+/// The contact points of one wheel, with their rail and half-space law (None: Hertz).
+type Found = SmallVec<[(ContactPoint, RailKind, Option<HertzContact>); 4]>;
+
+/// The implicit approaches of a wheel's points and the Hertz law each was solved with.
+type Approaches = (SmallVec<[f64; 4]>, SmallVec<[HertzContact; 4]>);
+
+impl ContactWheelset {
+    /// Pose and motion of the wheelset in the local track frame at its station.
+    fn local_state(&mut self, track: &Track, rb: &RigidBody) -> (WheelsetPose, WheelsetMotion) {
+        let pose = rb.position();
+        let centre = pose.translation;
+        self.station_m = track.alignment.project(centre, self.station_m);
+        self.frame = track.frame(self.station_m);
+        let inv = self.frame.rotation.inverse();
+        let local = WheelsetPose {
+            centre_m: self.frame.to_local(centre),
+            axle: inv * (pose.rotation * Vector::Y),
+        };
+        let motion = WheelsetMotion {
+            velocity_m_s: inv * rb.linvel(),
+            angular_velocity_rad_s: inv * rb.angvel(),
+        };
+        (local, motion)
+    }
+
+    /// Evaluates the contact from the body's current state (on the rails of `flexible` when
+    /// given, deflected), stores the patches and returns the total force and torque (about the
+    /// centre of mass) on the wheelset in the world.
+    pub fn evaluate(
+        &mut self,
+        track: &Track,
+        origins: &[f64; 2],
+        model: &ContactModel,
+        bodies: &RigidBodySet,
+        flexible: Option<&FlexibleTrack>,
+    ) -> Option<(Vector, Vector)> {
+        let rb = bodies.get(self.body)?;
+        let (pose, motion) = self.local_state(track, rb);
+        let mut force = Vector::ZERO;
+        let mut torque = Vector::ZERO;
+        for (k, side) in Side::BOTH.into_iter().enumerate() {
+            let d = self.rail_geometry(k, track, flexible);
+            let found = self.find_points(k, side, track, origins[k], &d, &pose, model);
+            let speed = motion.velocity_m_s.x;
+            let approaches = flexible.map(|f| self.approaches(k, f, speed, &found, model));
+            let velocity = d.convective_velocity_m_s(speed);
+            self.patches[k].clear();
+            self.switch_patches[k].clear();
+            for (i, (p, on, law)) in found.iter().enumerate() {
+                let rail_motion = RailMotion {
+                    velocity_m_s: velocity,
+                    approach_m: approaches.as_ref().map(|a| a.0[i]),
+                    hertz: approaches.as_ref().map(|a| a.1[i]).or(*law),
+                };
+                let patch =
+                    model.patch_on_moving_rail(p, pose.centre_m, &motion, speed, &rail_motion);
+                force += patch.force_n;
+                torque += (patch.point.rail_point_m - pose.centre_m).cross(patch.force_n)
+                    + patch.moment_nm;
+                match on {
+                    RailKind::Stock => self.patches[k].push(patch),
+                    RailKind::Blade => self.switch_patches[k].push(patch),
+                }
+            }
+        }
+        let (f, t) = (self.frame.rotation * force, self.frame.rotation * torque);
+        let centre = rb.position().translation;
+        let com = rb.position().transform_point(self.com_local_m);
+        Some((f, t + (centre - com).cross(f)))
+    }
+
+    /// Rail `k` under the axle: its deflection (kept for the outputs) plus the track's
+    /// irregularity there.
+    fn rail_geometry(
+        &mut self,
+        k: usize,
+        track: &Track,
+        flexible: Option<&FlexibleTrack>,
+    ) -> RailDeflection {
+        let d = flexible.map_or_else(RailDeflection::default, |f| f.deflection(k, self.station_m));
+        self.rail_deflection[k] = d;
+        let mut d = d;
+        if let Some(irr) = &track.irregularity {
+            let r = irr.rail(k, self.station_m);
+            d.vertical_m += r.vertical_m;
+            d.lateral_m += r.lateral_m;
+            d.vertical_slope += r.vertical_slope;
+            d.lateral_slope += r.lateral_slope;
+        }
+        d
+    }
+
+    /// The contact points of wheel `k` on its stock rail (moved outwards on a turnout's switch
+    /// panel, or absent there) and on the switch blade, each with its half-space law.
+    #[allow(clippy::too_many_arguments)]
+    fn find_points(
+        &mut self,
+        k: usize,
+        side: Side,
+        track: &Track,
+        origin_m: f64,
+        d: &RailDeflection,
+        pose: &WheelsetPose,
+        model: &ContactModel,
+    ) -> Found {
+        let wheel = Wheel {
+            profile: &self.wheel,
+            side,
+            datum_m: self.datum_m,
+            radius_m: self.radius_m,
+        };
+        let origin = origin_m + side.sign() * d.lateral_m;
+        let panel = track
+            .turnout
+            .as_ref()
+            .filter(|t| t.transfer_rail == k)
+            .and_then(|t| t.at(self.station_m));
+        let stock = match panel {
+            Some(p) => p.stock_offset_m.map(|o| origin + o),
+            None => Some(origin),
+        };
+        let mut found = Found::new();
+        if let Some(o) = stock {
+            let rail = PlacedRail {
+                profile: &track.rails[k],
+                side,
+                origin_m: o,
+                height_m: d.vertical_m,
+                blend: None,
+            };
+            for p in self.trackers[k].contact_points(&wheel, &rail, pose, model.search()) {
+                let law = self
+                    .conformal_laws
+                    .law(model, k, false, &wheel, &rail, pose, &p);
+                found.push((p, RailKind::Stock, law));
+            }
+        }
+        if let Some(p) = panel {
+            let (a, b, t, lowering) = p.blade;
+            let blade = PlacedRail {
+                profile: a,
+                side,
+                origin_m: origin,
+                height_m: d.vertical_m - lowering,
+                blend: Some((b, t)),
+            };
+            for p in self.switch_trackers[k].contact_points(&wheel, &blade, pose, model.search()) {
+                let law = self
+                    .conformal_laws
+                    .law(model, k, true, &wheel, &blade, pose, &p);
+                found.push((p, RailKind::Blade, law));
+            }
+        }
+        found
+    }
+
+    /// On a flexible rail: the normal approaches of wheel `k`'s points implicit in the rail's
+    /// motion (the rail where the wheel finds it when the step's forces act, 1 − α_f into the
+    /// step of HHT-α, and how it gives way under them), and the Hertz law of each point
+    /// evaluated once at a reference approach.
+    fn approaches(
+        &self,
+        k: usize,
+        f: &FlexibleTrack,
+        speed: f64,
+        found: &Found,
+        model: &ContactModel,
+    ) -> Approaches {
+        let x = self.station_m;
+        let x_to = x + f.end_weight() * speed * f.dt_s();
+        let (cv, cl) = f.coupling_compliance(k, x_to, x);
+        let free = f.approach_motion(k, x, x_to);
+        // (a part of a shared zone deepens by its gain of the rail's motion)
+        let delta: SmallVec<[f64; 4]> = found
+            .iter()
+            .map(|(p, _, _)| -p.gap_m + p.approach_gain * free.dot(p.normal))
+            .collect();
+        let hertz: SmallVec<[HertzContact; 4]> = found
+            .iter()
+            .map(|(p, _, law)| law.unwrap_or_else(|| model.hertz_geometry(p).at_approach(1e-4)))
+            .collect();
+        let stiffness: SmallVec<[f64; 4]> = hertz
+            .iter()
+            .map(|h| h.normal_force_n / (h.approach_m * h.approach_m.sqrt()))
+            .collect();
+        let c = |i: usize, j: usize| {
+            let (a, b) = (found[i].0.normal, found[j].0.normal);
+            found[i].0.approach_gain * (a.z * b.z * cv + a.y * b.y * cl)
+        };
+        (implicit_approaches(&delta, &stiffness, &c), hertz)
+    }
+}

@@ -1,0 +1,188 @@
+//! Wheelsets in the step loop: on the rails through the wheel–rail contact force element
+//! ([`ContactWheelset`]), or following the rails kinematically ([`PrescribedWheelset`], the
+//! analytical model's assumption).
+
+mod evaluate;
+mod prescribed;
+
+pub use prescribed::PrescribedWheelset;
+
+use std::sync::Arc;
+
+use rapier3d_f64::dynamics::{RigidBodyHandle, RigidBodySet};
+use rapier3d_f64::math::Vector;
+
+use crate::contact::geometry::ContactTracker;
+use crate::contact::normal::ConformalLaws;
+use crate::contact::{ContactModel, Patch};
+use crate::profile::WheelProfile;
+use crate::track::flexible::{FlexibleTrack, RailDeflection};
+use crate::track::{Track, TrackFrame};
+
+/// A wheelset running on the rails through the contact force element. Its results (patches,
+/// loads, rail deflections) are those of the last evaluation, read through the accessors.
+#[derive(Clone, Debug)]
+pub struct ContactWheelset {
+    body: RigidBodyHandle,
+    model_body: usize,
+    wheel: Arc<WheelProfile>,
+    radius_m: f64,
+    datum_m: f64,
+    com_local_m: Vector,
+    station_m: f64,
+    frame: TrackFrame,
+    /// Patches on the stock (running) rails, left and right wheel (local track frame).
+    patches: [Vec<Patch>; 2],
+    trackers: [ContactTracker; 2],
+    rail_deflection: [RailDeflection; 2],
+    static_wheel_load_n: f64,
+    /// Patches on a turnout's switch blades, left and right wheel.
+    switch_patches: [Vec<Patch>; 2],
+    switch_trackers: [ContactTracker; 2],
+    conformal_laws: ConformalLaws,
+}
+
+/// What a [`ContactWheelset`] is made from.
+#[derive(Clone, Debug)]
+pub(crate) struct ContactWheelsetSpec {
+    pub body: RigidBodyHandle,
+    pub model_body: usize,
+    pub wheel: Arc<WheelProfile>,
+    pub radius_m: f64,
+    pub datum_m: f64,
+    pub com_local_m: Vector,
+    pub station_m: f64,
+    pub frame: TrackFrame,
+    pub static_wheel_load_n: f64,
+}
+
+/// Lateral positions of the two rails' profile origins \[m\] (left, right).
+pub fn rail_origins(track: &Track) -> [f64; 2] {
+    [0, 1].map(|k| 0.5 * track.gauge_m - track.rails[k].gauge_point().unwrap_or(-0.036))
+}
+
+impl ContactWheelset {
+    pub(crate) fn new(spec: ContactWheelsetSpec) -> Self {
+        Self {
+            body: spec.body,
+            model_body: spec.model_body,
+            wheel: spec.wheel,
+            radius_m: spec.radius_m,
+            datum_m: spec.datum_m,
+            com_local_m: spec.com_local_m,
+            station_m: spec.station_m,
+            frame: spec.frame,
+            patches: [Vec::new(), Vec::new()],
+            trackers: Default::default(),
+            rail_deflection: Default::default(),
+            static_wheel_load_n: spec.static_wheel_load_n,
+            switch_patches: [Vec::new(), Vec::new()],
+            switch_trackers: Default::default(),
+            conformal_laws: ConformalLaws::default(),
+        }
+    }
+
+    /// The rapier body.
+    pub fn body(&self) -> RigidBodyHandle {
+        self.body
+    }
+
+    /// Index of the wheelset's body in the vehicle model's bodies.
+    pub fn model_body(&self) -> usize {
+        self.model_body
+    }
+
+    /// The wheel profile (both wheels).
+    pub fn wheel_profile(&self) -> &WheelProfile {
+        &self.wheel
+    }
+
+    /// Nominal rolling radius \[m\].
+    pub fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// Station of the axle along the track at the last evaluation \[m\].
+    pub fn station_m(&self) -> f64 {
+        self.station_m
+    }
+
+    /// The local track frame of the last evaluation.
+    pub fn frame(&self) -> &TrackFrame {
+        &self.frame
+    }
+
+    /// Static load of each wheel at insertion \[N\].
+    pub fn static_wheel_load_n(&self) -> f64 {
+        self.static_wheel_load_n
+    }
+
+    /// Patches of wheel `k` (0 left, 1 right) on its running (stock) rail at the last
+    /// evaluation, local track frame.
+    pub fn patches(&self, k: usize) -> &[Patch] {
+        &self.patches[k]
+    }
+
+    /// Patches of wheel `k` on a turnout's switch blade at the last evaluation (empty off a
+    /// switch panel).
+    pub fn switch_patches(&self, k: usize) -> &[Patch] {
+        &self.switch_patches[k]
+    }
+
+    /// Every patch of wheel `k`: stock rail, then blade.
+    pub fn all_patches(&self, k: usize) -> impl Iterator<Item = &Patch> {
+        self.patches[k].iter().chain(&self.switch_patches[k])
+    }
+
+    /// Deflection of rail `k` under the axle at the last evaluation (zero on rigid track).
+    pub fn rail_deflection(&self, k: usize) -> RailDeflection {
+        self.rail_deflection[k]
+    }
+
+    /// Full scans of the contact search so far, left and right wheel (stock rails).
+    pub fn scans(&self) -> [u64; 2] {
+        [self.trackers[0].scans, self.trackers[1].scans]
+    }
+
+    /// Number of half-space laws of conformal points cached so far.
+    pub fn conformal_laws_cached(&self) -> usize {
+        self.conformal_laws.len()
+    }
+
+    /// Total vertical force of the rails on each wheel in the last evaluation \[N\] (left, right),
+    /// in the local track frame.
+    pub fn wheel_loads_n(&self) -> [f64; 2] {
+        [0, 1].map(|k| self.all_patches(k).map(|p| p.force_n.z).sum())
+    }
+
+    /// Vertical force of a turnout's switch blade alone on each wheel \[N\] (zero off a switch
+    /// panel), local track frame.
+    pub fn switch_loads_n(&self) -> [f64; 2] {
+        [0, 1].map(|k| self.switch_patches[k].iter().map(|p| p.force_n.z).sum())
+    }
+
+    /// Evaluates the contact and adds its forces to the wheelset body and, equal and opposite,
+    /// to the flexible rails at the contact points.
+    pub fn apply(
+        &mut self,
+        track: &Track,
+        origins: &[f64; 2],
+        model: &ContactModel,
+        bodies: &mut RigidBodySet,
+        flexible: Option<&mut FlexibleTrack>,
+    ) {
+        if let Some((f, t)) = self.evaluate(track, origins, model, bodies, flexible.as_deref()) {
+            if let Some(rb) = bodies.get_mut(self.body) {
+                rb.add_force(f, false);
+                rb.add_torque(t, false);
+            }
+        }
+        if let Some(flex) = flexible {
+            for k in 0..2 {
+                for p in self.patches[k].iter().chain(&self.switch_patches[k]) {
+                    flex.add_force(k, self.station_m + p.point.rail_point_m.x, -p.force_n);
+                }
+            }
+        }
+    }
+}
