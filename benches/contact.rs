@@ -7,7 +7,8 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rapier3d_f64::math::Vector;
 use rapier_rail::contact::geometry::{self, ContactTracker, PlacedRail, Side, Wheel, WheelsetPose};
-use rapier_rail::contact::{ContactModel, RailProfile, WheelProfile, WheelsetMotion};
+use rapier_rail::contact::{ContactModel, WheelsetMotion};
+use rapier_rail::profile::{RailProfile, WheelProfile};
 use rapier_rail::prelude::*;
 
 fn bench(c: &mut Criterion) {
@@ -30,7 +31,7 @@ fn bench(c: &mut Criterion) {
     // simulation's default)
     for (name, zones) in [("points", false), ("zone patches", true)] {
         let mut model = model.clone();
-        model.search.zone_patches = zones;
+        model = model.with_patches(if zones { PatchModel::Zones } else { PatchModel::Points });
         let mut k = 0u64;
         let mut tracker = ContactTracker::default();
         g.bench_function(
@@ -41,7 +42,7 @@ fn bench(c: &mut Criterion) {
                     k += 1;
                     let y = 1e-3 * ((k % 1000) as f64 * 1e-3).sin();
                     let pose = WheelsetPose::from_shift(y, 0.42973, 1e-4, 5e-4);
-                    let pts = tracker.contact_points(&wheel, &placed, &pose, &model.search);
+                    let pts = tracker.contact_points(&wheel, &placed, &pose, model.search());
                     let mut f = Vector::ZERO;
                     for p in &pts {
                         f += model.patch(p, pose.centre_m, &motion, 27.8).force_n;
@@ -60,7 +61,7 @@ fn bench(c: &mut Criterion) {
                     k += 1;
                     let z = 0.42973 + 2e-8 * ((k % 100) as f64 * 0.06).sin();
                     let pose = WheelsetPose::from_shift(1e-3, z, 1e-4, 5e-4);
-                    let pts = tracker.contact_points(&wheel, &placed, &pose, &model.search);
+                    let pts = tracker.contact_points(&wheel, &placed, &pose, model.search());
                     let mut f = Vector::ZERO;
                     for p in &pts {
                         f += model.patch(p, pose.centre_m, &motion, 27.8).force_n;
@@ -74,7 +75,7 @@ fn bench(c: &mut Criterion) {
             |b| {
                 b.iter(|| {
                     let pose = WheelsetPose::from_shift(1e-3, 0.42973, 1e-4, 5e-4);
-                    let pts = geometry::contact_points(&wheel, &placed, &pose, &model.search);
+                    let pts = geometry::contact_points(&wheel, &placed, &pose, model.search());
                     let mut f = Vector::ZERO;
                     for p in &pts {
                         f += model.patch(p, pose.centre_m, &motion, 27.8).force_n;

@@ -7,16 +7,17 @@
 //! `cargo bench --bench pressure`. Compare figures of one run with each other.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use rapier_rail::contact::fastsim::{forces_on_ellipse, on_grid, Creepages, Flexibility};
-use rapier_rail::contact::kalker::coefficients;
-use rapier_rail::contact::pressure::{solve_patch, PressureOptions};
-use rapier_rail::contact::solve::WheelsetOnRails;
+use rapier_rail::contact::tangential::fastsim::{forces_on_ellipse, on_grid, Flexibility};
+use rapier_rail::contact::Creepages;
+use rapier_rail::contact::tangential::kalker::coefficients;
+use rapier_rail::contact::normal::half_space::{solve_patch, PressureOptions};
+use rapier_rail::contact::quasi_static::WheelsetOnRails;
 use rapier_rail::contact::{ContactMaterial, ContactModel, Side, WheelsetPose};
 
 fn bench(c: &mut Criterion) {
     let ws = WheelsetOnRails::standard(0.43, ContactModel::new(ContactMaterial::default()))
         .expect("pair");
-    let e_star = ws.model.material.e_star_pa();
+    let e_star = ws.model.e_star_pa();
     let mut g = c.benchmark_group("pressure");
     for (load, name) in [(12_000.0, "12 kN"), (68_670.0, "68.7 kN")] {
         let contact = ws.loaded_contact(0.003, 0.0, load, 30.0).expect("contact");
@@ -52,9 +53,9 @@ fn bench(c: &mut Criterion) {
             let (a, bb) = (patch.hertz.a_m, patch.hertz.b_m);
             let flex = Flexibility::kalker(&coefficients(a / bb, 0.28), 8.2e10, a, bb);
             let cr = Creepages {
-                nu_x: 1e-3,
-                nu_y: 5e-4,
-                phi: 0.05,
+                longitudinal: 1e-3,
+                lateral: 5e-4,
+                spin_1pm: 0.05,
             };
             g.bench_function("FASTSIM on the Hertz ellipse, 10 × 10 (time loop)", |b| {
                 b.iter(|| black_box(forces_on_ellipse(&flex, a, bb, load, &cr, 0.3, 10, 10)))

@@ -35,8 +35,9 @@ fn bench(c: &mut Criterion) {
         b.iter(|| world.step().expect("stable"))
     });
     let (mut world, _) = coach_world();
+    let params = rapier_rail::sim::integration_parameters(1e-4);
     g.bench_function("force elements only (before_step)", |b| {
-        b.iter(|| world.rail.before_step(&mut world.physics.bodies, 1e-4))
+        b.iter(|| world.rail.before_step(&mut world.physics.bodies, &params))
     });
     let (mut world, _) = coach_world();
     g.bench_function("rapier step only", |b| b.iter(|| world.physics.step()));

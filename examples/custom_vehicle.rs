@@ -58,11 +58,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n = world
         .rail
         .vehicle(h)
-        .map_or(0, |v| v.contact_wheelsets.len());
+        .map_or(0, |v| v.contact_wheelsets().len());
     let mut range = vec![[(f64::INFINITY, f64::NEG_INFINITY); 2]; n];
     world.run_until(60.0 / (80.0 / 3.6), |w| {
         if let Some(v) = w.rail.vehicle(h) {
-            for (r, ws) in range.iter_mut().zip(&v.contact_wheelsets) {
+            for (r, ws) in range.iter_mut().zip(v.contact_wheelsets()) {
                 for (k, q) in ws.wheel_loads_n().into_iter().enumerate() {
                     r[k] = (r[k].0.min(q), r[k].1.max(q));
                 }
@@ -70,12 +70,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     })?;
     let v = world.rail.vehicle(h).ok_or("vehicle")?;
-    for (ws, r) in v.contact_wheelsets.iter().zip(&range) {
-        let name = &vehicle.bodies[ws.model_body].name;
+    for (ws, r) in v.contact_wheelsets().iter().zip(&range) {
+        let name = &vehicle.bodies[ws.model_body()].name;
         for (k, side) in ["left", "right"].iter().enumerate() {
             println!(
                 "{name} {side:>5}: static {:8.0} N, over the dip {:8.0} … {:8.0} N",
-                ws.static_wheel_load_n, r[k].0, r[k].1
+                ws.static_wheel_load_n(), r[k].0, r[k].1
             );
         }
     }

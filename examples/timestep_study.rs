@@ -31,7 +31,7 @@ fn run(dt: f64) -> (Vec<f64>, f64) {
             k += 1;
             if k % every == 0 {
                 if let Some(v) = w.rail.vehicle(h) {
-                    out.push(v.contact_wheelsets[0].wheel_loads_n()[0]);
+                    out.push(v.contact_wheelsets()[0].wheel_loads_n()[0]);
                 }
             }
         })

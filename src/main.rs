@@ -3,6 +3,6 @@
 use clap::Parser;
 
 fn main() {
-    let cli = rapier_rail::cli::Cli::parse();
-    std::process::exit(rapier_rail::cli::run(cli));
+    let cli = rapier_rail::app::cli::Cli::parse();
+    std::process::exit(rapier_rail::app::cli::run(cli));
 }

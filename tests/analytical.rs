@@ -121,10 +121,11 @@ fn generalised_forces(
     h: VehicleHandle,
     model: &VehicleModel,
 ) -> Vec<f64> {
-    rail.before_step(bodies, 0.0);
+    rail.before_step(bodies, &rapier_rail::sim::integration_parameters(0.0))
+        .unwrap();
     let veh = rail.vehicle(h).unwrap();
     let mut q = Vec::new();
-    for (i, &b) in veh.bodies.iter().enumerate() {
+    for (i, &b) in veh.bodies().iter().enumerate() {
         let rb = &bodies[b];
         let f = rb.user_force()
             + Vector::new(
@@ -153,7 +154,7 @@ fn stiffness_and_damping_match_finite_differences_of_the_force_elements() {
             &mut colliders,
         )
         .unwrap();
-    let handles = rail.vehicle(h).unwrap().bodies.clone();
+    let handles = rail.vehicle(h).unwrap().bodies().to_vec();
     let n = lin.n_free();
     let mut k_fd = DMatrix::zeros(n, n);
     let mut c_fd = DMatrix::zeros(n, n);

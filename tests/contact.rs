@@ -7,9 +7,10 @@ use std::f64::consts::PI;
 use common::{coach, repo};
 use rapier3d_f64::math::Vector;
 use rapier_rail::contact::geometry::Side;
-use rapier_rail::contact::hertz::HertzGeometry;
-use rapier_rail::contact::solve::WheelsetOnRails;
-use rapier_rail::contact::{ContactModel, RailProfile, WheelProfile};
+use rapier_rail::contact::normal::hertz::HertzGeometry;
+use rapier_rail::contact::quasi_static::{ConicityCurve, Roll, WheelsetOnRails};
+use rapier_rail::contact::ContactModel;
+use rapier_rail::profile::{RailProfile, WheelProfile};
 use rapier_rail::prelude::*;
 
 /// Complete elliptic integrals by composite Simpson quadrature (independent of the library's
@@ -241,7 +242,7 @@ fn conicity_of_a_cone_on_a_curved_rail_head() {
     // point by r₀φ, so the contact moves on each cone by y(1 + γ(r₀ + R)/e) and, to first order,
     // Δr = 2γy (1 + γ(r₀ + R)/e): constant equivalent conicity γ(1 + γ(r₀ + R)/e).
     let ws = pair(&WheelProfile::conical(0.05), 0.46);
-    let out = rapier_rail::cli::conicity(&ws);
+    let out = ConicityCurve::of(&ws, Roll::Included);
     let c0 = ws.rigid_contact(0.0, 0.0).unwrap();
     let e = c0.points[0].y_track_m;
     let expected = 0.05 * (1.0 + 0.05 * (0.46 + 0.3) / e);
@@ -262,7 +263,7 @@ fn conicity_of_a_cone_on_a_curved_rail_head() {
         );
     }
     // and the S1002 on 60E1 1:40 values stay in the range known for new profiles
-    let s = rapier_rail::cli::conicity(&pair(&WheelProfile::s1002(), 0.46));
+    let s = ConicityCurve::of(&pair(&WheelProfile::s1002(), 0.46), Roll::Included);
     let at3 = s
         .amplitude_m
         .iter()
@@ -289,7 +290,7 @@ fn coach_settles_on_straight_rigid_track_at_its_weight_share() {
                     .rail
                     .vehicle(h)
                     .unwrap()
-                    .contact_wheelsets
+                    .contact_wheelsets()
                     .iter()
                     .enumerate()
                 {
@@ -320,12 +321,12 @@ fn free_wheelset_hunts_with_klingels_wavelength() {
         .unwrap();
     world.step().unwrap();
     // Klingel: λ = 2π √(r₀ e / γ), with e and r₀ of the centred contact
-    let ws = &world.rail.vehicle(h).unwrap().contact_wheelsets[0];
-    let (pl, pr) = (&ws.patches[0][0], &ws.patches[1][0]);
+    let ws = &world.rail.vehicle(h).unwrap().contact_wheelsets()[0];
+    let (pl, pr) = (&ws.patches(0)[0], &ws.patches(1)[0]);
     let e = 0.5 * (pl.point.y_track_m - pr.point.y_track_m);
     let r0 = 0.5 * (pl.point.rolling_radius_m + pr.point.rolling_radius_m);
     let klingel = 2.0 * PI * (r0 * e / 0.05).sqrt();
-    let b = world.rail.vehicle(h).unwrap().bodies[0];
+    let b = world.rail.vehicle(h).unwrap().bodies()[0];
     {
         let rb = &mut world.physics.bodies[b];
         let t = rb.translation();

@@ -6,10 +6,11 @@ mod common;
 
 use std::path::PathBuf;
 
-use rapier_rail::contact::conicity::RadiusDifference;
-use rapier_rail::contact::profile::{self, FileKind, RailProfile, WheelProfile};
-use rapier_rail::contact::solve::WheelsetOnRails;
-use rapier_rail::contact::{kalker, ContactModel};
+use rapier_rail::contact::quasi_static::conicity::RadiusDifference;
+use rapier_rail::profile::{self, FileKind, RailProfile, WheelProfile};
+use rapier_rail::contact::quasi_static::WheelsetOnRails;
+use rapier_rail::contact::tangential::kalker;
+use rapier_rail::contact::ContactModel;
 
 fn shared(path: &str) -> Option<PathBuf> {
     let p = common::repo("../shared/reference").join(path);

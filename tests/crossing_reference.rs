@@ -10,9 +10,11 @@ mod common;
 
 use std::path::PathBuf;
 
-use rapier_rail::contact::curve::Curve;
-use rapier_rail::contact::profile::{RailProfile, WheelProfile};
-use rapier_rail::contact::{geometry, PlacedRail, SearchOptions, Side, Wheel, WheelsetPose};
+use rapier_rail::profile::curve::Curve;
+use rapier_rail::profile::{RailProfile, WheelProfile};
+use rapier_rail::contact::{
+    geometry, PatchModel, PlacedRail, SearchOptions, Side, Wheel, WheelsetPose,
+};
 
 fn shared(path: &str) -> Option<PathBuf> {
     let p = common::repo("../shared/reference").join(path);
@@ -298,7 +300,7 @@ fn zone_patches_hold_the_interpenetration_of_nose_and_wing_rail() {
     };
     let opts = SearchOptions {
         max_depth_m: 0.025,
-        zone_patches: true,
+        patches: PatchModel::Zones,
         ..SearchOptions::default()
     };
     let (mut cases, mut two_zones, mut worst, mut worst_raw) = (0, 0, 0.0f64, 0.0f64);

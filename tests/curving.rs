@@ -15,13 +15,16 @@ fn curving(tangential: rapier_rail::contact::TangentialModel) -> (f64, f64, f64)
     let (radius, cant) = (1.0 / frame_mid.curvature_1pm, frame_mid.cant_rad);
     assert!((radius - 1200.0).abs() < 1e-6);
     let model = coach();
-    let mut world = RailWorld::new(track, 1e-4).unwrap();
-    world.rail.contact.tangential = tangential;
+    let contact = ContactModel::default()
+        .with_patches(PatchModel::Zones)
+        .with_tangential(tangential);
+    let system = RailSystem::builder(track).contact(contact).build();
+    let mut world = RailWorld::from_system(system, 1e-4).unwrap();
     let v0 = 140.0 / 3.6;
     let h = world
         .add_vehicle(&model, VehiclePlacement::at_m(20.0).speed_m_s(v0))
         .unwrap();
-    let carbody = world.rail.vehicle(h).unwrap().bodies[0];
+    let carbody = world.rail.vehicle(h).unwrap().bodies()[0];
     let (mut fy, mut speed, mut n) = (0.0, 0.0, 0usize);
     let mut max_flange_angle: f64 = 0.0;
     let mut creep_lead = 0.0;
@@ -29,19 +32,18 @@ fn curving(tangential: rapier_rail::contact::TangentialModel) -> (f64, f64, f64)
         .run_until(520.0 / v0, |w| {
             let veh = w.rail.vehicle(h).unwrap();
             // all four wheelsets inside the circular curve (stations 200 … 600 m)
-            if veh.station_m > 330.0 && veh.station_m < 560.0 {
-                for ws in &veh.contact_wheelsets {
-                    for side in &ws.patches {
-                        for p in side {
+            if veh.station_m() > 330.0 && veh.station_m() < 560.0 {
+                for ws in veh.contact_wheelsets() {
+                    for k in 0..2 {
+                        for p in ws.patches(k) {
                             fy += p.force_n.y;
                             max_flange_angle = max_flange_angle.max(p.point.contact_angle_rad);
                         }
                     }
                 }
-                creep_lead += veh.contact_wheelsets[0]
-                    .patches
-                    .iter()
-                    .flatten()
+                let lead = &veh.contact_wheelsets()[0];
+                creep_lead += (0..2)
+                    .flat_map(|k| lead.patches(k))
                     .map(|p| p.creep.fy_n)
                     .sum::<f64>();
                 speed += w.physics.bodies[carbody].linvel().length();

@@ -213,14 +213,14 @@ fn preloaded_coach_starts_in_equilibrium() {
         .rail
         .vehicle(h)
         .unwrap()
-        .bodies
+        .bodies()
         .iter()
         .map(|&b| world.physics.bodies[b].translation())
         .collect();
     let mut max_dev: f64 = 0.0;
     world
         .run_until(2.0, |w| {
-            for (b, s) in w.rail.vehicle(h).unwrap().bodies.iter().zip(&start) {
+            for (b, s) in w.rail.vehicle(h).unwrap().bodies().iter().zip(&start) {
                 max_dev = max_dev.max((w.physics.bodies[*b].translation() - *s).length());
             }
         })
@@ -254,7 +254,7 @@ fn cosine_dip_response_matches_analytical_model() {
     for _ in 0..steps {
         world.step().unwrap();
         let veh = world.rail.vehicle(h).unwrap();
-        for (i, (r, e)) in veh.readings.iter().zip(&veh.suspension).enumerate() {
+        for (i, (r, e)) in veh.readings().iter().zip(veh.suspension()).enumerate() {
             rapier_f[i].push(r.force_on_parent_n + e.preload_n);
         }
     }
@@ -330,7 +330,7 @@ fn undamped_energy_is_conserved() {
         .total_j();
     {
         let veh = world.rail.vehicle(h).unwrap();
-        let bodies: Vec<_> = veh.bodies.clone();
+        let bodies: Vec<_> = veh.bodies().to_vec();
         for (i, b) in bodies.into_iter().enumerate() {
             let role = model.bodies[i].role;
             let rb = &mut world.physics.bodies[b];
@@ -395,7 +395,7 @@ fn two_axle_wagon_and_locomotive_stand_in_equilibrium() {
             .sum::<f64>()
             * rapier_rail::STANDARD_GRAVITY_M_S2;
         let carried: f64 = veh
-            .suspension
+            .suspension()
             .iter()
             .filter(|e| {
                 model.bodies[model.suspensions[e.model_index].child].role == BodyRole::Wheelset
@@ -407,14 +407,14 @@ fn two_axle_wagon_and_locomotive_stand_in_equilibrium() {
             "{file}: springs to the wheelsets carry {carried} N of {sprung} N"
         );
         let start: Vec<Vector> = veh
-            .bodies
+            .bodies()
             .iter()
             .map(|&b| world.physics.bodies[b].translation())
             .collect();
         world.run_until(2.0, |_| {}).unwrap();
         let veh = world.rail.vehicle(h).unwrap();
         let max_dev = veh
-            .bodies
+            .bodies()
             .iter()
             .zip(&start)
             .map(|(&b, s)| (world.physics.bodies[b].translation() - *s).length())

@@ -1,11 +1,12 @@
 //! FASTSIM against Kalker's linear theory (small creepage), against the friction limit (large
 //! creepage), on half-space pressure grids, and in the time loop.
 
-use rapier_rail::contact::fastsim::{
-    forces_on_ellipse, on_ellipse, on_grid, Creepages, Flexibility,
+use rapier_rail::contact::tangential::fastsim::{
+    forces_on_ellipse, on_ellipse, on_grid, Flexibility,
 };
-use rapier_rail::contact::kalker::{coefficients, creep_forces};
-use rapier_rail::contact::pressure::{solve_normal, GapGrid, PressureOptions};
+use rapier_rail::contact::Creepages;
+use rapier_rail::contact::tangential::kalker::{coefficients, creep_forces};
+use rapier_rail::contact::normal::half_space::{solve_normal, GapGrid, PressureOptions};
 use rapier_rail::contact::HertzGeometry;
 
 const G: f64 = 2.1e11 / (2.0 * 1.28);
@@ -23,37 +24,37 @@ fn small_creepage_gives_kalkers_linear_forces() {
         for (cr, what) in [
             (
                 Creepages {
-                    nu_x: 1e-5,
+                    longitudinal: 1e-5,
                     ..Default::default()
                 },
                 "νx",
             ),
             (
                 Creepages {
-                    nu_y: 1e-5,
+                    lateral: 1e-5,
                     ..Default::default()
                 },
                 "νy",
             ),
             (
                 Creepages {
-                    phi: 1e-3,
+                    spin_1pm: 1e-3,
                     ..Default::default()
                 },
                 "φ",
             ),
         ] {
-            let lin = creep_forces(&k, G, a, b, cr.nu_x, cr.nu_y, cr.phi, 1e9, n);
+            let lin = creep_forces(&k, G, a, b, &cr, 1e9, n);
             // the linear theory itself (the SHE factor is 1 at this friction)
             let (fx, fy) = (
-                -G * c2 * k.c11 * cr.nu_x,
-                -G * c2 * k.c22 * cr.nu_y - G * c2 * c * k.c23 * cr.phi,
+                -G * c2 * k.c11 * cr.longitudinal,
+                -G * c2 * k.c22 * cr.lateral - G * c2 * c * k.c23 * cr.spin_1pm,
             );
             assert!((lin.fx_n - fx).abs() <= 1e-9 * fx.abs().max(1.0));
             let mut last = f64::INFINITY;
             for pts in [10, 40, 160] {
                 let f = forces_on_ellipse(&flex, a, b, n, &cr, 1e9, pts, pts);
-                let (got, want) = if cr.nu_x != 0.0 {
+                let (got, want) = if cr.longitudinal != 0.0 {
                     (f.fx_n, fx)
                 } else {
                     (f.fy_n, fy)
@@ -80,9 +81,9 @@ fn large_creepage_saturates_at_the_friction_limit() {
     let mut prev_stick = 1.0;
     for nu in [1e-4, 5e-4, 1e-3, 3e-3, 1e-2, 5e-2] {
         let c = Creepages {
-            nu_x: nu,
-            nu_y: 0.5 * nu,
-            phi: 0.0,
+            longitudinal: nu,
+            lateral: 0.5 * nu,
+            spin_1pm: 0.0,
         };
         let t = on_ellipse(&flex, a, b, n, &c, mu, 60, 60);
         let f = t.forces.fx_n.hypot(t.forces.fy_n);
@@ -99,9 +100,9 @@ fn large_creepage_saturates_at_the_friction_limit() {
         assert!(t.forces.fx_n < 0.0 && t.forces.fy_n < 0.0);
     }
     let c = Creepages {
-        nu_x: 5e-2,
-        nu_y: 2.5e-2,
-        phi: 0.0,
+        longitudinal: 5e-2,
+        lateral: 2.5e-2,
+        spin_1pm: 0.0,
     };
     let t = on_ellipse(&flex, a, b, n, &c, mu, 60, 60);
     let f = t.forces.fx_n.hypot(t.forces.fy_n);
@@ -110,7 +111,7 @@ fn large_creepage_saturates_at_the_friction_limit() {
     // slip is at the trailing edge: every point ahead of the first slipping one of its strip
     // sticks (the strips are marched from the leading edge)
     let c = Creepages {
-        nu_x: 5e-4,
+        longitudinal: 5e-4,
         ..Default::default()
     };
     let t = on_ellipse(&flex, a, b, n, &c, mu, 20, 40);
@@ -150,14 +151,14 @@ fn fastsim_on_the_half_space_pressure_agrees_with_the_ellipse() {
     let flex = Flexibility::kalker(&k, G, a, b);
     for c in [
         Creepages {
-            nu_x: 2e-4,
-            nu_y: -1e-4,
-            phi: 0.05,
+            longitudinal: 2e-4,
+            lateral: -1e-4,
+            spin_1pm: 0.05,
         },
         Creepages {
-            nu_x: 2e-3,
-            nu_y: 1e-3,
-            phi: 0.0,
+            longitudinal: 2e-3,
+            lateral: 1e-3,
+            spin_1pm: 0.0,
         },
     ] {
         let fg = on_grid(&s.grid, &s.pressure_pa, &flex, &c, mu);

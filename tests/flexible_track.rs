@@ -30,10 +30,10 @@ fn run(config: FlexibleTrackConfig, speed_kmh: f64, dt: f64, seconds: f64) -> St
                 return;
             }
             let v = world.rail.vehicle(h).expect("vehicle");
-            let ws = &v.contact_wheelsets[0];
+            let ws = &v.contact_wheelsets()[0];
             series.push(ws.wheel_loads_n()[0]);
-            w += ws.rail_deflection[0].vertical_m;
-            for ws in &v.contact_wheelsets {
+            w += ws.rail_deflection(0).vertical_m;
+            for ws in v.contact_wheelsets() {
                 all += ws.wheel_loads_n().iter().sum::<f64>();
                 count += 2;
             }

@@ -193,10 +193,10 @@ fn wheel_loads_on_a_twisted_track_match_the_bogie_twist_closed_form() {
     world
         .run_until(14.0, |w| {
             let v = w.rail.vehicle(h).expect("vehicle");
-            let ws: Vec<_> = v.contact_wheelsets.iter().collect();
+            let ws: Vec<_> = v.contact_wheelsets().iter().collect();
             let (a, b) = (ws[0], ws[1]);
             // both wheelsets of the front bogie well inside the ramp
-            if a.station_m > x0 + 10.0 && b.station_m > x0 + 5.0 && a.station_m < x0 + 55.0 {
+            if a.station_m() > x0 + 10.0 && b.station_m() > x0 + 5.0 && a.station_m() < x0 + 55.0 {
                 let d = |q: [f64; 2]| 0.5 * (q[0] - q[1]);
                 samples.push((d(a.wheel_loads_n()), d(b.wheel_loads_n())));
             }

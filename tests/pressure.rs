@@ -1,7 +1,7 @@
 //! Non-Hertzian normal contact (boundary elements on half-spaces): against Hertz on quadric
 //! surfaces with grid convergence, and on real wheel and rail profiles.
 
-use rapier_rail::contact::pressure::{solve_normal, GapGrid, PressureOptions};
+use rapier_rail::contact::normal::half_space::{solve_normal, GapGrid, PressureOptions};
 use rapier_rail::contact::HertzGeometry;
 
 const E_STAR: f64 = 2.1e11 / (2.0 * (1.0 - 0.28 * 0.28));
@@ -70,11 +70,10 @@ fn hertzian_geometry_converges_to_hertz_with_the_grid() {
 }
 
 use rapier_rail::contact::geometry::Side;
-use rapier_rail::contact::pressure::{solve_wheel, PatchPressure};
-use rapier_rail::contact::solve::WheelsetOnRails;
-use rapier_rail::contact::{
-    ContactMaterial, ContactModel, RailProfile, WheelProfile, WheelsetPose,
-};
+use rapier_rail::contact::normal::half_space::{solve_wheel, PatchPressure};
+use rapier_rail::contact::quasi_static::WheelsetOnRails;
+use rapier_rail::contact::{ContactMaterial, ContactModel, WheelsetPose};
+use rapier_rail::profile::{RailProfile, WheelProfile};
 
 /// The left wheel of S1002 wheels (r 0.43 m) on the given left rail (60E1 on the right), 1:40,
 /// under `load` per wheel at lateral shift `y`, solved on half-spaces at 0.2 mm.
@@ -104,7 +103,7 @@ fn left_wheel_at(left_rail: RailProfile, load: f64, y: f64, h: f64) -> Vec<Patch
         &ws.rail(Side::Left),
         &pose,
         &c.patches[0],
-        ws.model.material.e_star_pa(),
+        ws.model.e_star_pa(),
         h,
         &PressureOptions::default(),
     )
@@ -129,7 +128,7 @@ fn ellipse_fill(p: &PatchPressure) -> f64 {
 /// How far the lateral load distribution q(y) = ∫ p dx is from Hertz's: an ellipse gives the
 /// parabola q ∝ 1 − ((y − y_c)/b)², fixed here by q's own total, centre and variance
 /// (b² = 5 var); returned the RMS difference over the largest q (a few per cent for Hertz).
-fn non_ellipticity(s: &rapier_rail::contact::pressure::PressureSolution) -> f64 {
+fn non_ellipticity(s: &rapier_rail::contact::normal::half_space::PressureSolution) -> f64 {
     let g = &s.grid;
     let q: Vec<f64> = (0..g.ny)
         .map(|iy| {
@@ -266,7 +265,7 @@ fn contact_on_a_switch_blade_near_its_toe_is_not_hertzian() {
 
 #[test]
 fn approach_prescribed_gives_hertzs_force_and_inverts_the_load_form() {
-    use rapier_rail::contact::pressure::solve_normal_approach;
+    use rapier_rail::contact::normal::half_space::solve_normal_approach;
     let (ac, bc) = (0.7, 2.2);
     let geom = HertzGeometry {
         a_curv: ac,
@@ -308,7 +307,7 @@ fn approach_prescribed_gives_hertzs_force_and_inverts_the_load_form() {
 fn half_space_law_of_a_smooth_tread_point_is_hertzs() {
     // the law the time loop uses for conformal points, on a point where Hertz holds: the
     // same force at the same approach (the element size is the loop's 0.4 mm)
-    use rapier_rail::contact::pressure::half_space_law;
+    use rapier_rail::contact::normal::half_space::half_space_law;
     let ws = WheelsetOnRails::standard(0.43, ContactModel::new(ContactMaterial::default()))
         .expect("pair");
     let c = ws
@@ -321,7 +320,7 @@ fn half_space_law_of_a_smooth_tread_point_is_hertzs() {
         &ws.rail(Side::Left),
         &pose,
         &p.point,
-        ws.model.material.e_star_pa(),
+        ws.model.e_star_pa(),
         4e-4,
         p.hertz.approach_m,
     )

@@ -315,12 +315,12 @@ fn shards_join_to_the_unsharded_study() {
 fn the_ellipse_sweep_follows_hertz_scaling_with_load() {
     // at one shift the geometry is the same for every load: a, b ∝ N^(1/3), p0 ∝ N^(1/3)
     let dir = scratch("ellipse");
-    let spec = rapier_rail::scenario::study::EllipseSpec {
+    let spec = rapier_rail::app::scenario::study::EllipseSpec {
         loads_n: vec![12_000.0, 22_000.0],
         shift_max_m: 0.0,
         shift_step_m: 0.001,
     };
-    let pts = rapier_rail::scenario::study::ellipse_sweep(&spec, &dir).expect("sweep");
+    let pts = rapier_rail::app::scenario::study::ellipse_sweep(&spec, &dir).expect("sweep");
     let at = |n: f64| {
         pts.iter()
             .find(|p| p.load_n == n && p.side == "left")
@@ -344,8 +344,8 @@ fn the_ellipse_sweep_follows_hertz_scaling_with_load() {
 
 #[test]
 fn shipped_scenarios_and_the_seed_study_read_and_build() {
-    use rapier_rail::scenario::study::Study;
-    use rapier_rail::scenario::Scenario;
+    use rapier_rail::app::scenario::study::Study;
+    use rapier_rail::app::scenario::Scenario;
     for name in [
         "straight_rigid",
         "straight_irregular",

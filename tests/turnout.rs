@@ -4,6 +4,7 @@
 mod common;
 
 use rapier3d_f64::math::Vector;
+use rapier_rail::contact::ConformalContact;
 use rapier_rail::prelude::*;
 use rapier_rail::track::beam::{Section, SectionTable};
 use rapier_rail::track::flexible::{FlexibleTrack, FoundationKind};
@@ -42,7 +43,7 @@ fn run(route: Route, speed_kmh: f64, from_m: f64, to_m: f64) -> Vec<Sample> {
     let v = speed_kmh / 3.6;
     world
         .run_until((to_m - from_m) / v, |w| {
-            let all = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets;
+            let all = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets();
             let total_n = all
                 .iter()
                 .map(|ws| ws.wheel_loads_n().iter().sum::<f64>())
@@ -50,10 +51,10 @@ fn run(route: Route, speed_kmh: f64, from_m: f64, to_m: f64) -> Vec<Sample> {
             let ws = &all[0];
             let (q, b) = (ws.wheel_loads_n(), ws.switch_loads_n());
             out.push(Sample {
-                d_m: ws.station_m - TOE_M,
+                d_m: ws.station_m() - TOE_M,
                 stock_n: q[k] - b[k],
                 blade_n: b[k],
-                blade_normal_n: ws.switch_patches[k].iter().map(|p| p.normal_force_n).sum(),
+                blade_normal_n: ws.switch_patches(k).iter().map(|p| p.normal_force_n).sum(),
                 axle_n: q[0] + q[1],
                 total_n,
             });
@@ -221,11 +222,17 @@ fn diverging_outer_wheel(contact: Contact) -> (f64, f64) {
         Some(Route::Diverging),
     )
     .expect("turnout file");
-    let mut world = RailWorld::new(track, 2.5e-4).expect("valid step");
-    world.rail.contact.search.zone_patches = contact == Contact::Zones;
-    if contact == Contact::PointHalfSpace {
-        world.rail.contact.conformal = Some(rapier_rail::contact::ConformalContact::default());
-    }
+    let patches = if contact == Contact::Zones {
+        PatchModel::Zones
+    } else {
+        PatchModel::Points
+    };
+    let conformal = (contact == Contact::PointHalfSpace).then(ConformalContact::default);
+    let model = ContactModel::default()
+        .with_patches(patches)
+        .with_conformal(conformal);
+    let system = RailSystem::builder(track).contact(model).build();
+    let mut world = RailWorld::from_system(system, 2.5e-4).expect("valid step");
     let v = 100.0 / 3.6;
     let h = world
         .add_vehicle(
@@ -238,13 +245,10 @@ fn diverging_outer_wheel(contact: Contact) -> (f64, f64) {
     let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
     world
         .run_until(45.0 / v, |w| {
-            let ws = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets[0];
-            let d = ws.station_m - TOE_M;
+            let ws = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets()[0];
+            let d = ws.station_m() - TOE_M;
             if (-5.0..40.0).contains(&d) {
-                let f: f64 = ws.patches[1]
-                    .iter()
-                    .chain(&ws.switch_patches[1])
-                    .map(|p| p.normal_force_n)
+                let f: f64 = ws.all_patches(1).map(|p| p.normal_force_n)
                     .sum();
                 max = max.max(f);
                 if d > 15.0 {

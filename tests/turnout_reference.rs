@@ -4,7 +4,7 @@
 
 mod common;
 
-use rapier_rail::contact::profile::RailProfile;
+use rapier_rail::profile::RailProfile;
 use rapier_rail::prelude::*;
 use rapier_rail::track::alignment::Direction;
 use rapier_rail::track::turnout::{BladeRow, Route, Turnout, TurnoutSpec};
@@ -112,9 +112,9 @@ fn wheel_passes_onto_the_real_blade_and_the_rails_carry_the_coach() {
     );
     world
         .run_until(30.0 / (100.0 / 3.6), |w| {
-            let all = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets;
+            let all = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets();
             let ws = &all[0];
-            let d = ws.station_m - TOE_M;
+            let d = ws.station_m() - TOE_M;
             let (q, b) = (ws.wheel_loads_n(), ws.switch_loads_n());
             let stock = q[k] - b[k];
             if d < -1.0 {
@@ -133,7 +133,7 @@ fn wheel_passes_onto_the_real_blade_and_the_rails_carry_the_coach() {
             }
             if d > 0.0 && d < 16.0 {
                 peak = peak.max(
-                    ws.switch_patches[k]
+                    ws.switch_patches(k)
                         .iter()
                         .map(|p| p.normal_force_n)
                         .sum::<f64>(),

@@ -5,9 +5,10 @@
 //! band flat across; S1002 on rails inclined 1:20, nearly conformal) the zone patch follows
 //! the half-space solution and the Hertz point does not.
 
-use rapier_rail::contact::pressure::half_space_law;
-use rapier_rail::contact::solve::WheelsetOnRails;
-use rapier_rail::contact::{ContactModel, RailProfile, Side, WheelProfile, WheelsetPose};
+use rapier_rail::contact::normal::half_space::half_space_law;
+use rapier_rail::contact::quasi_static::WheelsetOnRails;
+use rapier_rail::contact::{ContactModel, PatchModel, Side, WheelsetPose};
+use rapier_rail::profile::{RailProfile, WheelProfile};
 
 /// Normal force of the left wheel by point Hertz, by zone patches and on half-spaces (elements
 /// of 0.2 mm) at the pose where point Hertz carries `load` on each wheel.
@@ -20,7 +21,7 @@ fn three_ways(wheel: &WheelProfile, inclination: f64, y_m: f64, load: f64) -> (f
         .loaded_contact(y_m, 0.0, load, 27.8)
         .expect("equilibrium");
     let pose = WheelsetPose::from_shift(y_m, c.z_m, c.roll_rad, 0.0);
-    model.search.zone_patches = true;
+    model = model.with_patches(PatchModel::Zones);
     let zones =
         WheelsetOnRails::new(wheel, 0.43, 1.360, &rail, 1.435, model.clone()).expect("valid pair");
     let sum = |ps: &[rapier_rail::contact::Patch]| ps.iter().map(|p| p.normal_force_n).sum();
@@ -109,7 +110,7 @@ fn zone_patches_carry_the_load_through_the_tread_to_flange_transition() {
         model.clone(),
     )
     .expect("valid pair");
-    model.search.zone_patches = true;
+    model = model.with_patches(PatchModel::Zones);
     let zones = WheelsetOnRails::new(&WheelProfile::s1002(), 0.43, 1.360, &rail, 1.435, model)
         .expect("valid pair");
     let mut angles = Vec::new();

@@ -245,10 +245,6 @@ impl RailProfile {
         }
     }
 
-    /// A switch-blade section cut from this rail as laid: the head kept from the gauge side up
-    /// to `top_width_m` beyond the gauge point (14 mm below the top) towards the field side,
-    /// where the top is rounded off (radius 3 mm) and falls away steeply. Same coordinates and
-    /// domain as this rail (its origin is not moved to the blade's highest point), so sections
     /// Lateral range `(y_min, y_max)` of the section above `depth_m` below its highest point:
     /// from the first to the last point above, so that every running surface of the section
     /// is searched (the nose and the wing rail of a crossing, either side of a flangeway).

@@ -119,13 +119,13 @@ mod tests {
             -26.0,
             32.15796,
         ] {
-            let (l, _, _) = s1002::eval_mm(b - 1e-9);
-            let (r, _, _) = s1002::eval_mm(b + 1e-9);
+            let (l, _, _) = eval_mm(b - 1e-9);
+            let (r, _, _) = eval_mm(b + 1e-9);
             assert!((l - r).abs() < 2e-4, "jump {} at {b}", l - r);
         }
         // flange tip F = 28 mm at S = −55 and tread datum F ≈ 0 at S = 0
-        assert!((s1002::eval_mm(-55.0).0 - 28.0).abs() < 1e-9);
-        assert!(s1002::eval_mm(0.0).0.abs() < 1e-12);
+        assert!((eval_mm(-55.0).0 - 28.0).abs() < 1e-9);
+        assert!(eval_mm(0.0).0.abs() < 1e-12);
     }
 
     #[test]
@@ -133,9 +133,9 @@ mod tests {
         for k in 0..260 {
             let s = -69.0 + k as f64 * 0.5 + 0.013;
             let h = 1e-5;
-            let (f0, d, dd) = s1002::eval_mm(s);
-            let (fp, dp, _) = s1002::eval_mm(s + h);
-            let (fm, dm, _) = s1002::eval_mm(s - h);
+            let (f0, d, dd) = eval_mm(s);
+            let (fp, dp, _) = eval_mm(s + h);
+            let (fm, dm, _) = eval_mm(s - h);
             let _ = f0;
             assert!(
                 ((fp - fm) / (2.0 * h) - d).abs() < 1e-5 * (1.0 + d.abs()),

@@ -115,7 +115,7 @@ impl Default for WearModel {
 impl WearModel {
     /// Archard wear volume per metre rolled of a patch [m³/m].
     pub fn archard_m3_per_m(&self, p: &Patch) -> f64 {
-        let slip = (p.creepage_x * p.creepage_x + p.creepage_y * p.creepage_y).sqrt();
+        let slip = (p.creepage.longitudinal * p.creepage.longitudinal + p.creepage.lateral * p.creepage.lateral).sqrt();
         self.archard_k * p.normal_force_n.max(0.0) * slip / self.hardness_pa
     }
 }
@@ -181,10 +181,10 @@ impl WheelSample {
     /// Reads wheel `k` (0 left, 1 right) of a wheelset after a step.
     pub fn of(ws: &ContactWheelset, k: usize, friction: f64, wear: &WearModel) -> Self {
         let side = Side::BOTH[k];
-        let patches: smallvec::SmallVec<[PatchSample; 4]> = ws.patches[k]
+        let patches: smallvec::SmallVec<[PatchSample; 4]> = ws.patches(k)
             .iter()
             .map(|p| (RailKind::Stock, p))
-            .chain(ws.switch_patches[k].iter().map(|p| (RailKind::Blade, p)))
+            .chain(ws.switch_patches(k).iter().map(|p| (RailKind::Blade, p)))
             .map(|(rail, p)| PatchSample {
                 rail,
                 patch: *p,
@@ -206,10 +206,10 @@ impl WheelSample {
             let t = gamma.tan();
             (t - friction) / (1.0 + friction * t)
         };
-        let q0 = ws.static_wheel_load_n;
-        let d = ws.rail_deflection[k];
+        let q0 = ws.static_wheel_load_n();
+        let d = ws.rail_deflection(k);
         Self {
-            station_m: ws.station_m,
+            station_m: ws.station_m(),
             normal_force_n: patches.iter().map(|p| p.patch.normal_force_n).sum(),
             vertical_force_n: q,
             lateral_force_n: y,
@@ -622,9 +622,9 @@ impl CsvWriter {
                         q.point.s_wheel_m,
                         q.point.y_rail_m,
                         q.point.y_track_m,
-                        q.creepage_x,
-                        q.creepage_y,
-                        q.spin_1pm,
+                        q.creepage.longitudinal,
+                        q.creepage.lateral,
+                        q.creepage.spin_1pm,
                         p.wear_number_n,
                         p.archard_m3_per_m,
                     ] {

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::{temporary_path, OutputError};
 
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans-subset.ttf");
 static REGISTER: Once = Once::new();
 
 fn register_font() {
@@ -128,7 +128,7 @@ pub fn line_chart(
 pub fn pressure_map(
     path: &Path,
     title: &str,
-    s: &crate::contact::pressure::PressureSolution,
+    s: &crate::contact::normal::half_space::PressureSolution,
 ) -> Result<(), OutputError> {
     register_font();
     let tmp = temporary_path(path);

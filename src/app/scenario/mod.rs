@@ -5,7 +5,7 @@
 //! ```toml
 //! # tracks/scenarios/straight_irregular.toml; every key has the default shown
 //! name = "straight_irregular"        # default: the file name
-//! vehicle = "../../urdf/coach.urdf"  # URDF file relative to this file (default: the seed's coach)
+//! vehicle = "../../../urdf/coach.urdf"  # URDF file relative to this file (default: the seed's coach)
 //! track = "../straight.toml"         # track file relative to this file (default: rigid straight
 //!                                    # 60E1 1:40 track)
 //! route = "through"                  # a turnout's route (default: the track file's)
@@ -46,11 +46,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::contact::geometry::Side;
-use crate::output::plot::{line_chart, Series};
-use crate::output::{
+use crate::app::output::plot::{line_chart, Series};
+use crate::app::output::{
     write_atomic, CsvWriter, OutputError, Summary, WearModel, WheelSample, WheelStats, WheelSummary,
 };
-use crate::sim::{RailWorld, SimError, VehiclePlacement};
+use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
+use crate::sim::{RailSystem, RailWorld, SimError, VehiclePlacement};
 use crate::track::file::{line_of, toml_error_message};
 use crate::track::flexible::FlexibleTrackConfig;
 use crate::track::irregularity::{Irregularity, IrregularityError, IrregularitySpec};
@@ -59,7 +60,7 @@ use crate::track::{Level, Track, TrackError, TrackFile};
 use crate::vehicle::{VehicleError, VehicleModel};
 
 /// The seed's coach (`urdf/coach.urdf`), compiled in: the default vehicle.
-pub const COACH_URDF: &str = include_str!("../../urdf/coach.urdf");
+pub const COACH_URDF: &str = include_str!("../../../urdf/coach.urdf");
 
 /// Errors of a scenario.
 #[derive(Debug, thiserror::Error)]
@@ -565,26 +566,32 @@ impl Scenario {
             scenario: self.name.clone(),
             source: Box::new(e),
         };
-        crate::output::create_dir(out_dir)?;
+        crate::app::output::create_dir(out_dir)?;
         let track = self.build_track()?;
         let rails = if track.flexible.is_some() {
             "flexible"
         } else {
             "rigid"
         };
-        let mut world = RailWorld::new(track, s.dt_s).map_err(sim_err)?;
-        world.rail.contact.material.friction = s.friction;
-        if s.conformal_contact {
-            world.rail.contact.conformal = Some(crate::contact::ConformalContact::default());
-        }
-        world.rail.contact.search.zone_patches = s.zone_patches;
-        world.rail.contact.tangential = match s.tangential {
-            Tangential::KalkerShe => crate::contact::TangentialModel::ShenHedrickElkins,
-            Tangential::Fastsim => crate::contact::TangentialModel::Fastsim {
+        let tangential = match s.tangential {
+            Tangential::KalkerShe => TangentialModel::ShenHedrickElkins,
+            Tangential::Fastsim => TangentialModel::Fastsim {
                 strips: s.fastsim_points,
                 points: s.fastsim_points,
             },
         };
+        let patches = if s.zone_patches {
+            PatchModel::Zones
+        } else {
+            PatchModel::Points
+        };
+        let contact = ContactModel::default()
+            .with_friction(s.friction)
+            .with_conformal(s.conformal_contact.then(ConformalContact::default))
+            .with_patches(patches)
+            .with_tangential(tangential);
+        let system = RailSystem::builder(track).contact(contact).build();
+        let mut world = RailWorld::from_system(system, s.dt_s).map_err(sim_err)?;
         let speed = s.speed_kmh / 3.6;
         let h = world
             .add_vehicle(
@@ -599,16 +606,16 @@ impl Scenario {
             .rail
             .vehicle(h)
             .ok_or_else(|| sim_err(SimError::NoSuchVehicle(h)))?;
-        let mut order: Vec<usize> = (0..veh.contact_wheelsets.len()).collect();
+        let mut order: Vec<usize> = (0..veh.contact_wheelsets().len()).collect();
         order.sort_by(|&a, &b| {
-            veh.contact_wheelsets[b]
-                .station_m
-                .total_cmp(&veh.contact_wheelsets[a].station_m)
+            veh.contact_wheelsets()[b]
+                .station_m()
+                .total_cmp(&veh.contact_wheelsets()[a].station_m())
         });
         let names: Vec<String> = order
             .iter()
             .map(|&i| {
-                self.vehicle.bodies[veh.contact_wheelsets[i].model_body]
+                self.vehicle.bodies[veh.contact_wheelsets()[i].model_body()]
                     .name
                     .clone()
             })
@@ -635,7 +642,7 @@ impl Scenario {
                     return;
                 }
                 let Some(v) = w.rail.vehicle(h) else { return };
-                let dist = v.station_m - x0;
+                let dist = v.station_m() - x0;
                 if step % 400 == 0 {
                     let el = wall.elapsed().as_secs_f64().max(1e-9);
                     progress(Progress {
@@ -649,7 +656,7 @@ impl Scenario {
                 }
                 let sample = step % every == 0;
                 for (j, &i) in order.iter().enumerate() {
-                    let ws = &v.contact_wheelsets[i];
+                    let ws = &v.contact_wheelsets()[i];
                     for (k, side) in Side::BOTH.into_iter().enumerate() {
                         let ws_sample = WheelSample::of(ws, k, friction, &wear);
                         stats[j][k].push(&ws_sample);
@@ -658,7 +665,7 @@ impl Scenario {
                                 let (a, b, p0) = ws_sample.main_patch();
                                 plot[k].push([dist, ws_sample.normal_force_n, a, b, p0]);
                             }
-                            let id = format!("{}_{}", names[j], crate::output::side_name(side));
+                            let id = format!("{}_{}", names[j], crate::app::output::side_name(side));
                             if let Err(e) =
                                 csv.row(w.time_s(), dist, &id, &names[j], side, &ws_sample)
                             {

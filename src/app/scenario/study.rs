@@ -33,10 +33,11 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{Scenario, ScenarioError};
-use crate::contact::solve::WheelsetOnRails;
-use crate::contact::{ContactMaterial, ContactModel, RailProfile, WheelProfile};
-use crate::output::plot::{line_chart, Series};
-use crate::output::{side_name, write_atomic, OutputError, Summary};
+use crate::contact::quasi_static::WheelsetOnRails;
+use crate::contact::{ContactMaterial, ContactModel};
+use crate::profile::{RailProfile, WheelProfile};
+use crate::app::output::plot::{line_chart, Series};
+use crate::app::output::{side_name, write_atomic, OutputError, Summary};
 use crate::track::file::{line_of, toml_error_message};
 
 /// One case of a study file.
@@ -474,7 +475,7 @@ impl Study {
 /// The contact ellipse of the seed's Figs 14–17: S1002 on 60E1 1:40 under each load, at
 /// lateral shifts −max … +max; writes `ellipse.csv` and `contact_ellipse.png` into `dir`.
 pub fn ellipse_sweep(spec: &EllipseSpec, dir: &Path) -> Result<Vec<EllipsePoint>, ScenarioError> {
-    crate::output::create_dir(dir)?;
+    crate::app::output::create_dir(dir)?;
     let pair = WheelsetOnRails::standard(0.43, ContactModel::new(ContactMaterial::default()))
         .map_err(|e| ScenarioError::Invalid {
             file: "[ellipse]".into(),
@@ -585,8 +586,8 @@ pub fn switch_pressure(
     dir: &Path,
 ) -> Result<Vec<SwitchPressurePoint>, ScenarioError> {
     use crate::contact::geometry::{Side, WheelsetPose};
-    use crate::contact::pressure::{solve_wheel, PressureOptions};
-    crate::output::create_dir(dir)?;
+    use crate::contact::normal::half_space::{solve_wheel, PressureOptions};
+    crate::app::output::create_dir(dir)?;
     let bad = |problem: String| ScenarioError::Invalid {
         file: "[switch_pressure]".into(),
         line: 0,
@@ -615,14 +616,14 @@ pub fn switch_pressure(
             &ws.rail(Side::Left),
             &pose,
             &c.patches[0],
-            ws.model.material.e_star_pa(),
+            ws.model.e_star_pa(),
             spec.grid_m,
             &PressureOptions::default(),
         )
         .map_err(|e| bad(e.to_string()))?;
         let Some(s) = solved.first() else { continue };
         let name = format!("switch_pressure_{:.0}kN.png", load / 1e3);
-        crate::output::plot::pressure_map(
+        crate::app::output::plot::pressure_map(
             &dir.join(&name),
             &format!(
                 "switch blade {:.0} mm wide, N = {:.1} kN: p max {:.0} MPa (Hertz {:.0} MPa)",
@@ -758,7 +759,7 @@ pub fn run_cli(
     let file = file.map_or_else(default_study_file, Path::to_path_buf);
     let study = Study::from_file(&file)?;
     let shard = shard.map(Shard::parse).transpose()?;
-    crate::output::create_dir(out_dir)?;
+    crate::app::output::create_dir(out_dir)?;
     let multi = indicatif::MultiProgress::new();
     let bars: std::sync::Mutex<std::collections::HashMap<String, indicatif::ProgressBar>> =
         Default::default();
@@ -766,7 +767,7 @@ pub fn run_cli(
         let Ok(mut bars) = bars.lock() else { return };
         let bar = bars
             .entry(name.to_string())
-            .or_insert_with(|| multi.add(crate::cli::progress_bar(name, p.total_m)));
+            .or_insert_with(|| multi.add(crate::app::cli::progress_bar(name, p.total_m)));
         bar.set_position(p.distance_m.max(0.0) as u64);
         bar.set_message(format!("{:.1}× real time", p.realtime_factor));
     };

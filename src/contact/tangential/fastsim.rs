@@ -25,7 +25,8 @@
 
 use super::kalker::{CreepForces, KalkerCoefficients};
 use super::Creepages;
-use crate::contact::normal::half_space::GapGrid;
+use crate::contact::normal::half_space::{GapGrid, PressureSolution};
+use crate::contact::Patch;
 
 /// The three flexibilities [m/Pa].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -333,4 +334,26 @@ pub fn on_grid(
     t.forces = sums.forces(normal, mu);
     t.stick_fraction = sums.stick_fraction();
     t
+}
+
+/// FASTSIM on a patch's half-space pressure: the patch's creepages, Kalker's flexibilities of
+/// its Hertz ellipse (coefficients for Poisson's ratio `poisson`, shear modulus `shear_pa`),
+/// friction coefficient `friction`.
+pub fn on_half_space(
+    patch: &Patch,
+    solution: &PressureSolution,
+    shear_pa: f64,
+    poisson: f64,
+    friction: f64,
+) -> Traction {
+    let (a, b) = (patch.hertz.a_m, patch.hertz.b_m);
+    let k = super::kalker::coefficients(a / b, poisson);
+    let flex = Flexibility::kalker(&k, shear_pa, a, b);
+    on_grid(
+        &solution.grid,
+        &solution.pressure_pa,
+        &flex,
+        &patch.creepage,
+        friction,
+    )
 }

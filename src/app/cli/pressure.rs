@@ -1,0 +1,205 @@
+//! `rapier-rail pressure`: the patches of `contact` on elastic half-spaces, with PNG maps.
+
+use std::path::Path;
+
+use super::args::{ContactArgs, Patches};
+use super::CliResult;
+use crate::contact::normal::half_space::{solve_wheel, PressureOptions};
+use crate::contact::tangential::fastsim;
+use crate::contact::{Side, WheelsetPose};
+
+/// One patch of `rapier-rail pressure --json` (contract: `normal_force_n`, `area_m2`,
+/// `p_max_pa`, `hertz_p0_pa`, `hertz_area_m2`, `centre_y_track_m`, `solve_time_s`).
+#[derive(Debug, serde::Serialize)]
+pub struct PressurePatchOutput {
+    /// Normal force of the patch \[N\].
+    pub normal_force_n: f64,
+    /// Contact area on half-spaces \[m²\].
+    pub area_m2: f64,
+    /// Largest pressure on half-spaces \[Pa\].
+    pub p_max_pa: f64,
+    /// Hertz peak pressure (the largest of the merged patches'; classic point Hertz, with the
+    /// curvatures at the minimum of the gap) \[Pa\].
+    pub hertz_p0_pa: f64,
+    /// Hertz ellipse area π a b (summed over the merged patches) \[m²\].
+    pub hertz_area_m2: f64,
+    /// Lateral position of the centre of pressure, track frame \[m\].
+    pub centre_y_track_m: f64,
+    /// Wall time of this patch's solve \[s\].
+    pub solve_time_s: f64,
+    /// Hertz semi-axes a, b \[m\].
+    pub hertz_a_m: f64,
+    /// Hertz semi-axis b \[m\].
+    pub hertz_b_m: f64,
+    /// Approach on half-spaces \[m\].
+    pub approach_m: f64,
+    /// Hertz approach \[m\].
+    pub hertz_approach_m: f64,
+    /// Contact angle \[rad\].
+    pub contact_angle_rad: f64,
+    /// Lateral position of the contact point (Hertz), track frame \[m\].
+    pub y_track_m: f64,
+    /// Indices of the contact search's patches (as `contact` lists them) that this solution
+    /// covers: Hertz patches in one connected contact are one patch on half-spaces.
+    pub search_patches: Vec<usize>,
+    /// Grid elements (rolling × lateral).
+    pub elements: [usize; 2],
+    /// Element size \[m\].
+    pub element_m: f64,
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// Creep forces by FASTSIM on the half-space pressure (the patch's creepages, Kalker's
+    /// flexibilities of its Hertz ellipse), and Kalker–Shen–Hedrick–Elkins for comparison \[N\].
+    pub fastsim_creep_force_x_n: f64,
+    /// Lateral FASTSIM creep force \[N\].
+    pub fastsim_creep_force_y_n: f64,
+    /// Fraction of the contact area that sticks (FASTSIM).
+    pub stick_fraction: f64,
+    /// Longitudinal creep force of the Hertz patch (linear Kalker, SHE saturation) \[N\].
+    pub creep_force_x_n: f64,
+    /// Lateral creep force of the Hertz patch \[N\].
+    pub creep_force_y_n: f64,
+    /// The PNG map written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub map: Option<String>,
+}
+
+/// One wheel of `rapier-rail pressure --json`.
+#[derive(Debug, serde::Serialize)]
+pub struct PressureWheelOutput {
+    /// `left` or `right`.
+    pub side: &'static str,
+    /// Its patches.
+    pub patches: Vec<PressurePatchOutput>,
+}
+
+/// `rapier-rail pressure --json`.
+#[derive(Debug, serde::Serialize)]
+pub struct PressureOutput {
+    /// Both wheels.
+    pub wheels: Vec<PressureWheelOutput>,
+}
+
+/// `rapier-rail pressure`: every patch of `contact` on elastic half-spaces.
+pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, json: bool) -> CliResult {
+    if !(grid.is_finite() && (2e-5..=2e-3).contains(&grid)) {
+        return Err(
+            format!("invalid --grid {grid}: give the element size in metres, 2e-5 … 2e-3").into(),
+        );
+    }
+    // the Hertz patches the half-space solution is compared with are the classic ones: one
+    // point per minimum of the gap, with the curvatures there
+    let (ws, c) = args.solve(Patches::Points)?;
+    let pose = WheelsetPose::from_shift(args.shift, c.z_m, c.roll_rad, args.yaw);
+    let e_star = ws.model.e_star_pa();
+    if let Some(d) = out {
+        std::fs::create_dir_all(d).map_err(|e| format!("{}: cannot create: {e}", d.display()))?;
+    }
+    let mut wheels = Vec::new();
+    for (k, side) in Side::BOTH.into_iter().enumerate() {
+        let name = crate::app::output::side_name(side);
+        let mut patches = Vec::new();
+        let solved = solve_wheel(
+            &ws.wheel(side),
+            &ws.rail(side),
+            &pose,
+            &c.patches[k],
+            e_star,
+            grid,
+            &PressureOptions::default(),
+        )?;
+        for (i, s) in solved.iter().enumerate() {
+            let p = &c.patches[k][s.patches[0]];
+            let traction = fastsim::on_half_space(
+                p,
+                &s.solution,
+                ws.model.shear_pa(),
+                args.poisson,
+                args.friction,
+            );
+            let map = match out {
+                Some(d) => {
+                    let f = d.join(format!("pressure_{name}_{}.png", i + 1));
+                    crate::app::output::plot::pressure_map(
+                        &f,
+                        &format!(
+                            "{name} wheel, patch {}: N = {:.1} kN, p max {:.0} MPa (Hertz {:.0} MPa)",
+                            i + 1,
+                            s.solution.normal_force_n / 1e3,
+                            s.solution.p_max_pa / 1e6,
+                            s.hertz_p0_pa / 1e6
+                        ),
+                        &s.solution,
+                    )?;
+                    Some(f.display().to_string())
+                }
+                None => None,
+            };
+            patches.push(PressurePatchOutput {
+                normal_force_n: s.solution.normal_force_n,
+                area_m2: s.solution.area_m2,
+                p_max_pa: s.solution.p_max_pa,
+                hertz_p0_pa: s.hertz_p0_pa,
+                hertz_area_m2: s.hertz_area_m2,
+                centre_y_track_m: s.centre_y_track_m,
+                solve_time_s: s.solve_time_s,
+                hertz_a_m: p.hertz.a_m,
+                hertz_b_m: p.hertz.b_m,
+                approach_m: s.solution.approach_m,
+                hertz_approach_m: p.hertz.approach_m,
+                contact_angle_rad: p.point.contact_angle_rad,
+                y_track_m: p.point.y_track_m,
+                search_patches: s.patches.clone(),
+                elements: [s.solution.grid.nx, s.solution.grid.ny],
+                element_m: grid,
+                iterations: s.solution.iterations,
+                fastsim_creep_force_x_n: traction.forces.fx_n,
+                fastsim_creep_force_y_n: traction.forces.fy_n,
+                stick_fraction: traction.stick_fraction,
+                creep_force_x_n: s.patches.iter().map(|&j| c.patches[k][j].creep.fx_n).sum(),
+                creep_force_y_n: s.patches.iter().map(|&j| c.patches[k][j].creep.fy_n).sum(),
+                map,
+            });
+        }
+        wheels.push(PressureWheelOutput {
+            side: name,
+            patches,
+        });
+    }
+    let o = PressureOutput { wheels };
+    if json {
+        return Ok(serde_json::to_string_pretty(&o)?);
+    }
+    Ok(table(&o))
+}
+
+/// The text table of `pressure`.
+fn table(o: &PressureOutput) -> String {
+    let mut t = format!(
+        "{:>6} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}\n",
+        "side",
+        "y [mm]",
+        "N [N]",
+        "p max [MPa]",
+        "Hertz [MPa]",
+        "area [mm²]",
+        "Hertz [mm²]",
+        "time [ms]"
+    );
+    for w in &o.wheels {
+        for p in &w.patches {
+            t.push_str(&format!(
+                "{:>6} {:>9.2} {:>10.0} {:>10.0} {:>10.0} {:>10.2} {:>10.2} {:>9.2}\n",
+                w.side,
+                p.centre_y_track_m * 1e3,
+                p.normal_force_n,
+                p.p_max_pa / 1e6,
+                p.hertz_p0_pa / 1e6,
+                p.area_m2 * 1e6,
+                p.hertz_area_m2 * 1e6,
+                p.solve_time_s * 1e3
+            ));
+        }
+    }
+    t.trim_end().to_string()
+}
