@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use rapier3d_f64::dynamics::RigidBodySet;
 use rapier3d_f64::geometry::ColliderSet;
 use rapier3d_f64::math::{Pose, Rotation, Vector};
-use rapier_rail::analytical::seed::{self, SeedParameters};
+use rapier_rail::analytical::bounce_pitch::{self, BouncePitchParameters};
 use rapier_rail::analytical::{Axis, Coordinate, LinearModel, LinearModelOptions};
 use rapier_rail::prelude::*;
 
@@ -68,8 +68,8 @@ fn assert_close(name: &str, a: &DMatrix<f64>, b: &DMatrix<f64>) {
 #[test]
 fn general_model_reduces_to_the_seed_equations_on_rigid_rails() {
     let (m, c, k) = reduced_general(&vertical_options());
-    let p = SeedParameters::from_vehicle(&coach()).unwrap();
-    let s = seed::matrices(&p, None);
+    let p = BouncePitchParameters::from_vehicle(&coach()).unwrap();
+    let s = bounce_pitch::matrices(&p, None);
     assert_close("M", &m, &s.m);
     assert_close("C", &c, &s.c);
     assert_close("K", &k, &s.k);
@@ -84,17 +84,17 @@ fn general_model_reduces_to_the_seed_equations_with_contact_springs() {
         ..vertical_options()
     };
     let (m, c, k) = reduced_general(&opts);
-    let p = SeedParameters::from_vehicle(&coach()).unwrap();
+    let p = BouncePitchParameters::from_vehicle(&coach()).unwrap();
     // per axle: two wheels
-    let s = seed::matrices(&p, Some((2.0 * kc, 2.0 * cc)));
+    let s = bounce_pitch::matrices(&p, Some((2.0 * kc, 2.0 * cc)));
     assert_close("M", &m, &s.m);
     assert_close("C", &c, &s.c);
     assert_close("K", &k, &s.k);
 }
 
 #[test]
-fn seed_parameters_are_table_1() {
-    let p = SeedParameters::from_vehicle(&coach()).unwrap();
+fn bounce_pitch_parameters_are_table_1() {
+    let p = BouncePitchParameters::from_vehicle(&coach()).unwrap();
     assert_eq!(p.carbody_mass_kg, 42400.0);
     assert_eq!(p.carbody_pitch_inertia_kg_m2, 2.27e6);
     assert_eq!(p.bogie_pitch_inertia_kg_m2, 2806.0);

@@ -184,7 +184,7 @@ fn flange_contact_appears_past_the_flange_clearance() {
 }
 
 #[test]
-fn seed_figures_14_to_17_contact_ellipses() {
+fn contact_ellipses_of_figures_14_to_17() {
     // the seed's Figs 14–17: contact ellipse at N = 12, 13, 17, 22 kN (S1002 on 60E1 1:40, centred)
     let ws = pair(&WheelProfile::s1002(), 0.43);
     let e_star = HertzGeometry::e_star(2.1e11, 0.28);

@@ -23,12 +23,12 @@
 //! parent frame turn with it). Gravity adds no stiffness in centre-of-mass coordinates. The
 //! preloads are found by the static solve [`LinearModel::static_preloads`].
 //!
-//! [`seed`] gives the seed paper's reduced vertical model (equations (2)–(11)) re-derived in
+//! [`bounce_pitch`] gives the seed paper's reduced vertical model (equations (2)–(11)) re-derived in
 //! closed form; [`modes`] the eigenvalues, damping ratios and labels.
 
 pub mod modes;
 pub mod prony;
-pub mod seed;
+pub mod bounce_pitch;
 
 pub use modes::Mode;
 

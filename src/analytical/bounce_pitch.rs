@@ -1,4 +1,5 @@
-//! The seed paper's vertical model, equations (2)–(11), derived again in closed form.
+//! The vertical bounce–pitch model of the paper's equations (2)–(11) (carbody, two bogies, four
+//! wheelsets), derived again in closed form.
 //!
 //! Coordinates (seed notation, index p body, w bogie, z wheelset in the paper; here c, b, w):
 //! carbody bounce `u_c` and pitch `φ_c`, bogie bounce and pitch `u_b1, φ_b1, u_b2, φ_b2`, and
@@ -41,7 +42,7 @@ use crate::vehicle::{BodyRole, VehicleModel};
 
 /// Parameters of the seed's vertical model, taken from a vehicle description.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SeedParameters {
+pub struct BouncePitchParameters {
     /// Carbody mass \[kg\].
     pub carbody_mass_kg: f64,
     /// Carbody pitch inertia [kg·m²].
@@ -76,7 +77,7 @@ pub struct LayoutError {
     pub reason: String,
 }
 
-impl SeedParameters {
+impl BouncePitchParameters {
     /// Reads the parameters from a vehicle with one carbody, two bogies and two wheelsets per
     /// bogie, symmetric front to rear.
     pub fn from_vehicle(v: &VehicleModel) -> Result<Self, LayoutError> {
@@ -116,7 +117,7 @@ impl SeedParameters {
             .ok_or_else(|| err("no primary element on the first bogie".into()))?;
         let (kp, cp) = vertical(bogies[0], axle);
         let lw = (v.bodies[axle].com_vehicle_m().x - xb).abs();
-        Ok(SeedParameters {
+        Ok(BouncePitchParameters {
             carbody_mass_kg: v.bodies[c].mass_kg,
             carbody_pitch_inertia_kg_m2: v.bodies[c].inertia_vehicle_kg_m2().y_axis.y,
             bogie_mass_kg: v.bodies[bogies[0]].mass_kg,
@@ -134,7 +135,7 @@ impl SeedParameters {
 
 /// The matrices of equations (2)–(11).
 #[derive(Clone, Debug, PartialEq)]
-pub struct SeedMatrices {
+pub struct BouncePitchMatrices {
     /// Mass matrix.
     pub m: DMatrix<f64>,
     /// Damping matrix.
@@ -146,7 +147,7 @@ pub struct SeedMatrices {
 /// Builds M, C, K of equations (2)–(7) (rigid rails: 6 coordinates `u_c, φ_c, u_b1, φ_b1,
 /// u_b2, φ_b2`) or, with a contact stiffness and damping per axle, of (2)–(11) (10 coordinates,
 /// wheelset bounces last).
-pub fn matrices(p: &SeedParameters, contact_per_axle: Option<(f64, f64)>) -> SeedMatrices {
+pub fn matrices(p: &BouncePitchParameters, contact_per_axle: Option<(f64, f64)>) -> BouncePitchMatrices {
     let n = if contact_per_axle.is_some() { 10 } else { 6 };
     let mut m = DMatrix::zeros(n, n);
     for (i, v) in [
@@ -198,7 +199,7 @@ pub fn matrices(p: &SeedParameters, contact_per_axle: Option<(f64, f64)>) -> See
         k
     };
     let (kc, cc) = contact_per_axle.unwrap_or((0.0, 0.0));
-    SeedMatrices {
+    BouncePitchMatrices {
         m,
         k: build(
             p.secondary_stiffness_n_per_m,
