@@ -10,13 +10,16 @@
 //! adds to an existing `PhysicsPipeline` loop ([`sim::RailSystem`]). The [`analytical`] module
 //! derives the linear reference model (M, C, K) from the same vehicle description, with its
 //! eigenvalues and time response, against which the rapier model is tested. The wheelsets run
-//! on the rails through the wheel–rail contact ([`contact`]: profiles, contact search, Hertz,
-//! Kalker; and off the time loop the pressure distribution on elastic half-spaces,
-//! [`contact::pressure`], and FASTSIM, [`contact::fastsim`]); the [`track`] is rigid or flexible
+//! on the rails through the wheel–rail contact ([`contact`], laid out by its theory: geometry,
+//! normal, tangential, quasi-static; on the wheel and rail profiles of [`profile`]); the
+//! [`track`] is rigid or flexible
 //! (both rails as Euler–Bernoulli beams on discrete supports over a window that follows the
 //! vehicles, [`track::flexible`]), with an optional turnout switch panel ([`track::turnout`])
-//! and irregularities ([`track::irregularity`]). A [`scenario`] file describes one run and a
-//! [`scenario::study`] many; [`output`] writes their results (CSV, JSON, PNG).
+//! and irregularities ([`track::irregularity`]).
+//!
+//! The application — scenario and study files, CSV/JSON/PNG output, the command line — is in
+//! `app`, behind the default cargo feature `cli`; `--no-default-features` builds the physics
+//! library alone (without clap, indicatif, plotters, rayon, csv and serde_json).
 //!
 //! ## Frames and units
 //! SI units throughout. The track frame is right-handed: x along the track, y to the left,
@@ -31,15 +34,16 @@
 //! let coach = VehicleModel::from_urdf_file("urdf/coach.urdf")?;
 //! let mut bodies = RigidBodySet::new();
 //! let mut colliders = ColliderSet::new();
-//! let mut rail = RailSystem::new(Level);
+//! let mut rail = RailSystem::builder(Level).build(); // .gravity(..), .contact(..)
 //! let _h = rail.insert_vehicle(&coach, VehiclePlacement::default(), &mut bodies, &mut colliders)?;
-//! let params = rapier_rail::sim::integration_parameters(1e-4);
+//! let params = rapier_rail::sim::integration_parameters(1e-4); // one solver iteration
+//! let hooks = rail.hooks(); // or RailContactHooks::wrap(your_hooks)
 //! # let (mut pipeline, mut islands, mut bp, mut np) = (PhysicsPipeline::new(), IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
 //! # let (mut ij, mut mj, mut sb, mut ccd) = (ImpulseJointSet::new(), MultibodyJointSet::new(), SoftBodySet::new(), CCDSolver::new());
 //! for _ in 0..10_000 {
-//!     rail.before_step(&mut bodies, params.dt);
-//!     pipeline.step(rapier_rail::sim::GRAVITY, &params, &mut islands, &mut bp, &mut np,
-//!         &mut bodies, &mut colliders, &mut ij, &mut mj, &mut sb, &mut ccd, &rail.hooks(), &());
+//!     rail.before_step(&mut bodies, &params)?;
+//!     pipeline.step(rail.gravity(), &params, &mut islands, &mut bp, &mut np,
+//!         &mut bodies, &mut colliders, &mut ij, &mut mj, &mut sb, &mut ccd, &hooks, &());
 //!     rail.after_step(&bodies, params.dt)?;
 //! }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
