@@ -1,0 +1,141 @@
+//! Reading a scenario file: TOML into the spec, every value checked (errors name the file
+//! and the line of the key), the vehicle loaded.
+
+use std::path::Path;
+
+use super::{file_stem, Scenario, ScenarioError, ScenarioSpec, COACH_URDF};
+use crate::track::file::{line_of, toml_error_message};
+use crate::vehicle::VehicleModel;
+
+impl Scenario {
+    /// Parses scenario text; `file` names it in messages and anchors relative paths.
+    pub fn parse(text: &str, file: &Path) -> Result<Self, ScenarioError> {
+        let fname = file.display().to_string();
+        let spec: ScenarioSpec = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            file: fname.clone(),
+            message: toml_error_message(text, &e),
+        })?;
+        let invalid = |key: &str, problem: &str, value: String| ScenarioError::Invalid {
+            file: fname.clone(),
+            line: line_of(text, key, 0),
+            problem: problem.into(),
+            value,
+        };
+        check_spec(&spec, &invalid)?;
+        let (s, o) = (&spec, &spec.output);
+        let base = file.parent().unwrap_or(Path::new("."));
+        let vehicle = match &s.vehicle {
+            Some(v) => VehicleModel::from_urdf_file(base.join(v)),
+            None => VehicleModel::from_urdf_str(COACH_URDF, "urdf/coach.urdf (built in)"),
+        }
+        .map_err(|e| ScenarioError::Vehicle {
+            scenario: fname.clone(),
+            source: Box::new(e),
+        })?;
+        let n_ws = vehicle.wheelsets.len();
+        if o.plot_wheelset == 0 || o.plot_wheelset > n_ws {
+            return Err(invalid(
+                "plot_wheelset",
+                &format!("plot_wheelset must be 1…{n_ws}"),
+                o.plot_wheelset.to_string(),
+            ));
+        }
+        let name = s
+            .name
+            .clone()
+            .unwrap_or_else(|| file_stem(file, "scenario"));
+        Ok(Self {
+            spec,
+            name,
+            file: file.to_path_buf(),
+            vehicle,
+        })
+    }
+}
+
+/// Checks every value of the spec; `invalid(key, problem, value)` makes the error.
+fn check_spec(
+    s: &ScenarioSpec,
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !positive(s.speed_kmh) {
+        return Err(invalid(
+            "speed_kmh",
+            "speed_kmh must be positive",
+            s.speed_kmh.to_string(),
+        ));
+    }
+    if !s.start_m.is_finite() {
+        return Err(invalid(
+            "start_m",
+            "start_m must be finite",
+            s.start_m.to_string(),
+        ));
+    }
+    if s.distance_m.is_some() && s.duration_s.is_some() {
+        return Err(invalid(
+            "duration_s",
+            "give distance_m or duration_s, not both",
+            format!("{:?}", s.duration_s),
+        ));
+    }
+    if let Some(d) = s.distance_m.filter(|&d| !positive(d)) {
+        return Err(invalid(
+            "distance_m",
+            "distance_m must be positive",
+            d.to_string(),
+        ));
+    }
+    if let Some(d) = s.duration_s.filter(|&d| !positive(d)) {
+        return Err(invalid(
+            "duration_s",
+            "duration_s must be positive",
+            d.to_string(),
+        ));
+    }
+    if !(positive(s.dt_s) && s.dt_s <= 2e-3) {
+        return Err(invalid(
+            "dt_s",
+            "dt_s must be in (0, 2e-3] s",
+            s.dt_s.to_string(),
+        ));
+    }
+    if !(s.friction.is_finite() && s.friction >= 0.0 && s.friction < 2.0) {
+        return Err(invalid(
+            "friction",
+            "friction must be in [0, 2)",
+            s.friction.to_string(),
+        ));
+    }
+    if !(2..=100).contains(&s.fastsim_points) {
+        return Err(invalid(
+            "fastsim_points",
+            "fastsim_points must be 2 … 100",
+            s.fastsim_points.to_string(),
+        ));
+    }
+    let o = &s.output;
+    if !(positive(o.sample_interval_s)) {
+        return Err(invalid(
+            "sample_interval_s",
+            "sample_interval_s must be positive",
+            o.sample_interval_s.to_string(),
+        ));
+    }
+    if !(o.record_from_m.is_finite() && o.record_from_m >= 0.0) {
+        return Err(invalid(
+            "record_from_m",
+            "record_from_m must be ≥ 0",
+            o.record_from_m.to_string(),
+        ));
+    }
+    if !(positive(s.wear.archard_k) && positive(s.wear.hardness_pa)) {
+        return Err(invalid(
+            "archard_k",
+            "archard_k and hardness_pa must be positive",
+            format!("{} / {}", s.wear.archard_k, s.wear.hardness_pa),
+        ));
+    }
+    Ok(())
+}

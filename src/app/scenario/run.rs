@@ -1,0 +1,392 @@
+//! Running a scenario: the world built from the spec, every wheel recorded every step (the
+//! statistics) and every sample (`wheels.csv` rows, plot points), then `summary.json` and the
+//! plots written.
+
+use std::path::Path;
+use std::time::Instant;
+
+use super::{Progress, RailsChoice, Scenario, ScenarioError, Tangential};
+use crate::app::output::plot::{line_chart, Series};
+use crate::app::output::{
+    write_atomic, CsvWriter, OutputError, Summary, WearModel, WheelSample, WheelStats, WheelSummary,
+};
+use crate::contact::geometry::Side;
+use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
+use crate::sim::{RailSystem, RailWorld, SimError, VehicleHandle, VehiclePlacement};
+use crate::track::flexible::FlexibleTrackConfig;
+use crate::track::irregularity::Irregularity;
+use crate::track::{Level, Track, TrackFile};
+
+/// Plot points of one wheel: distance \[m\], normal force \[N\], a, b \[m\], p₀ \[Pa\].
+type PlotRow = [f64; 5];
+
+/// What a run records as it goes.
+struct Recorder {
+    /// Index of each contact wheelset, front first.
+    order: Vec<usize>,
+    /// Their names.
+    names: Vec<String>,
+    stats: Vec<[WheelStats; 2]>,
+    csv: CsvWriter,
+    /// Steps between two samples.
+    every: u64,
+    plot_wheelset: usize,
+    plot: [Vec<PlotRow>; 2],
+    step: u64,
+    /// The first error writing the CSV.
+    result: Result<(), ScenarioError>,
+    start_m: f64,
+    total_m: f64,
+    friction: f64,
+    wear: WearModel,
+    record_from_m: f64,
+}
+
+impl Recorder {
+    /// Records the state after one step (statistics every step, CSV rows and plot points every
+    /// sample), reporting progress every 400 steps.
+    fn observe(
+        &mut self,
+        w: &RailWorld,
+        h: VehicleHandle,
+        wall: &Instant,
+        progress: &mut impl FnMut(Progress),
+    ) {
+        self.step += 1;
+        if self.result.is_err() {
+            return;
+        }
+        let Some(v) = w.rail.vehicle(h) else { return };
+        let dist = v.station_m() - self.start_m;
+        if self.step % 400 == 0 {
+            let el = wall.elapsed().as_secs_f64().max(1e-9);
+            progress(Progress {
+                distance_m: dist,
+                total_m: self.total_m,
+                realtime_factor: w.time_s() / el,
+            });
+        }
+        if dist < self.record_from_m {
+            return;
+        }
+        let sample = self.step % self.every == 0;
+        for (j, &i) in self.order.iter().enumerate() {
+            let ws = &v.contact_wheelsets()[i];
+            for (k, side) in Side::BOTH.into_iter().enumerate() {
+                let ws_sample = WheelSample::of(ws, k, self.friction, &self.wear);
+                self.stats[j][k].push(&ws_sample);
+                if !sample {
+                    continue;
+                }
+                if j == self.plot_wheelset {
+                    let (a, b, p0) = ws_sample.main_patch();
+                    self.plot[k].push([dist, ws_sample.normal_force_n, a, b, p0]);
+                }
+                let names = &self.names;
+                let id = format!("{}_{}", names[j], crate::app::output::side_name(side));
+                if let Err(e) = self
+                    .csv
+                    .row(w.time_s(), dist, &id, &names[j], side, &ws_sample)
+                {
+                    self.result = Err(e.into());
+                }
+            }
+        }
+    }
+
+    /// Per-wheel statistics, front wheelset first, left wheel first.
+    fn wheel_summaries(&self) -> Vec<WheelSummary> {
+        (0..self.order.len())
+            .flat_map(|j| {
+                Side::BOTH
+                    .into_iter()
+                    .enumerate()
+                    .map(move |(k, side)| WheelSummary::new(&self.names[j], side, &self.stats[j][k]))
+            })
+            .collect()
+    }
+}
+
+impl Scenario {
+    /// Builds the track: the track file (route and rails as the scenario says) with the
+    /// irregularities over the stations the vehicle covers.
+    pub fn build_track(&self) -> Result<Track, ScenarioError> {
+        let s = &self.spec;
+        let scen = self.file.display().to_string();
+        let mut track = match &s.track {
+            Some(t) => TrackFile::read_route(self.base_dir().join(t), s.route).map_err(|e| {
+                ScenarioError::Track {
+                    scenario: scen.clone(),
+                    source: Box::new(e),
+                }
+            })?,
+            None => Track::straight(Level),
+        };
+        match s.rails {
+            RailsChoice::TrackFile => {}
+            RailsChoice::Rigid => track.flexible = None,
+            RailsChoice::Flexible => {
+                if track.flexible.is_none() {
+                    track.flexible = Some(FlexibleTrackConfig::default());
+                }
+            }
+        }
+        let end = s.start_m + self.distance_m();
+        if end > track.alignment.length_m() - 40.0 {
+            return Err(ScenarioError::Invalid {
+                file: scen,
+                line: 0,
+                problem: format!(
+                    "the run ends at {end:.1} m, beyond the track (length {:.1} m, less 40 m for the vehicle and the rail window)",
+                    track.alignment.length_m()
+                ),
+                value: format!("start_m + distance = {end}"),
+            });
+        }
+        if let Some(irr) = &s.irregularities {
+            // from the front axle's start: every wheel starts on the design geometry
+            let front = self
+                .vehicle
+                .wheelsets
+                .iter()
+                .map(|w| self.vehicle.bodies[w.body].pose.translation.x)
+                .fold(0.0f64, f64::max);
+            let from = s.start_m + front;
+            let to = end + front + 20.0;
+            let built = Irregularity::build(irr, from, to, self.base_dir()).map_err(|source| {
+                ScenarioError::Irregularity {
+                    scenario: scen.clone(),
+                    source,
+                }
+            })?;
+            track = track.with_irregularity(built);
+        }
+        Ok(track)
+    }
+
+    /// Runs the scenario and writes its results into `out_dir` (created if needed):
+    /// `wheels.csv`, `summary.json` and, unless switched off, the plots `normal_force.png`,
+    /// `contact_ellipse.png` and `peak_pressure.png`. `progress` is called every 400 steps.
+    pub fn run(
+        &self,
+        out_dir: &Path,
+        mut progress: impl FnMut(Progress),
+    ) -> Result<Summary, ScenarioError> {
+        let s = &self.spec;
+        crate::app::output::create_dir(out_dir)?;
+        let track = self.build_track()?;
+        let rails = if track.flexible.is_some() {
+            "flexible"
+        } else {
+            "rigid"
+        };
+        let mut world = self.world(track)?;
+        let h = world
+            .add_vehicle(
+                &self.vehicle,
+                VehiclePlacement::at_m(s.start_m)
+                    .speed_m_s(s.speed_kmh / 3.6)
+                    .without_colliders(),
+            )
+            .map_err(|e| self.sim_error(e))?;
+        let mut rec = self.recorder(&world, h, out_dir)?;
+        let wall = Instant::now();
+        world
+            .run_until(self.duration_s(), |w| rec.observe(w, h, &wall, &mut progress))
+            .map_err(|e| self.sim_error(e))?;
+        std::mem::replace(&mut rec.result, Ok(()))?;
+        let wall_s = wall.elapsed().as_secs_f64();
+        let simulated_s = world.time_s();
+        let wheels = rec.wheel_summaries();
+        let Recorder {
+            csv,
+            plot,
+            step,
+            names,
+            plot_wheelset,
+            ..
+        } = rec;
+        csv.finish()?;
+        let summary = Summary {
+            scenario: self.name.clone(),
+            realtime_factor: simulated_s / wall_s.max(1e-9),
+            simulated_s,
+            wall_s,
+            speed_kmh: s.speed_kmh,
+            distance_m: self.distance_m(),
+            dt_s: s.dt_s,
+            steps: step,
+            rails: rails.into(),
+            wheels,
+        };
+        if s.output.plots {
+            self.plots(out_dir, &names[plot_wheelset], &plot)?;
+        }
+        let json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError::Io {
+            file: out_dir.join("summary.json").display().to_string(),
+            source: std::io::Error::other(e),
+        })?;
+        write_atomic(&out_dir.join("summary.json"), json.as_bytes())?;
+        Ok(summary)
+    }
+
+    fn sim_error(&self, e: SimError) -> ScenarioError {
+        ScenarioError::Sim {
+            scenario: self.name.clone(),
+            source: Box::new(e),
+        }
+    }
+
+    /// The world on `track` with the scenario's contact model and time step.
+    fn world(&self, track: Track) -> Result<RailWorld, ScenarioError> {
+        let s = &self.spec;
+        let tangential = match s.tangential {
+            Tangential::KalkerShe => TangentialModel::ShenHedrickElkins,
+            Tangential::Fastsim => TangentialModel::Fastsim {
+                strips: s.fastsim_points,
+                points: s.fastsim_points,
+            },
+        };
+        let patches = if s.zone_patches {
+            PatchModel::Zones
+        } else {
+            PatchModel::Points
+        };
+        let contact = ContactModel::default()
+            .with_friction(s.friction)
+            .with_conformal(s.conformal_contact.then(ConformalContact::default))
+            .with_patches(patches)
+            .with_tangential(tangential);
+        let system = RailSystem::builder(track).contact(contact).build();
+        RailWorld::from_system(system, s.dt_s).map_err(|e| self.sim_error(e))
+    }
+
+    /// The vehicle's contact wheelsets front first: (index among them, model body).
+    fn front_first(
+        &self,
+        world: &RailWorld,
+        h: VehicleHandle,
+    ) -> Result<Vec<(usize, usize)>, ScenarioError> {
+        let veh = world
+            .rail
+            .vehicle(h)
+            .ok_or_else(|| self.sim_error(SimError::NoSuchVehicle(h)))?;
+        let ws = veh.contact_wheelsets();
+        let mut order: Vec<usize> = (0..ws.len()).collect();
+        order.sort_by(|&a, &b| ws[b].station_m().total_cmp(&ws[a].station_m()));
+        Ok(order.into_iter().map(|i| (i, ws[i].model_body())).collect())
+    }
+
+    /// The recorder of a run: wheel ids front wheelset first, the CSV opened.
+    fn recorder(
+        &self,
+        world: &RailWorld,
+        h: VehicleHandle,
+        out_dir: &Path,
+    ) -> Result<Recorder, ScenarioError> {
+        let s = &self.spec;
+        let front_first = self.front_first(world, h)?;
+        let names: Vec<String> = front_first
+            .iter()
+            .map(|&(_, b)| self.vehicle.bodies[b].name.clone())
+            .collect();
+        Ok(Recorder {
+            order: front_first.iter().map(|&(i, _)| i).collect(),
+            stats: vec![Default::default(); names.len()],
+            names,
+            csv: CsvWriter::create(&out_dir.join("wheels.csv"))?,
+            every: ((s.output.sample_interval_s / s.dt_s).round() as u64).max(1),
+            plot_wheelset: s.output.plot_wheelset - 1,
+            plot: [Vec::new(), Vec::new()],
+            step: 0,
+            result: Ok(()),
+            start_m: s.start_m,
+            total_m: self.distance_m(),
+            friction: s.friction,
+            wear: s.wear,
+            record_from_m: s.output.record_from_m,
+        })
+    }
+
+    fn plots(
+        &self,
+        out_dir: &Path,
+        wheelset: &str,
+        plot: &[Vec<PlotRow>; 2],
+    ) -> Result<(), ScenarioError> {
+        let col = |k: usize, c: usize, scale: f64| -> Vec<(f64, f64)> {
+            plot[k].iter().map(|r| (r[0], r[c] * scale)).collect()
+        };
+        let title = |what: &str| {
+            format!(
+                "{}: {what}, {wheelset}, {:.0} km/h",
+                self.name, self.spec.speed_kmh
+            )
+        };
+        let (nl, nr) = (col(0, 1, 1e-3), col(1, 1, 1e-3));
+        line_chart(
+            &out_dir.join("normal_force.png"),
+            &title("normal force"),
+            "distance run [m]",
+            "normal force [kN]",
+            &[
+                Series {
+                    label: "left wheel",
+                    points: &nl,
+                },
+                Series {
+                    label: "right wheel",
+                    points: &nr,
+                },
+            ],
+        )?;
+        let (al, bl, ar, br) = (
+            col(0, 2, 1e3),
+            col(0, 3, 1e3),
+            col(1, 2, 1e3),
+            col(1, 3, 1e3),
+        );
+        line_chart(
+            &out_dir.join("contact_ellipse.png"),
+            &title("contact ellipse semi-axes"),
+            "distance run [m]",
+            "semi-axis [mm]",
+            &[
+                Series {
+                    label: "a, left (rolling direction)",
+                    points: &al,
+                },
+                Series {
+                    label: "b, left (lateral)",
+                    points: &bl,
+                },
+                Series {
+                    label: "a, right",
+                    points: &ar,
+                },
+                Series {
+                    label: "b, right",
+                    points: &br,
+                },
+            ],
+        )?;
+        let (pl, pr) = (col(0, 4, 1e-6), col(1, 4, 1e-6));
+        line_chart(
+            &out_dir.join("peak_pressure.png"),
+            &title("Hertz peak pressure"),
+            "distance run [m]",
+            "p0 [MPa]",
+            &[
+                Series {
+                    label: "left wheel",
+                    points: &pl,
+                },
+                Series {
+                    label: "right wheel",
+                    points: &pr,
+                },
+            ],
+        )?;
+        Ok(())
+    }
+}
