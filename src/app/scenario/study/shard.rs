@@ -1,0 +1,121 @@
+//! Shards of a study for a batch scheduler, and joining their results.
+
+use std::path::{Path, PathBuf};
+
+use super::StudyResult;
+use crate::app::output::{write_atomic, OutputError};
+use crate::app::scenario::ScenarioError;
+
+/// A shard `I/N`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// 1-based shard number.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `I/N`.
+    pub fn parse(s: &str) -> Result<Self, ScenarioError> {
+        let bad = || ScenarioError::Invalid {
+            file: "--shard".into(),
+            line: 0,
+            problem: "expected I/N with 1 ≤ I ≤ N".into(),
+            value: s.into(),
+        };
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (i, n): (usize, usize) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if i == 0 || n == 0 || i > n {
+            return Err(bad());
+        }
+        Ok(Self { index: i, count: n })
+    }
+
+    pub(super) fn file_name(self) -> String {
+        format!("study_shard_{}_of_{}.json", self.index, self.count)
+    }
+}
+
+/// Joins the shard files in `out_dir` into `study.json` when all shards of some count N are
+/// there; returns the joined result, or `None` when shards are missing.
+pub fn merge(
+    out_dir: &Path,
+    study_name: Option<&str>,
+) -> Result<Option<StudyResult>, ScenarioError> {
+    let read_err = |p: &Path, e: String| ScenarioError::Invalid {
+        file: p.display().to_string(),
+        line: 0,
+        problem: format!("not a shard result: {e}"),
+        value: String::new(),
+    };
+    let entries = std::fs::read_dir(out_dir).map_err(|source| ScenarioError::Io {
+        file: out_dir.display().to_string(),
+        source,
+    })?;
+    let mut shards: Vec<(Shard, PathBuf)> = Vec::new();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name
+            .strip_prefix("study_shard_")
+            .and_then(|r| r.strip_suffix(".json"))
+        else {
+            continue;
+        };
+        let Some((i, n)) = rest.split_once("_of_") else {
+            continue;
+        };
+        if let (Ok(index), Ok(count)) = (i.parse(), n.parse()) {
+            shards.push((Shard { index, count }, e.path()));
+        }
+    }
+    let Some(count) = shards.iter().map(|s| s.0.count).max() else {
+        return Ok(None);
+    };
+    let mut parts: Vec<StudyResult> = Vec::new();
+    for i in 1..=count {
+        let Some((_, p)) = shards.iter().find(|s| s.0.count == count && s.0.index == i) else {
+            return Ok(None);
+        };
+        let text = std::fs::read_to_string(p).map_err(|source| ScenarioError::Io {
+            file: p.display().to_string(),
+            source,
+        })?;
+        let r: StudyResult = serde_json::from_str(&text).map_err(|e| read_err(p, e.to_string()))?;
+        if let Some(name) = study_name.filter(|n| *n != r.study) {
+            return Err(read_err(
+                p,
+                format!("it belongs to study `{}`, not `{name}`", r.study),
+            ));
+        }
+        parts.push(r);
+    }
+    let mut joined = StudyResult {
+        study: parts[0].study.clone(),
+        total_cases: parts[0].total_cases,
+        shard: None,
+        wall_s: parts.iter().map(|p| p.wall_s).sum(),
+        cases: parts.iter().flat_map(|p| p.cases.clone()).collect(),
+        ellipse: parts.iter().flat_map(|p| p.ellipse.clone()).collect(),
+        switch_pressure: parts
+            .iter()
+            .flat_map(|p| p.switch_pressure.clone())
+            .collect(),
+    };
+    joined.cases.sort_by_key(|c| c.index);
+    write_study(out_dir, &joined, "study.json")?;
+    Ok(Some(joined))
+}
+
+pub(super) fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
+    let path = out_dir.join(name);
+    let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Io {
+        file: path.display().to_string(),
+        source: std::io::Error::other(e),
+    })?;
+    write_atomic(&path, json.as_bytes())?;
+    Ok(())
+}

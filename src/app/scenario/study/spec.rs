@@ -1,0 +1,208 @@
+//! The contents of a study file: its cases, the `[ellipse]` sweep and the
+//! `[switch_pressure]` maps, and their checks.
+
+use std::path::{Path, PathBuf};
+
+use crate::app::scenario::ScenarioError;
+use crate::track::file::line_of;
+
+/// One case of a study file.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Name: the directory of its results.
+    pub name: String,
+    /// Scenario file, relative to the study file.
+    pub scenario: PathBuf,
+    /// Speed instead of the scenario's [km/h].
+    #[serde(default)]
+    pub speed_kmh: Option<f64>,
+    /// Distance instead of the scenario's \[m\].
+    #[serde(default)]
+    pub distance_m: Option<f64>,
+}
+
+/// The `[ellipse]` table: the contact ellipse of S1002 on 60E1 1:40 (standard gauge,
+/// flange-back 1.360 m, wheel radius 0.43 m) under vertical wheel loads, against the lateral
+/// shift of the wheelset.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EllipseSpec {
+    /// Vertical loads per wheel \[N\].
+    pub loads_n: Vec<f64>,
+    /// Largest lateral shift \[m\] (default 0.008).
+    #[serde(default = "default_shift_max")]
+    pub shift_max_m: f64,
+    /// Shift step \[m\] (default 0.0005).
+    #[serde(default = "default_shift_step")]
+    pub shift_step_m: f64,
+}
+
+fn default_shift_max() -> f64 {
+    0.008
+}
+fn default_shift_step() -> f64 {
+    0.0005
+}
+
+/// The `[switch_pressure]` table: the contact on a switch blade on elastic half-spaces (the
+/// seed's Figs 12–13), S1002 on a blade section cut from 60E1 1:40 (the other wheel on 60E1).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwitchPressureSpec {
+    /// Vertical loads per wheel \[N\].
+    pub loads_n: Vec<f64>,
+    /// Top width of the blade from the gauge point \[m\] (default 0.025).
+    #[serde(default = "default_blade_width")]
+    pub top_width_m: f64,
+    /// Lateral shift of the wheelset towards the blade \[m\] (default 0.003).
+    #[serde(default = "default_blade_shift")]
+    pub shift_m: f64,
+    /// Element size \[m\] (default 2e-4).
+    #[serde(default = "default_grid")]
+    pub grid_m: f64,
+}
+
+fn default_blade_width() -> f64 {
+    0.025
+}
+fn default_blade_shift() -> f64 {
+    0.003
+}
+fn default_grid() -> f64 {
+    2e-4
+}
+
+/// A study file.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// Name (default: the file name).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The runs.
+    #[serde(default, rename = "case")]
+    pub cases: Vec<CaseSpec>,
+    /// The contact-ellipse sweep.
+    #[serde(default)]
+    pub ellipse: Option<EllipseSpec>,
+    /// The switch-blade pressure maps.
+    #[serde(default)]
+    pub switch_pressure: Option<SwitchPressureSpec>,
+}
+
+/// An error naming the file and the line of `key`.
+pub(super) fn invalid(file: &Path, text: &str, key: &str, problem: String, value: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        file: file.display().to_string(),
+        line: line_of(text, key, 0),
+        problem,
+        value,
+    }
+}
+
+/// Checks every value of a study file (`text`, read from `path`).
+pub(super) fn check(spec: &StudySpec, path: &Path, text: &str) -> Result<(), ScenarioError> {
+    let mut seen = std::collections::HashSet::new();
+    for c in &spec.cases {
+        let ok = !c.name.is_empty()
+            && c.name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
+        if !ok || !seen.insert(c.name.clone()) {
+            return Err(invalid(
+                path,
+                text,
+                "name",
+                "case names must be unique and made of letters, digits, _ and -".into(),
+                c.name.clone(),
+            ));
+        }
+        if let Some(v) = c.speed_kmh.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(invalid(
+                path,
+                text,
+                "speed_kmh",
+                "speed_kmh must be positive".into(),
+                v.to_string(),
+            ));
+        }
+        if let Some(v) = c.distance_m.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(invalid(
+                path,
+                text,
+                "distance_m",
+                "distance_m must be positive".into(),
+                v.to_string(),
+            ));
+        }
+    }
+    if let Some(e) = &spec.ellipse {
+        if let Some(&l) = e.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+            return Err(invalid(
+                path,
+                text,
+                "loads_n",
+                "loads must be positive".into(),
+                l.to_string(),
+            ));
+        }
+        if !(e.shift_max_m.is_finite() && e.shift_max_m >= 0.0 && e.shift_max_m < 0.02) {
+            return Err(invalid(
+                path,
+                text,
+                "shift_max_m",
+                "shift_max_m must be in [0, 0.02) m".into(),
+                e.shift_max_m.to_string(),
+            ));
+        }
+        if !(e.shift_step_m.is_finite() && e.shift_step_m > 1e-5) {
+            return Err(invalid(
+                path,
+                text,
+                "shift_step_m",
+                "shift_step_m must be above 1e-5 m".into(),
+                e.shift_step_m.to_string(),
+            ));
+        }
+    }
+    if let Some(sp) = &spec.switch_pressure {
+        if let Some(&l) = sp.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+            return Err(invalid(
+                path,
+                text,
+                "loads_n",
+                "loads must be positive".into(),
+                l.to_string(),
+            ));
+        }
+        if !(sp.top_width_m.is_finite() && sp.top_width_m > 0.002 && sp.top_width_m < 0.08) {
+            return Err(invalid(
+                path,
+                text,
+                "top_width_m",
+                "top_width_m must be in (0.002, 0.08) m".into(),
+                sp.top_width_m.to_string(),
+            ));
+        }
+        if !(sp.shift_m.is_finite() && sp.shift_m.abs() < 0.02) {
+            return Err(invalid(
+                path,
+                text,
+                "shift_m",
+                "shift_m must be within ±0.02 m".into(),
+                sp.shift_m.to_string(),
+            ));
+        }
+        if !(sp.grid_m.is_finite() && (2e-5..=2e-3).contains(&sp.grid_m)) {
+            return Err(invalid(
+                path,
+                text,
+                "grid_m",
+                "grid_m must be in [2e-5, 2e-3] m".into(),
+                sp.grid_m.to_string(),
+            ));
+        }
+    }
+    Ok(())
+}
