@@ -1,0 +1,273 @@
+//! Statistics of the wheels' signals, accumulated one sample at a time, and `summary.json`.
+
+use super::{side_name, WheelSample};
+use crate::contact::geometry::Side;
+
+/// Minimum, maximum, mean and the mean of the five largest peaks of a signal, accumulated one
+/// value at a time in constant memory.
+///
+/// The "five largest values" of the seed are read off a force graph: the five highest peaks.
+/// Here a peak is the maximum of one excursion of the signal above its running mean (the mean
+/// of the samples so far): from an upward crossing of the mean to the next downward one, so
+/// ripple on one peak counts once. The mean is over the five largest peaks (over all the peaks
+/// when there are fewer than five, and the maximum when the signal has none).
+#[derive(Clone, Debug)]
+pub struct SignalStats {
+    n: u64,
+    sum: f64,
+    min: f64,
+    max: f64,
+    /// The maximum of the excursion above the mean in progress.
+    excursion: Option<f64>,
+    peaks: Vec<f64>,
+}
+
+impl Default for SignalStats {
+    fn default() -> Self {
+        Self {
+            n: 0,
+            sum: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            excursion: None,
+            peaks: Vec::with_capacity(6),
+        }
+    }
+}
+
+/// Summary statistics of a signal (a `summary.json` contract object).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Stats {
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Mean of the five largest peaks.
+    pub mean_of_5_largest: f64,
+}
+
+impl SignalStats {
+    /// Adds a value.
+    pub fn push(&mut self, v: f64) {
+        let mean = if self.n == 0 {
+            v
+        } else {
+            self.sum / self.n as f64
+        };
+        self.n += 1;
+        self.sum += v;
+        self.min = self.min.min(v);
+        self.max = self.max.max(v);
+        if v > mean {
+            self.excursion = Some(self.excursion.map_or(v, |m| m.max(v)));
+        } else if let Some(peak) = self.excursion.take() {
+            self.add_peak(peak);
+        }
+    }
+
+    fn add_peak(&mut self, peak: f64) {
+        self.peaks.push(peak);
+        self.peaks.sort_by(|x, y| y.total_cmp(x));
+        self.peaks.truncate(5);
+    }
+
+    /// The statistics so far (zeros when empty).
+    pub fn stats(&self) -> Stats {
+        if self.n == 0 {
+            return Stats::default();
+        }
+        // an excursion still open at the end counts as a peak
+        let mut peaks = self.peaks.clone();
+        if let Some(p) = self.excursion {
+            peaks.push(p);
+            peaks.sort_by(|x, y| y.total_cmp(x));
+            peaks.truncate(5);
+        }
+        let top = if peaks.is_empty() {
+            self.max
+        } else {
+            peaks.iter().sum::<f64>() / peaks.len() as f64
+        };
+        Stats {
+            min: self.min,
+            max: self.max,
+            mean: self.sum / self.n as f64,
+            mean_of_5_largest: top,
+        }
+    }
+}
+
+/// Accumulated statistics of one wheel.
+#[derive(Clone, Debug, Default)]
+pub struct WheelStats {
+    /// Normal force \[N\].
+    pub normal_force: SignalStats,
+    /// Q \[N\].
+    pub vertical_force: SignalStats,
+    /// Y \[N\].
+    pub lateral_force: SignalStats,
+    /// Y/Q.
+    pub y_q: SignalStats,
+    /// Y/Q over Nadal's limit.
+    pub derailment_ratio: SignalStats,
+    /// ΔQ/Q₀.
+    pub delta_q_q: SignalStats,
+    /// Semi-axis a of the most loaded patch \[m\].
+    pub a: SignalStats,
+    /// Semi-axis b of the most loaded patch \[m\].
+    pub b: SignalStats,
+    /// Peak pressure of the most loaded patch \[Pa\].
+    pub p0: SignalStats,
+    /// Wear number summed over the patches \[N\].
+    pub wear_number: SignalStats,
+    /// Archard wear rate summed over the patches [m³/m].
+    pub archard: SignalStats,
+    /// Steps with the wheel lifted (no contact).
+    pub lifted_steps: u64,
+}
+
+impl WheelStats {
+    /// Adds one sample.
+    pub fn push(&mut self, s: &WheelSample) {
+        self.normal_force.push(s.normal_force_n);
+        self.vertical_force.push(s.vertical_force_n);
+        self.lateral_force.push(s.lateral_force_n);
+        self.y_q.push(s.y_q);
+        if s.nadal_limit.is_finite() && s.nadal_limit > 0.0 {
+            self.derailment_ratio.push(s.y_q / s.nadal_limit);
+        }
+        self.delta_q_q.push(s.delta_q_q);
+        let (a, b, p0) = s.main_patch();
+        self.a.push(a);
+        self.b.push(b);
+        self.p0.push(p0);
+        self.wear_number
+            .push(s.patches.iter().map(|p| p.wear_number_n).sum());
+        self.archard
+            .push(s.patches.iter().map(|p| p.archard_m3_per_m).sum());
+        if s.patches.is_empty() {
+            self.lifted_steps += 1;
+        }
+    }
+}
+
+/// One wheel's entry in `summary.json` (contract: `id`, `side`, `normal_force_n`; the other
+/// fields are additions).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WheelSummary {
+    /// Wheel id: `<wheelset link>_<side>`.
+    pub id: String,
+    /// `left` or `right`.
+    pub side: String,
+    /// Wheelset link name.
+    pub wheelset: String,
+    /// Normal force (sum over the wheel's patches) \[N\].
+    pub normal_force_n: Stats,
+    /// Vertical force Q \[N\].
+    pub vertical_force_n: Stats,
+    /// Lateral force Y, positive towards the track centre \[N\].
+    pub lateral_force_n: Stats,
+    /// Y/Q.
+    pub y_q: Stats,
+    /// Largest Y/Q over Nadal's limit at the same instant (derailment at ≥ 1).
+    pub nadal_ratio_max: f64,
+    /// Wheel unloading ΔQ/Q₀.
+    pub delta_q_q: Stats,
+    /// Semi-axis a of the most loaded patch \[m\].
+    pub a_m: Stats,
+    /// Semi-axis b of the most loaded patch \[m\].
+    pub b_m: Stats,
+    /// Hertz peak pressure of the most loaded patch \[Pa\].
+    pub p0_pa: Stats,
+    /// Wear number Tγ summed over the patches \[N\].
+    pub wear_number_n: Stats,
+    /// Archard wear rate summed over the patches [m³ per m rolled].
+    pub archard_m3_per_m: Stats,
+    /// Fraction of the steps with the wheel lifted.
+    pub lifted_fraction: f64,
+}
+
+impl WheelSummary {
+    /// The summary of one wheel's statistics.
+    pub fn new(wheelset: &str, side: Side, s: &WheelStats) -> Self {
+        let side = side_name(side);
+        let n = s.normal_force.n.max(1) as f64;
+        Self {
+            id: format!("{wheelset}_{side}"),
+            side: side.into(),
+            wheelset: wheelset.into(),
+            normal_force_n: s.normal_force.stats(),
+            vertical_force_n: s.vertical_force.stats(),
+            lateral_force_n: s.lateral_force.stats(),
+            y_q: s.y_q.stats(),
+            nadal_ratio_max: s.derailment_ratio.stats().max.max(0.0),
+            delta_q_q: s.delta_q_q.stats(),
+            a_m: s.a.stats(),
+            b_m: s.b.stats(),
+            p0_pa: s.p0.stats(),
+            wear_number_n: s.wear_number.stats(),
+            archard_m3_per_m: s.archard.stats(),
+            lifted_fraction: s.lifted_steps as f64 / n,
+        }
+    }
+}
+
+/// `summary.json` (contract: `realtime_factor`, `simulated_s`, `wheels`; the other fields are
+/// additions).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Simulated seconds per wall-clock second of the stepping loop (one core).
+    pub realtime_factor: f64,
+    /// Simulated time \[s\].
+    pub simulated_s: f64,
+    /// Wall-clock time of the stepping loop \[s\].
+    pub wall_s: f64,
+    /// Forward speed [km/h].
+    pub speed_kmh: f64,
+    /// Distance run by the vehicle \[m\].
+    pub distance_m: f64,
+    /// Time step \[s\].
+    pub dt_s: f64,
+    /// Number of steps.
+    pub steps: u64,
+    /// Rails: `rigid` or `flexible`.
+    pub rails: String,
+    /// Every wheel, front wheelset first, left before right.
+    pub wheels: Vec<WheelSummary>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn five_largest_peaks_not_samples() {
+        let mut s = SignalStats::default();
+        // a rippled peak of 10 (local maxima 10 and 9.99 on it) and peaks 9, 8, 7, 6, 5
+        for v in [
+            0.0, 9.9, 10.0, 9.95, 9.99, 9.9, 0.0, 9.0, 0.0, 8.0, 0.0, 7.0, 0.0, 6.0, 0.0, 5.0, 0.0,
+        ] {
+            s.push(v);
+        }
+        let st = s.stats();
+        assert_eq!(st.max, 10.0);
+        assert!((st.mean_of_5_largest - (10.0 + 9.0 + 8.0 + 7.0 + 6.0) / 5.0).abs() < 1e-12);
+        // a constant signal has no excursion: the maximum
+        let mut m = SignalStats::default();
+        for _ in 0..3 {
+            m.push(3.0);
+        }
+        assert_eq!(m.stats().mean_of_5_largest, 3.0);
+        // a rising signal: one excursion, open at the end
+        let mut r = SignalStats::default();
+        for v in [1.0, 2.0, 3.0] {
+            r.push(v);
+        }
+        assert_eq!(r.stats().mean_of_5_largest, 3.0);
+        assert_eq!(SignalStats::default().stats(), Stats::default());
+    }
+}

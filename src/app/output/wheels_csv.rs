@@ -1,0 +1,196 @@
+//! `wheels.csv`: one row per wheel and sample, written to a hidden temporary file and renamed
+//! into place when complete.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use super::{io_err, side_name, temporary_path, OutputError, WheelSample};
+use crate::contact::geometry::Side;
+
+/// Maximum number of patches per wheel written to `wheels.csv`.
+pub const CSV_PATCHES: usize = 4;
+
+/// The `wheels.csv` writer: one row per wheel and sample, the wheel's quantities and up to
+/// [`CSV_PATCHES`] patches (`p1_…`, `p2_…`; empty cells where the wheel has fewer).
+///
+/// Columns: `time_s, distance_m, wheel, wheelset, side, station_m, n_patches, normal_force_n,
+/// vertical_force_n, lateral_force_n, y_q, nadal_limit, delta_q_q, rail_deflection_m,
+/// rail_lateral_deflection_m`, then for each patch `rail` (stock or blade), `normal_force_n,
+/// creep_force_x_n, creep_force_y_n, spin_moment_nm, a_m, b_m, p0_pa, contact_angle_rad,
+/// rolling_radius_m, y_wheel_m` (wheel profile coordinate from the tread datum), `y_rail_m`
+/// (rail profile coordinate), `y_track_m` (lateral position in the track frame),
+/// `creepage_x, creepage_y, spin_1pm, wear_number_n, archard_m3_per_m`. `distance_m` is
+/// the distance run by the vehicle; `station_m` that of the wheel's axle.
+pub struct CsvWriter {
+    path: PathBuf,
+    tmp: PathBuf,
+    writer: csv::Writer<BufWriter<File>>,
+    buf: String,
+}
+
+const PATCH_COLUMNS: [&str; 18] = [
+    "rail",
+    "normal_force_n",
+    "creep_force_x_n",
+    "creep_force_y_n",
+    "spin_moment_nm",
+    "a_m",
+    "b_m",
+    "p0_pa",
+    "contact_angle_rad",
+    "rolling_radius_m",
+    "y_wheel_m",
+    "y_rail_m",
+    "y_track_m",
+    "creepage_x",
+    "creepage_y",
+    "spin_1pm",
+    "wear_number_n",
+    "archard_m3_per_m",
+];
+
+impl CsvWriter {
+    /// Opens the temporary file for `path` and writes the header.
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        let tmp = temporary_path(path);
+        let f = File::create(&tmp).map_err(io_err(&tmp))?;
+        let mut writer = csv::Writer::from_writer(BufWriter::new(f));
+        let mut header: Vec<String> = [
+            "time_s",
+            "distance_m",
+            "wheel",
+            "wheelset",
+            "side",
+            "station_m",
+            "n_patches",
+            "normal_force_n",
+            "vertical_force_n",
+            "lateral_force_n",
+            "y_q",
+            "nadal_limit",
+            "delta_q_q",
+            "rail_deflection_m",
+            "rail_lateral_deflection_m",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for i in 1..=CSV_PATCHES {
+            header.extend(PATCH_COLUMNS.iter().map(|c| format!("p{i}_{c}")));
+        }
+        writer.write_record(&header).map_err(|e| csv_err(&tmp, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            writer,
+            buf: String::with_capacity(32),
+        })
+    }
+
+    /// Writes one wheel's row.
+    pub fn row(
+        &mut self,
+        time_s: f64,
+        distance_m: f64,
+        id: &str,
+        wheelset: &str,
+        side: Side,
+        s: &WheelSample,
+    ) -> Result<(), OutputError> {
+        use std::fmt::Write as _;
+        // one reused buffer, fields written straight to the CSV writer (no allocation a field)
+        let tmp = self.tmp.clone();
+        let (w, buf) = (&mut self.writer, &mut self.buf);
+        let mut field = |text: std::fmt::Arguments<'_>| -> Result<(), OutputError> {
+            buf.clear();
+            let _ = buf.write_fmt(text);
+            w.write_field(buf.as_bytes()).map_err(|e| csv_err(&tmp, e))
+        };
+        field(format_args!("{time_s:.6}"))?;
+        field(format_args!("{distance_m:.6}"))?;
+        field(format_args!("{id}"))?;
+        field(format_args!("{wheelset}"))?;
+        field(format_args!("{}", side_name(side)))?;
+        field(format_args!("{:.6}", s.station_m))?;
+        field(format_args!("{}", s.patches.len()))?;
+        for v in [
+            s.normal_force_n,
+            s.vertical_force_n,
+            s.lateral_force_n,
+            s.y_q,
+        ] {
+            field(format_args!("{v:.6e}"))?;
+        }
+        if s.nadal_limit.is_finite() {
+            field(format_args!("{:.6e}", s.nadal_limit))?;
+        } else {
+            field(format_args!(""))?;
+        }
+        for v in [
+            s.delta_q_q,
+            s.rail_deflection_m,
+            s.rail_lateral_deflection_m,
+        ] {
+            field(format_args!("{v:.6e}"))?;
+        }
+        for i in 0..CSV_PATCHES {
+            match s.patches.get(i) {
+                Some(p) => {
+                    let q = &p.patch;
+                    field(format_args!("{}", p.rail.name()))?;
+                    for v in [
+                        q.normal_force_n,
+                        q.creep.fx_n,
+                        q.creep.fy_n,
+                        q.creep.mz_nm,
+                        q.hertz.a_m,
+                        q.hertz.b_m,
+                        q.hertz.p0_pa,
+                        q.point.contact_angle_rad,
+                        q.point.rolling_radius_m,
+                        q.point.s_wheel_m,
+                        q.point.y_rail_m,
+                        q.point.y_track_m,
+                        q.creepage.longitudinal,
+                        q.creepage.lateral,
+                        q.creepage.spin_1pm,
+                        p.wear_number_n,
+                        p.archard_m3_per_m,
+                    ] {
+                        field(format_args!("{v:.6e}"))?;
+                    }
+                }
+                None => {
+                    for _ in 0..PATCH_COLUMNS.len() {
+                        field(format_args!(""))?;
+                    }
+                }
+            }
+        }
+        self.writer
+            .write_record(None::<&[u8]>)
+            .map_err(|e| csv_err(&self.tmp, e))
+    }
+
+    /// Flushes and renames the file into place.
+    pub fn finish(self) -> Result<(), OutputError> {
+        let tmp = self.tmp.clone();
+        let inner = self
+            .writer
+            .into_inner()
+            .map_err(|e| csv_err(&tmp, e.into_error().into()))?;
+        let f = inner
+            .into_inner()
+            .map_err(|e| io_err(&tmp)(e.into_error()))?;
+        f.sync_all().map_err(io_err(&tmp))?;
+        std::fs::rename(&tmp, &self.path).map_err(io_err(&self.path))
+    }
+}
+
+fn csv_err(path: &Path, e: csv::Error) -> OutputError {
+    OutputError::Io {
+        file: path.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
