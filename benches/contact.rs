@@ -8,8 +8,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rapier3d_f64::math::Vector;
 use rapier_rail::contact::geometry::{self, ContactTracker, PlacedRail, Side, Wheel, WheelsetPose};
 use rapier_rail::contact::{ContactModel, WheelsetMotion};
-use rapier_rail::profile::{RailProfile, WheelProfile};
 use rapier_rail::prelude::*;
+use rapier_rail::profile::{RailProfile, WheelProfile};
 
 fn bench(c: &mut Criterion) {
     let rail = RailProfile::e60e1().inclined_by((1.0f64 / 40.0).atan());
@@ -31,7 +31,11 @@ fn bench(c: &mut Criterion) {
     // simulation's default)
     for (name, zones) in [("points", false), ("zone patches", true)] {
         let mut model = model.clone();
-        model = model.with_patches(if zones { PatchModel::Zones } else { PatchModel::Points });
+        model = model.with_patches(if zones {
+            PatchModel::Zones
+        } else {
+            PatchModel::Points
+        });
         let mut k = 0u64;
         let mut tracker = ContactTracker::default();
         g.bench_function(

@@ -7,11 +7,11 @@
 //! `cargo bench --bench pressure`. Compare figures of one run with each other.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use rapier_rail::contact::tangential::fastsim::{forces_on_ellipse, on_grid, Flexibility};
-use rapier_rail::contact::Creepages;
-use rapier_rail::contact::tangential::kalker::coefficients;
 use rapier_rail::contact::normal::half_space::{solve_patch, PressureOptions};
 use rapier_rail::contact::quasi_static::WheelsetOnRails;
+use rapier_rail::contact::tangential::fastsim::{forces_on_ellipse, on_grid, Flexibility};
+use rapier_rail::contact::tangential::kalker::coefficients;
+use rapier_rail::contact::Creepages;
 use rapier_rail::contact::{ContactMaterial, ContactModel, Side, WheelsetPose};
 
 fn bench(c: &mut Criterion) {

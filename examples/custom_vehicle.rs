@@ -75,7 +75,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for (k, side) in ["left", "right"].iter().enumerate() {
             println!(
                 "{name} {side:>5}: static {:8.0} N, over the dip {:8.0} … {:8.0} N",
-                ws.static_wheel_load_n(), r[k].0, r[k].1
+                ws.static_wheel_load_n(),
+                r[k].0,
+                r[k].1
             );
         }
     }

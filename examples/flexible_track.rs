@@ -38,7 +38,11 @@ fn run(flexible: bool, speed_kmh: f64, seconds: f64) -> Run {
     world
         .run_until(seconds, |w| {
             if w.time_s() > 0.5 {
-                if let Some(ws) = w.rail.vehicle(h).and_then(|v| v.contact_wheelsets().first()) {
+                if let Some(ws) = w
+                    .rail
+                    .vehicle(h)
+                    .and_then(|v| v.contact_wheelsets().first())
+                {
                     loads.push(ws.wheel_loads_n()[0]);
                     deflection += ws.rail_deflection(0).vertical_m;
                 }

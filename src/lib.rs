@@ -82,5 +82,5 @@ pub mod prelude {
     pub use crate::suspension::{SpringDamper, SuspensionReading};
     pub use crate::track::flexible::FlexibleTrackConfig;
     pub use crate::track::{CosineDip, Level, Track, VerticalGeometry};
-    pub use crate::vehicle::{BodyRole, BodyModel, VehicleError, VehicleModel, WheelsetModel};
+    pub use crate::vehicle::{BodyModel, BodyRole, VehicleError, VehicleModel, WheelsetModel};
 }

@@ -10,8 +10,8 @@ use rapier_rail::contact::geometry::Side;
 use rapier_rail::contact::normal::hertz::HertzGeometry;
 use rapier_rail::contact::quasi_static::{ConicityCurve, Roll, WheelsetOnRails};
 use rapier_rail::contact::ContactModel;
-use rapier_rail::profile::{RailProfile, WheelProfile};
 use rapier_rail::prelude::*;
+use rapier_rail::profile::{RailProfile, WheelProfile};
 
 /// Complete elliptic integrals by composite Simpson quadrature (independent of the library's
 /// arithmetic–geometric mean).

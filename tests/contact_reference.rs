@@ -7,10 +7,10 @@ mod common;
 use std::path::PathBuf;
 
 use rapier_rail::contact::quasi_static::conicity::RadiusDifference;
-use rapier_rail::profile::{self, FileKind, RailProfile, WheelProfile};
 use rapier_rail::contact::quasi_static::WheelsetOnRails;
 use rapier_rail::contact::tangential::kalker;
 use rapier_rail::contact::ContactModel;
+use rapier_rail::profile::{self, FileKind, RailProfile, WheelProfile};
 
 fn shared(path: &str) -> Option<PathBuf> {
     let p = common::repo("../shared/reference").join(path);

@@ -10,11 +10,11 @@ mod common;
 
 use std::path::PathBuf;
 
-use rapier_rail::profile::curve::Curve;
-use rapier_rail::profile::{RailProfile, WheelProfile};
 use rapier_rail::contact::{
     geometry, PatchModel, PlacedRail, SearchOptions, Side, Wheel, WheelsetPose,
 };
+use rapier_rail::profile::curve::Curve;
+use rapier_rail::profile::{RailProfile, WheelProfile};
 
 fn shared(path: &str) -> Option<PathBuf> {
     let p = common::repo("../shared/reference").join(path);

@@ -1,12 +1,12 @@
 //! FASTSIM against Kalker's linear theory (small creepage), against the friction limit (large
 //! creepage), on half-space pressure grids, and in the time loop.
 
+use rapier_rail::contact::normal::half_space::{solve_normal, GapGrid, PressureOptions};
 use rapier_rail::contact::tangential::fastsim::{
     forces_on_ellipse, on_ellipse, on_grid, Flexibility,
 };
-use rapier_rail::contact::Creepages;
 use rapier_rail::contact::tangential::kalker::{coefficients, creep_forces};
-use rapier_rail::contact::normal::half_space::{solve_normal, GapGrid, PressureOptions};
+use rapier_rail::contact::Creepages;
 use rapier_rail::contact::HertzGeometry;
 
 const G: f64 = 2.1e11 / (2.0 * 1.28);

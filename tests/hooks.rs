@@ -87,7 +87,10 @@ fn without_the_hooks_rapier_would_make_wheel_rail_contacts() {
         .unwrap();
     world.add_rail_colliders(-20.0, 20.0);
     let params = world.physics.integration_parameters;
-    world.rail.before_step(&mut world.physics.bodies, &params).unwrap();
+    world
+        .rail
+        .before_step(&mut world.physics.bodies, &params)
+        .unwrap();
     world.physics.step();
     let n = world
         .physics
@@ -151,7 +154,12 @@ fn user_hooks_wrapped_with_ours_still_fire_and_wheel_rail_pairs_are_still_droppe
     let mut rail = RailSystem::builder(Level).build();
     let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
     let h = rail
-        .insert_vehicle(&model, VehiclePlacement::at_m(0.0).speed_m_s(v), &mut bodies, &mut colliders)
+        .insert_vehicle(
+            &model,
+            VehiclePlacement::at_m(0.0).speed_m_s(v),
+            &mut bodies,
+            &mut colliders,
+        )
         .unwrap();
     rapier_rail::sim::insert_rail_colliders(rail.track(), &mut colliders, -20.0, 40.0, 10.0);
     let cube = bodies.insert(
@@ -176,7 +184,11 @@ fn user_hooks_wrapped_with_ours_still_fire_and_wheel_rail_pairs_are_still_droppe
     );
     let hooks = RailContactHooks::wrap(UserHooks::default());
     let params = rapier_rail::sim::integration_parameters(2.5e-4);
-    let (mut islands, mut bp, mut np) = (IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
+    let (mut islands, mut bp, mut np) = (
+        IslandManager::new(),
+        BroadPhaseBvh::new(),
+        NarrowPhase::new(),
+    );
     let (mut ij, mut mj, mut sb, mut ccd) = (
         ImpulseJointSet::new(),
         MultibodyJointSet::new(),

@@ -248,8 +248,7 @@ fn diverging_outer_wheel(contact: Contact) -> (f64, f64) {
             let ws = &w.rail.vehicle(h).expect("vehicle").contact_wheelsets()[0];
             let d = ws.station_m() - TOE_M;
             if (-5.0..40.0).contains(&d) {
-                let f: f64 = ws.all_patches(1).map(|p| p.normal_force_n)
-                    .sum();
+                let f: f64 = ws.all_patches(1).map(|p| p.normal_force_n).sum();
                 max = max.max(f);
                 if d > 15.0 {
                     sum += f;

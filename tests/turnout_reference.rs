@@ -4,8 +4,8 @@
 
 mod common;
 
-use rapier_rail::profile::RailProfile;
 use rapier_rail::prelude::*;
+use rapier_rail::profile::RailProfile;
 use rapier_rail::track::alignment::Direction;
 use rapier_rail::track::turnout::{BladeRow, Route, Turnout, TurnoutSpec};
 

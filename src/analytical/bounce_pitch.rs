@@ -147,7 +147,10 @@ pub struct BouncePitchMatrices {
 /// Builds M, C, K of equations (2)–(7) (rigid rails: 6 coordinates `u_c, φ_c, u_b1, φ_b1,
 /// u_b2, φ_b2`) or, with a contact stiffness and damping per axle, of (2)–(11) (10 coordinates,
 /// wheelset bounces last).
-pub fn matrices(p: &BouncePitchParameters, contact_per_axle: Option<(f64, f64)>) -> BouncePitchMatrices {
+pub fn matrices(
+    p: &BouncePitchParameters,
+    contact_per_axle: Option<(f64, f64)>,
+) -> BouncePitchMatrices {
     let n = if contact_per_axle.is_some() { 10 } else { 6 };
     let mut m = DMatrix::zeros(n, n);
     for (i, v) in [

@@ -26,10 +26,10 @@
 //! [`bounce_pitch`] gives the seed paper's reduced vertical model (equations (2)–(11)) re-derived in
 //! closed form; [`modes`] the eigenvalues, damping ratios and labels.
 
-pub mod modes;
-pub mod prony;
 mod assembly;
 pub mod bounce_pitch;
+pub mod modes;
+pub mod prony;
 
 pub use modes::Mode;
 

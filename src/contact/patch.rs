@@ -54,6 +54,7 @@ pub struct Patch {
 impl Patch {
     /// Wear number `Tγ = Fx νx + Fy νy` \[N\] (energy dissipated per metre rolled).
     pub fn wear_number_n(&self) -> f64 {
-        (self.creep.fx_n * self.creepage.longitudinal + self.creep.fy_n * self.creepage.lateral).abs()
+        (self.creep.fx_n * self.creepage.longitudinal + self.creep.fy_n * self.creepage.lateral)
+            .abs()
     }
 }

@@ -59,5 +59,4 @@ impl RailProfile {
             gauge_datum_depth_m: self.gauge_datum_depth_m,
         }
     }
-
 }

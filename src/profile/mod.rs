@@ -107,9 +107,6 @@ enum RailSource {
     Points(Vec<(f64, f64)>),
 }
 
-/// EN 13715 S1002 wheel profile, from the standard's piecewise definition (sections A–H:
-
-
 impl WheelProfile {
     /// EN 13715 S1002, from its piecewise definition, on s ∈ [−69.5, 60] mm (the last
     /// half millimetre of the flange back, where the tangent turns vertical, is left out: the
@@ -170,7 +167,6 @@ impl WheelProfile {
         }
     }
 }
-
 
 impl RailProfile {
     /// A rail profile through points `(y, z)` \[m\] (y towards the field side, z up); the origin

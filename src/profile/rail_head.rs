@@ -273,7 +273,6 @@ impl RailProfile {
             gauge_datum_depth_m: 0.0,
         }
     }
-
 }
 
 #[cfg(test)]

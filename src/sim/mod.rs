@@ -7,7 +7,7 @@
 //!   `num_solver_iterations != 1`) and [`RailSystem::after_step`] after it; pass
 //!   [`RailSystem::gravity`] and [`RailSystem::hooks`] (or [`RailContactHooks::wrap`] around
 //!   hooks of your own) to the step.
-//! * [`RailWorld`] owns a rapier [`PhysicsWorld`] and a [`RailSystem`] and steps both.
+//! * [`RailWorld`] owns a rapier [`PhysicsWorld`](rapier3d_f64::pipeline::PhysicsWorld) and a [`RailSystem`] and steps both.
 //!
 //! Rules this module follows (measured on rapier3d-f64 0.36, see the README):
 //! * `num_solver_iterations = 1`: rapier then integrates external forces by exact symplectic
@@ -33,6 +33,7 @@
 
 pub mod colliders;
 pub mod error;
+mod flexible;
 pub mod forces;
 pub mod hooks;
 pub mod monitor;
@@ -42,7 +43,6 @@ pub mod system;
 pub mod vehicle;
 pub mod wheelset;
 pub mod world;
-mod flexible;
 
 pub use colliders::{insert_rail_colliders, vehicle_collision_groups, VEHICLE_GROUP};
 pub use error::SimError;

@@ -35,7 +35,11 @@ impl RailSystem {
             if worst.1 > lim.instability_limit_m || fastest.1 > lim.instability_speed_m_s {
                 return Err(drifted(veh, bodies, t, worst, fastest));
             }
-            if veh.readings.iter().any(|r| !r.force_on_parent_n.is_finite()) {
+            if veh
+                .readings
+                .iter()
+                .any(|r| !r.force_on_parent_n.is_finite())
+            {
                 return Err(SimError::Unstable {
                     time_s: t,
                     x_m: veh.station_m,
@@ -167,7 +171,13 @@ fn drifted(
     let (body, what) = if fastest.1 > lim.instability_speed_m_s {
         (fastest.0, format!("moving at {:.1} m/s relative to the vehicle's nominal motion (limit {:.1} m/s; the fastest body){element}", fastest.1, lim.instability_speed_m_s))
     } else {
-        (worst.0, format!("{:.3} m from its nominal position (limit {:.3} m; the body furthest off){element}", worst.1, lim.instability_limit_m))
+        (
+            worst.0,
+            format!(
+                "{:.3} m from its nominal position (limit {:.3} m; the body furthest off){element}",
+                worst.1, lim.instability_limit_m
+            ),
+        )
     };
     SimError::Unstable {
         time_s: t,

@@ -63,11 +63,13 @@ impl RailSystem {
         if let Some(p) = self.wheel_profiles.get(name) {
             return Ok(p.clone());
         }
-        let p = Arc::new(WheelProfile::load(name).map_err(|source| SimError::WheelProfile {
-            vehicle: model.name.clone(),
-            wheelset: model.bodies[body].name.clone(),
-            source: Box::new(source),
-        })?);
+        let p = Arc::new(
+            WheelProfile::load(name).map_err(|source| SimError::WheelProfile {
+                vehicle: model.name.clone(),
+                wheelset: model.bodies[body].name.clone(),
+                source: Box::new(source),
+            })?,
+        );
         self.wheel_profiles.insert(name.to_string(), p.clone());
         Ok(p)
     }
@@ -109,9 +111,7 @@ impl RailSystem {
             .map_err(failed)?;
             let load = match placement.start {
                 Start::Preloaded => 0.5 * (loads[w].0 + loads[w].1),
-                Start::FreeLength => {
-                    0.5 * model.total_mass_kg() * g / model.wheelsets.len() as f64
-                }
+                Start::FreeLength => 0.5 * model.total_mass_kg() * g / model.wheelsets.len() as f64,
             };
             let c = pair
                 .loaded_contact(0.0, 0.0, load.max(1.0), placement.speed_m_s)
@@ -257,7 +257,8 @@ fn insert_body(
     spin_radius_m: Option<f64>,
     bodies: &mut RigidBodySet,
 ) -> RigidBodyHandle {
-    let mprops = MassProperties::with_inertia_matrix(b.com_local_m, b.mass_kg, b.inertia_local_kg_m2);
+    let mprops =
+        MassProperties::with_inertia_matrix(b.com_local_m, b.mass_kg, b.inertia_local_kg_m2);
     let local = Vector::new(0.0, b.pose.translation.y, b.pose.translation.z + dz);
     let pose = Pose::from_parts(frame.to_world(local), frame.rotation * b.pose.rotation);
     let tangent = frame.rotation * Vector::X;

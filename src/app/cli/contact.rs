@@ -107,7 +107,19 @@ pub fn contact(args: &ContactArgs, json: bool) -> CliResult {
     if json {
         return Ok(serde_json::to_string_pretty(&out)?);
     }
-    let mut t = format!("axle height {:.6} m, roll {:.3e} rad\n{:>6} {:>9} {:>9} {:>8} {:>10} {:>7} {:>7} {:>8}\n", out.axle_height_m, out.roll_rad, "side", "y [mm]", "s [mm]", "γ [deg]", "N [N]", "a [mm]", "b [mm]", "p0 [MPa]");
+    let mut t = format!(
+        "axle height {:.6} m, roll {:.3e} rad\n{:>6} {:>9} {:>9} {:>8} {:>10} {:>7} {:>7} {:>8}\n",
+        out.axle_height_m,
+        out.roll_rad,
+        "side",
+        "y [mm]",
+        "s [mm]",
+        "γ [deg]",
+        "N [N]",
+        "a [mm]",
+        "b [mm]",
+        "p0 [MPa]"
+    );
     for w in &out.wheels {
         for p in &w.patches {
             t.push_str(&format!(

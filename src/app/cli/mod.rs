@@ -214,7 +214,11 @@ fn execute(cli: Cli) -> CliResult {
             no_roll,
             json,
         } => {
-            let roll = if no_roll { Roll::LeftOut } else { Roll::Included };
+            let roll = if no_roll {
+                Roll::LeftOut
+            } else {
+                Roll::Included
+            };
             track::conicity(&pair, roll, json)
         }
         Command::Simulate {

@@ -26,10 +26,7 @@ pub fn track(
         Some("continuous") => config.foundation = FoundationKind::Continuous,
         Some("discrete") => config.foundation = FoundationKind::Discrete,
         Some(other) => {
-            return Err(format!(
-                "--foundation {other}: expected `continuous` or `discrete`"
-            )
-            .into())
+            return Err(format!("--foundation {other}: expected `continuous` or `discrete`").into())
         }
     }
     if !speed_kmh.is_finite() {
@@ -44,9 +41,17 @@ pub fn track(
         "{} foundation, EI = {:.4e} N·m², m = {:.2} kg/m, k = {:.4e} N/m², v_cr = {:.1} m/s\n\
          load {:.0} N at {:.2} m/s: deflection under the load {:.4} mm (range {:.4}…{:.4} mm); \
          undamped Winkler closed form {:.4} mm",
-        r.foundation, r.ei_n_m2, r.mass_per_m_kg, r.foundation_modulus_n_m2, r.critical_speed_m_s,
-        r.load_n, r.speed_m_s, r.deflection_under_load_m * 1e3, r.deflection_range_m[0] * 1e3,
-        r.deflection_range_m[1] * 1e3, r.closed_form_deflection_m * 1e3
+        r.foundation,
+        r.ei_n_m2,
+        r.mass_per_m_kg,
+        r.foundation_modulus_n_m2,
+        r.critical_speed_m_s,
+        r.load_n,
+        r.speed_m_s,
+        r.deflection_under_load_m * 1e3,
+        r.deflection_range_m[0] * 1e3,
+        r.deflection_range_m[1] * 1e3,
+        r.closed_form_deflection_m * 1e3
     ))
 }
 

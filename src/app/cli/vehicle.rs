@@ -60,11 +60,7 @@ pub fn modes(
 
 /// `rapier-rail simulate`: runs the scenario with a progress bar and reports where the
 /// results are.
-pub fn simulate(
-    file: &Path,
-    speed_kmh: Option<f64>,
-    out: Option<PathBuf>,
-) -> CliResult {
+pub fn simulate(file: &Path, speed_kmh: Option<f64>, out: Option<PathBuf>) -> CliResult {
     let mut scenario = crate::app::scenario::Scenario::from_file(file)?;
     if let Some(v) = speed_kmh {
         scenario = scenario.with_speed_kmh(v)?;

@@ -35,7 +35,9 @@ impl Default for WearModel {
 impl WearModel {
     /// Archard wear volume per metre rolled of a patch [m³/m].
     pub fn archard_m3_per_m(&self, p: &Patch) -> f64 {
-        let slip = (p.creepage.longitudinal * p.creepage.longitudinal + p.creepage.lateral * p.creepage.lateral).sqrt();
+        let slip = (p.creepage.longitudinal * p.creepage.longitudinal
+            + p.creepage.lateral * p.creepage.lateral)
+            .sqrt();
         self.archard_k * p.normal_force_n.max(0.0) * slip / self.hardness_pa
     }
 }
@@ -101,7 +103,8 @@ impl WheelSample {
     /// Reads wheel `k` (0 left, 1 right) of a wheelset after a step.
     pub fn of(ws: &ContactWheelset, k: usize, friction: f64, wear: &WearModel) -> Self {
         let side = Side::BOTH[k];
-        let patches: smallvec::SmallVec<[PatchSample; 4]> = ws.patches(k)
+        let patches: smallvec::SmallVec<[PatchSample; 4]> = ws
+            .patches(k)
             .iter()
             .map(|p| (RailKind::Stock, p))
             .chain(ws.switch_patches(k).iter().map(|p| (RailKind::Blade, p)))

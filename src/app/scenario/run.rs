@@ -98,10 +98,9 @@ impl Recorder {
     fn wheel_summaries(&self) -> Vec<WheelSummary> {
         (0..self.order.len())
             .flat_map(|j| {
-                Side::BOTH
-                    .into_iter()
-                    .enumerate()
-                    .map(move |(k, side)| WheelSummary::new(&self.names[j], side, &self.stats[j][k]))
+                Side::BOTH.into_iter().enumerate().map(move |(k, side)| {
+                    WheelSummary::new(&self.names[j], side, &self.stats[j][k])
+                })
             })
             .collect()
     }
@@ -192,7 +191,9 @@ impl Scenario {
         let mut rec = self.recorder(&world, h, out_dir)?;
         let wall = Instant::now();
         world
-            .run_until(self.duration_s(), |w| rec.observe(w, h, &wall, &mut progress))
+            .run_until(self.duration_s(), |w| {
+                rec.observe(w, h, &wall, &mut progress)
+            })
             .map_err(|e| self.sim_error(e))?;
         std::mem::replace(&mut rec.result, Ok(()))?;
         let wall_s = wall.elapsed().as_secs_f64();

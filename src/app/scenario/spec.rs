@@ -70,7 +70,7 @@ impl Default for OutputSpec {
     }
 }
 
-/// The contents of a scenario file (see the [module documentation](self) for the keys).
+/// The contents of a scenario file (see the [module documentation](super) for the keys).
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
@@ -119,7 +119,7 @@ pub struct ScenarioSpec {
     #[serde(default)]
     pub conformal_contact: bool,
     /// One contact patch per interpenetration zone (default true; false: one Hertz point per
-    /// minimum of the gap; see [`crate::contact::zone`]).
+    /// minimum of the gap; see [`crate::contact::geometry::zone`]).
     #[serde(default = "default_true")]
     pub zone_patches: bool,
     /// Track irregularities (absent: none).

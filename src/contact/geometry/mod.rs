@@ -27,7 +27,7 @@
 //! With [`PatchModel::Zones`] the refined minima instead seed one patch per
 //!
 //! * [`placed`]: a wheel on its axle and a rail placed in the track ([`Wheel`], [`PlacedRail`]).
-//! * [`slice`]: one slice of the wheel over the rail (its candidate point and gap).
+//! * [`slice`](mod@slice): one slice of the wheel over the rail (its candidate point and gap).
 //! * [`search`]: the point search (scan, refinement, minima sharing a zone).
 //! * [`zone`]: one equivalent patch per interpenetration zone.
 //! * [`tracker`]: the search carried from one time step to the next.
@@ -48,7 +48,6 @@ pub use tracker::{ContactTracker, TRACK_STILL};
 
 /// Contact points of one wheel on one rail (at most [`MAX_PATCHES`], inline storage).
 pub type Points = SmallVec<[ContactPoint; MAX_PATCHES]>;
-
 
 /// Which side of the track.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
@@ -72,7 +71,6 @@ impl Side {
     /// Both sides, left first.
     pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
 }
-
 
 /// Pose of a wheelset in the local track frame.
 #[derive(Clone, Copy, Debug, PartialEq)]

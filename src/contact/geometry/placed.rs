@@ -4,7 +4,6 @@ use crate::profile::{CurvePoint, RailProfile, WheelProfile};
 
 use super::Side;
 
-
 /// A wheel: its profile and where it sits on the axle.
 #[derive(Clone, Debug)]
 pub struct Wheel<'a> {

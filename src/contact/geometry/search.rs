@@ -40,10 +40,13 @@ pub fn contact_points(
     finish(wheel, rail, pose, opts, &cands, None)
 }
 
-
-
 /// Full scan: refined candidate minima `(s, slice)` with a gap below `max_gap + margin`.
-pub(crate) fn scan(wheel: &Wheel, rail: &PlacedRail, pose: &WheelsetPose, opts: &SearchOptions) -> Cands {
+pub(crate) fn scan(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    opts: &SearchOptions,
+) -> Cands {
     let mut cands = Cands::new();
     let Some((lo, hi)) = s_range(wheel, rail, pose, opts) else {
         return cands;
@@ -74,7 +77,6 @@ pub(crate) fn scan(wheel: &Wheel, rail: &PlacedRail, pose: &WheelsetPose, opts: 
     }
     cands
 }
-
 
 /// Patches from refined candidates: those below `max_gap`, one per interpenetration zone.
 pub(crate) fn finish(
@@ -133,10 +135,6 @@ pub(crate) fn finish(
     out
 }
 
-/// Candidate minima of one wheel on one rail carried from one evaluation to the next: a full
-/// scan every [`SearchOptions::rescan_every`] evaluations (or when the wheel moved by more than
-/// [`SearchOptions::rescan_shift_m`]), and in between a parabolic step from each candidate.
-
 /// Brent's minimisation of the slice gap on [a, b].
 pub(crate) fn refine(
     wheel: &Wheel,
@@ -158,8 +156,6 @@ pub(crate) fn refine(
     );
     (x, sl)
 }
-
-/// Brent's minimisation on [a, b] of the first of `f`'s values (the second is carried along):
 
 /// The deepest normal gap of a wheel on a rail (positive: clearance) \[m\], and its point.
 pub fn min_gap(

@@ -6,7 +6,6 @@ use rapier3d_f64::math::Vector;
 
 use super::{ContactPoint, PlacedRail, Wheel, WheelsetPose};
 
-
 /// Evaluation of one wheel slice.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Slice {
@@ -73,7 +72,7 @@ pub(crate) fn slice(
 /// The cross-section of wheel and rail: for `n` wheel profile coordinates evenly from `s0` to
 /// `s1`, the wheel's point of that slice (the candidate point of the contact search, local
 /// track frame) and the height of the rail surface under it \[m\]. Used to build the undeformed
-/// gap of a patch from the real profiles ([`super::pressure`]).
+/// gap of a patch from the real profiles ([`crate::contact::normal::half_space`]).
 pub fn section(
     wheel: &Wheel,
     rail: &PlacedRail,
@@ -94,7 +93,6 @@ pub fn section(
         .collect()
 }
 
-
 /// Fixed-point iterations a slice needs: one for a square axle, three for a yawed one.
 pub(crate) fn iterations(pose: &WheelsetPose) -> usize {
     if pose.axle.x.abs() < 1e-9 {
@@ -104,6 +102,7 @@ pub(crate) fn iterations(pose: &WheelsetPose) -> usize {
     }
 }
 
+/// Brent's minimisation on [a, b] of the first of `f`'s values (the second is carried along):
 /// the minimum's place and `f` there, to `tol` or after `max_iter` steps.
 pub(crate) fn brent<T: Copy>(
     f: impl Fn(f64) -> (f64, T),
@@ -221,4 +220,3 @@ pub(crate) fn make_point(
         approach_gain: 1.0,
     }
 }
-

@@ -7,6 +7,9 @@ use super::slice::{iterations, slice};
 use super::zone::{RelativeMotion, ZoneCache};
 use super::{PlacedRail, Points, SearchOptions, Wheel, WheelsetPose};
 
+/// Candidate minima of one wheel on one rail carried from one evaluation to the next: a full
+/// scan every [`SearchOptions::rescan_every`] evaluations (or when the wheel moved by more than
+/// [`SearchOptions::rescan_shift_m`]), and in between a parabolic step from each candidate.
 /// Every low minimum found by a scan is tracked, so a flange contact that closes in is followed
 /// before it touches.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -158,4 +161,3 @@ impl ContactTracker {
         )
     }
 }
-

@@ -13,8 +13,8 @@ pub use conicity::{ConicityCurve, RadiusDifference, Roll};
 use rapier3d_f64::math::Vector;
 
 use super::geometry::{self, ContactPoint, PlacedRail, SearchOptions, Side, Wheel, WheelsetPose};
-use crate::profile::{RailProfile, WheelProfile};
 use super::{ContactModel, Patch, WheelsetMotion};
+use crate::profile::{RailProfile, WheelProfile};
 
 /// Errors of the single-wheelset problems.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -193,22 +193,24 @@ impl WheelsetOnRails {
             angular_velocity_rad_s: pose.axle * (speed_m_s / r0),
         };
         let mut k = 0;
-        self.points(pose, &self.model.search()).map(|pts| {
+        self.points(pose, self.model.search()).map(|pts| {
             let side = Side::BOTH[k];
             k += 1;
             pts.iter()
                 .map(|p| {
                     // a conformal point takes the half-space law when the model asks for it
                     let law = match self.model.conformal() {
-                        Some(c) if self.model.is_conformal(p) => crate::contact::normal::half_space::half_space_law(
-                            &self.wheel(side),
-                            &self.rail(side),
-                            pose,
-                            p,
-                            self.model.e_star_pa(),
-                            c.element_m,
-                            c.reference_m,
-                        ),
+                        Some(c) if self.model.is_conformal(p) => {
+                            crate::contact::normal::half_space::half_space_law(
+                                &self.wheel(side),
+                                &self.rail(side),
+                                pose,
+                                p,
+                                self.model.e_star_pa(),
+                                c.element_m,
+                                c.reference_m,
+                            )
+                        }
                         _ => None,
                     };
                     let rail = super::RailMotion {

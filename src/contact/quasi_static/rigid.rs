@@ -10,13 +10,13 @@ impl WheelsetOnRails {
             &self.wheel(Side::Left),
             &self.rail(Side::Left),
             pose,
-            &self.model.search(),
+            self.model.search(),
         )?;
         let r = geometry::min_gap(
             &self.wheel(Side::Right),
             &self.rail(Side::Right),
             pose,
-            &self.model.search(),
+            self.model.search(),
         )?;
         Some([l, r])
     }
@@ -129,7 +129,10 @@ impl WheelsetOnRails {
     /// level \[m\]. This is the simplification the EN 15302 benchmark's Δr functions agree with
     /// (see `tests/contact_reference.rs`); the roll of rigid contact
     /// ([`WheelsetOnRails::rolling_radius_difference`]) is the exact geometry.
-    pub fn rolling_radius_difference_without_roll(&self, y_m: f64) -> Result<f64, EquilibriumError> {
+    pub fn rolling_radius_difference_without_roll(
+        &self,
+        y_m: f64,
+    ) -> Result<f64, EquilibriumError> {
         if !y_m.is_finite() {
             return Err(EquilibriumError::Invalid {
                 what: "lateral shift [m]",
@@ -143,7 +146,7 @@ impl WheelsetOnRails {
                 &self.wheel(side),
                 &self.rail(side),
                 &pose,
-                &self.model.search(),
+                self.model.search(),
             )
             .ok_or(EquilibriumError::NoContact { side, shift_m: y_m })
         };
@@ -167,7 +170,7 @@ impl WheelsetOnRails {
                     &self.wheel(side),
                     &self.rail(side),
                     &pose,
-                    &self.model.search(),
+                    self.model.search(),
                 )?
                 .gap_m;
                 if g > 0.0 {

@@ -2,7 +2,7 @@
 
 use nalgebra::ComplexField;
 
-/// The factors of [`BandedSym::factor`]: `A = L D Lᵀ`, L unit lower triangular stored by
+/// The factors of [`BandedSym::factor`](super::BandedSym::factor): `A = L D Lᵀ`, L unit lower triangular stored by
 /// columns in band layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BandedLdl<T> {

@@ -60,12 +60,7 @@ impl BeamLayer {
     }
 
     /// The rail's elements (and a continuous foundation, and the absorbing zones' damping).
-    fn add_elements(
-        &self,
-        m: &mut BandedSym<f64>,
-        c: &mut BandedSym<f64>,
-        k: &mut BandedSym<f64>,
-    ) {
+    fn add_elements(&self, m: &mut BandedSym<f64>, c: &mut BandedSym<f64>, k: &mut BandedSym<f64>) {
         let h = self.element_m();
         let elements = self.bays * self.per_bay;
         for e in 0..elements {
@@ -95,12 +90,7 @@ impl BeamLayer {
     }
 
     /// The discrete supports: each sleeper's chain of spring–dampers and masses to ground.
-    fn add_supports(
-        &self,
-        m: &mut BandedSym<f64>,
-        c: &mut BandedSym<f64>,
-        k: &mut BandedSym<f64>,
-    ) {
+    fn add_supports(&self, m: &mut BandedSym<f64>, c: &mut BandedSym<f64>, k: &mut BandedSym<f64>) {
         if let Foundation::Discrete(links) = &self.foundation {
             for j in 0..=self.bays {
                 let top = self.node_dof(j * self.per_bay);
@@ -131,7 +121,6 @@ impl BeamLayer {
             }
         }
     }
-
 }
 
 /// The Hermite element's stiffness pattern for element length `h` (times EI/h³).

@@ -342,5 +342,3 @@ impl BeamLayer {
         &self.c
     }
 }
-
-

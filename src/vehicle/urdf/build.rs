@@ -141,9 +141,9 @@ impl<'a, 'i> Ctx<'a, 'i> {
         match roots.as_slice() {
             [r] => Ok(*r),
             [] => Err(self.invalid(
-                    index.robot,
-                    "",
-                    "none",
+                index.robot,
+                "",
+                "none",
                 "the links form a cycle: no root link",
             )),
             [_, second, ..] => {
@@ -289,9 +289,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                     radius_m: *radius,
                     length_m: *length,
                 },
-                urdf_rs::Geometry::Sphere { radius } => {
-                    ShapeGeometry::Ball { radius_m: *radius }
-                }
+                urdf_rs::Geometry::Sphere { radius } => ShapeGeometry::Ball { radius_m: *radius },
                 urdf_rs::Geometry::Mesh { .. } => continue, // rejected in scan()
             };
             body.collisions.push(CollisionShape {

@@ -289,7 +289,6 @@ impl<'a, 'i> Ctx<'a, 'i> {
     }
 }
 
-
 /// Principal moments of a symmetric 3×3 tensor, ascending.
 pub fn principal_moments(t: &Matrix) -> [f64; 3] {
     let m = nalgebra::Matrix3::from_fn(|r, c| t.col(c)[r]);

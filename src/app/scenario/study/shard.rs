@@ -110,7 +110,11 @@ pub fn merge(
     Ok(Some(joined))
 }
 
-pub(super) fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
+pub(super) fn write_study(
+    out_dir: &Path,
+    r: &StudyResult,
+    name: &str,
+) -> Result<(), ScenarioError> {
     let path = out_dir.join(name);
     let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Io {
         file: path.display().to_string(),

@@ -92,7 +92,13 @@ pub struct StudySpec {
 }
 
 /// An error naming the file and the line of `key`.
-pub(super) fn invalid(file: &Path, text: &str, key: &str, problem: String, value: String) -> ScenarioError {
+pub(super) fn invalid(
+    file: &Path,
+    text: &str,
+    key: &str,
+    problem: String,
+    value: String,
+) -> ScenarioError {
     ScenarioError::Invalid {
         file: file.display().to_string(),
         line: line_of(text, key, 0),

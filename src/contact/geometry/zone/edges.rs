@@ -50,7 +50,13 @@ fn march_out(
 /// `dir` (±1) up to the wheel profile's end `limit`; `guess` is where it ended at the last
 /// evaluation (the search starts there, with small steps).
 /// Returns the edge and the gap's slope there (|dg/ds|; infinite at the profile's end).
-pub(super) fn edge(f: &dyn Fn(f64) -> f64, s0: f64, dir: f64, limit: f64, guess: Option<f64>) -> (f64, f64) {
+pub(super) fn edge(
+    f: &dyn Fn(f64) -> f64,
+    s0: f64,
+    dir: f64,
+    limit: f64,
+    guess: Option<f64>,
+) -> (f64, f64) {
     let (mut inside, mut g_in, mut outside, mut g_out);
     let guess = guess.filter(|&s| dir * (s - s0) > 0.0 && dir * (s - limit) <= 0.0);
     let bracket = match guess.map(|s1| (s1, f(s1))) {
@@ -174,4 +180,3 @@ mod tests {
         );
     }
 }
-

@@ -86,7 +86,6 @@ const EDGE_MAX_STEP_M: f64 = 2e-3;
 /// First step from the last evaluation's edge \[m\] (quadrupled).
 const EDGE_WARM_STEP_M: f64 = 2e-5;
 
-
 /// One quadrature node of a zone.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Node {
@@ -252,8 +251,13 @@ fn right_edge(
     before: Option<(f64, f64)>,
 ) -> (f64, f64) {
     let next = m.get(*j + 1).map_or(f64::INFINITY, |c| c.0);
-    let (mut right, mut slope_right) =
-        edge(g, m[*j].0, 1.0, hi, before.map(|b| b.1).filter(|&r| r < next));
+    let (mut right, mut slope_right) = edge(
+        g,
+        m[*j].0,
+        1.0,
+        hi,
+        before.map(|b| b.1).filter(|&r| r < next),
+    );
     while *j + 1 < m.len() && m[*j + 1].0 < right && zone.minima.len() < MAX_PATCHES {
         let (a, b) = (m[*j].0, m[*j + 1].0);
         let saddle = saddle(g, a, b);

@@ -53,7 +53,16 @@ impl Zone {
     /// Splits the vertical interpenetration `e` at wheel coordinate `s` among minima `i0..=i1`
     /// above `floor` (see the module documentation), the zone's levels all raised by `shift`.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn split(&self, e: f64, s: f64, i0: usize, i1: usize, floor: f64, shift: f64, out: &mut [f64]) {
+    pub(super) fn split(
+        &self,
+        e: f64,
+        s: f64,
+        i0: usize,
+        i1: usize,
+        floor: f64,
+        shift: f64,
+        out: &mut [f64],
+    ) {
         if e <= floor {
             return;
         }

@@ -302,4 +302,3 @@ mod tests {
         assert_eq!(smooth_size(97), 100);
     }
 }
-

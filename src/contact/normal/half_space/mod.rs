@@ -24,7 +24,7 @@
 //!
 //! * [`grid`]: the potential contact area and its undeformed gap.
 //! * [`influence`]: Love's influence coefficients and their FFT convolution.
-//! * [`solver`]: the Polonsky–Keer constrained conjugate gradients.
+//! * `solver`: the Polonsky–Keer constrained conjugate gradients.
 //! * [`gap`]: the undeformed gap from the real wheel and rail profiles.
 //! * [`patches`]: the contact search's patches solved on half-spaces, and the half-space law
 //!   the time loop uses for conformal points.

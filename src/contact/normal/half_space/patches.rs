@@ -15,7 +15,7 @@ use super::{
 /// approach `approach_m` (the force, the equivalent ellipse of the contact area — a from its
 /// length in the rolling direction, b = area / (π a) —, the largest pressure as p₀), so that
 /// `at_approach` scales it as Hertz would (N ∝ δ^{3/2}). Used in the time loop for conformal
-/// points, where a single Hertz ellipse is far off (see [`ConformalContact`](super::ConformalContact)).
+/// points, where a single Hertz ellipse is far off (see [`ConformalContact`](crate::contact::ConformalContact)).
 /// `None` if the solve fails.
 pub fn half_space_law(
     wheel: &Wheel,
