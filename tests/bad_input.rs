@@ -273,6 +273,7 @@ fn wheelset_at_the_wrong_height() {
 }
 
 #[test]
+#[cfg(feature = "cli")]
 fn cli_prints_the_error_and_exits_non_zero() {
     let (text, line) = edit("<mass value=\"42400\"/>", "<mass value=\"-1\"/>");
     let dir = std::env::temp_dir().join(format!("rapier-rail-bad-{}", std::process::id()));

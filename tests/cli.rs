@@ -1,4 +1,6 @@
 //! The command line's contract outputs.
+// the command line and the scenario runner are the application (feature `cli`)
+#![cfg(feature = "cli")]
 
 mod common;
 

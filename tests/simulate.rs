@@ -1,5 +1,7 @@
 //! `rapier-rail simulate` and `rapier-rail study`: the contract outputs, repeatability, atomic
 //! writes, shards.
+// the command line and the scenario runner are the application (feature `cli`)
+#![cfg(feature = "cli")]
 
 mod common;
 

@@ -120,6 +120,7 @@ fn fixed_joints_merge_mass_properties() {
 }
 
 #[test]
+#[cfg(feature = "cli")]
 fn modes_command_prints_the_contract_json() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
         .args(["modes", repo("urdf/coach.urdf").to_str().unwrap(), "--json"])
