@@ -3,7 +3,7 @@
 use smallvec::SmallVec;
 
 use super::search::{finish, refine, scan, Cands};
-use super::slice::{iterations, slice};
+use super::slice::{iterations, slice, Slice};
 use super::zone::{RelativeMotion, ZoneCache};
 use super::{PlacedRail, Points, SearchOptions, Wheel, WheelsetPose};
 
@@ -77,7 +77,6 @@ impl ContactTracker {
         self.evaluations_since_scan += 1;
         let iters = iterations(pose);
         let (lo, hi) = (wheel.profile.curve.y_min(), wheel.profile.curve.y_max());
-        let h = 2.5e-4;
         let mut cands = Cands::new();
         // a rail moving vertically shifts every gap alike and leaves the minima where they
         // are: only the lateral offset, the roll and the yaw move them
@@ -102,54 +101,10 @@ impl ContactTracker {
             );
         }
         self.refine_position = Some(here);
-        for s in self.candidates.iter_mut() {
-            let s0 = s.clamp(lo + h, hi - h);
-            let g0 = slice(wheel, rail, pose, s0, iters);
-            // a candidate well clear of the rail is only watched; it is refined again when it
-            // closes in (its gap falls below 0.2 mm) or at the next scan
-            if g0.gap > opts.max_gap_m + 2e-4 {
-                cands.push((s0, g0));
-                continue;
-            }
-            let (gm, gp) = (
-                slice(wheel, rail, pose, s0 - h, iters),
-                slice(wheel, rail, pose, s0 + h, iters),
-            );
-            let curv = gp.gap - 2.0 * g0.gap + gm.gap;
-            let refined = if curv > 0.0 {
-                let ds = (-0.5 * h * (gp.gap - gm.gap) / curv).clamp(-2.0 * h, 2.0 * h);
-                let sn = (s0 + ds).clamp(lo, hi);
-                let sl = slice(wheel, rail, pose, sn, iters);
-                if sl.gap <= g0.gap {
-                    (sn, sl)
-                } else {
-                    (s0, g0)
-                }
-            } else {
-                refine(
-                    wheel,
-                    rail,
-                    pose,
-                    (s0 - 4.0 * h).max(lo),
-                    (s0 + 4.0 * h).min(hi),
-                    iters,
-                )
-            };
-            *s = refined.0;
-            cands.push(refined);
+        for &s in &self.candidates {
+            cands.push(follow(wheel, rail, pose, opts, s, iters));
         }
-        // candidates that ran into each other are one
-        cands.sort_by(|a, b| a.0.total_cmp(&b.0));
-        cands.dedup_by(|b, a| {
-            if (b.0 - a.0).abs() < 5e-4 {
-                if b.1.gap < a.1.gap {
-                    *a = *b;
-                }
-                true
-            } else {
-                false
-            }
-        });
+        merge_close(&mut cands);
         self.candidates = cands.iter().map(|c| c.0).collect();
         finish(
             wheel,
@@ -160,4 +115,67 @@ impl ContactTracker {
             Some((&mut self.zones, RelativeMotion::General)),
         )
     }
+}
+
+/// One tracked candidate followed to the new pose from its last place `s`: only evaluated
+/// while well clear of the rail (its gap above `max_gap + 0.2 mm`: refined again when it closes
+/// in, or at the next scan), else a parabolic step from three slices, or Brent's method where
+/// the gap is not convex there.
+#[inline]
+fn follow(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    opts: &SearchOptions,
+    s: f64,
+    iters: usize,
+) -> (f64, Slice) {
+    let (lo, hi) = (wheel.profile.curve.y_min(), wheel.profile.curve.y_max());
+    let h = 2.5e-4;
+    let s0 = s.clamp(lo + h, hi - h);
+    let g0 = slice(wheel, rail, pose, s0, iters);
+    // a candidate well clear of the rail is only watched; it is refined again when it
+    // closes in (its gap falls below 0.2 mm) or at the next scan
+    if g0.gap > opts.max_gap_m + 2e-4 {
+        return (s0, g0);
+    }
+    let (gm, gp) = (
+        slice(wheel, rail, pose, s0 - h, iters),
+        slice(wheel, rail, pose, s0 + h, iters),
+    );
+    let curv = gp.gap - 2.0 * g0.gap + gm.gap;
+    if curv > 0.0 {
+        let ds = (-0.5 * h * (gp.gap - gm.gap) / curv).clamp(-2.0 * h, 2.0 * h);
+        let sn = (s0 + ds).clamp(lo, hi);
+        let sl = slice(wheel, rail, pose, sn, iters);
+        if sl.gap <= g0.gap {
+            (sn, sl)
+        } else {
+            (s0, g0)
+        }
+    } else {
+        refine(
+            wheel,
+            rail,
+            pose,
+            (s0 - 4.0 * h).max(lo),
+            (s0 + 4.0 * h).min(hi),
+            iters,
+        )
+    }
+}
+
+/// Candidates that ran into each other (within 0.5 mm) are one: the deeper.
+fn merge_close(cands: &mut Cands) {
+    cands.sort_by(|a, b| a.0.total_cmp(&b.0));
+    cands.dedup_by(|b, a| {
+        if (b.0 - a.0).abs() < 5e-4 {
+            if b.1.gap < a.1.gap {
+                *a = *b;
+            }
+            true
+        } else {
+            false
+        }
+    });
 }
