@@ -260,38 +260,10 @@ impl LinearModel {
             g: g_full,
         } = assembly::full_matrices(vehicle, &elements, options.gravity_m_s2, n_full);
 
-        let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| {
-            DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])
-        };
         let fi: Vec<usize> = (0..n_full).filter(|&i| free_index[i].is_some()).collect();
         let pi: Vec<usize> = (0..n_full).filter(|&i| input_index[i].is_some()).collect();
 
-        // ---- static solve: K_ff u = g_f (inputs at zero)
-        let k_ff = pick(&k_full, &fi, &fi);
-        let g_f = DVector::from_iterator(fi.len(), fi.iter().map(|&i| g_full[i]));
-        let singular = |model: &DMatrix<f64>| -> LinearModelError {
-            let diag = (0..model.nrows())
-                .min_by(|&a, &b| model[(a, a)].abs().total_cmp(&model[(b, b)].abs()))
-                .unwrap_or(0);
-            LinearModelError::Singular {
-                vehicle: vehicle.name.clone(),
-                coordinate: describe(&free[diag], vehicle),
-            }
-        };
-        let chol = k_ff.clone().cholesky().ok_or_else(|| singular(&k_ff))?;
-        let u_static_f = chol.solve(&g_f);
-        let mut u_static = DVector::zeros(n_full);
-        for (k, &i) in fi.iter().enumerate() {
-            u_static[i] = u_static_f[k];
-        }
-        // preload: force on the child at zero deflection = −K d_static
-        let preloads: Vec<Vector> = elements
-            .iter()
-            .map(|e| {
-                let d = &e.j * &u_static;
-                -(e.k * Vector::new(d[0], d[1], d[2]))
-            })
-            .collect();
+        let preloads = static_preloads_of(vehicle, &free, &elements, &k_full, &g_full, &fi)?;
 
         if options.geometric_stiffness {
             assembly::add_geometric_stiffness(&mut k_full, &elements, &preloads);
@@ -497,4 +469,47 @@ fn static_wheel_loads(
             (0.5 * (total + diff), 0.5 * (total - diff))
         })
         .collect()
+}
+
+/// The rows `rows` and columns `cols` of `m`.
+fn pick(m: &DMatrix<f64>, rows: &[usize], cols: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])
+}
+
+/// The static solve `K_ff u = g_f` (inputs at zero) over the free coordinates `fi` (full-space
+/// indices; `free` their coordinates, for the message when K_ff is singular), and each
+/// element's preload: the force on the child at zero deflection, `−K d_static` (element axes).
+fn static_preloads_of(
+    vehicle: &VehicleModel,
+    free: &[Coordinate],
+    elements: &[LinearElement],
+    k_full: &DMatrix<f64>,
+    g_full: &DVector<f64>,
+    fi: &[usize],
+) -> Result<Vec<Vector>, LinearModelError> {
+    let n_full = k_full.nrows();
+    let k_ff = pick(k_full, fi, fi);
+    let g_f = DVector::from_iterator(fi.len(), fi.iter().map(|&i| g_full[i]));
+    let singular = |model: &DMatrix<f64>| -> LinearModelError {
+        let diag = (0..model.nrows())
+            .min_by(|&a, &b| model[(a, a)].abs().total_cmp(&model[(b, b)].abs()))
+            .unwrap_or(0);
+        LinearModelError::Singular {
+            vehicle: vehicle.name.clone(),
+            coordinate: describe(&free[diag], vehicle),
+        }
+    };
+    let chol = k_ff.clone().cholesky().ok_or_else(|| singular(&k_ff))?;
+    let u_static_f = chol.solve(&g_f);
+    let mut u_static = DVector::zeros(n_full);
+    for (k, &i) in fi.iter().enumerate() {
+        u_static[i] = u_static_f[k];
+    }
+    Ok(elements
+        .iter()
+        .map(|e| {
+            let d = &e.j * &u_static;
+            -(e.k * Vector::new(d[0], d[1], d[2]))
+        })
+        .collect())
 }

@@ -170,8 +170,7 @@ impl ContactModel {
 
     /// Whether a point is conformal under [`ContactModel::conformal`].
     pub fn is_conformal(&self, p: &ContactPoint) -> bool {
-        self.conformal
-            .is_some_and(|c| p.b_curv < c.flatness * p.a_curv)
+        self.conformal.is_some_and(|c| c.is_conformal(p))
     }
 
     /// Hertz geometry of a contact point.

@@ -58,3 +58,15 @@ impl Patch {
             .abs()
     }
 }
+
+impl crate::contact::normal::half_space::HertzPatch for Patch {
+    fn point(&self) -> &ContactPoint {
+        &self.point
+    }
+    fn hertz(&self) -> &HertzContact {
+        &self.hertz
+    }
+    fn normal_force_n(&self) -> f64 {
+        self.normal_force_n
+    }
+}

@@ -194,115 +194,49 @@ impl TrackFile {
     /// [`TrackFile::parse`], taking `route` through the file's turnout instead of the one it
     /// names (no effect without a turnout).
     pub fn parse_route(text: &str, file: &Path, route: Option<Route>) -> Result<Track, TrackError> {
-        let name = file.display().to_string();
-        let spec: TrackFile = toml::from_str(text).map_err(|e| parse_error(text, &name, &e))?;
-        let invalid = |line: usize, problem: &str, value: String| TrackError::Invalid {
-            file: name.clone(),
-            line,
-            problem: problem.into(),
-            value,
+        let src = Source {
+            text,
+            file,
+            name: file.display().to_string(),
         };
+        let spec: TrackFile = toml::from_str(text).map_err(|e| parse_error(text, &src.name, &e))?;
         if !(spec.gauge_m.is_finite() && spec.gauge_m > 1.0 && spec.gauge_m < 2.0) {
-            return Err(invalid(
+            return Err(src.invalid(
                 line_of(text, "gauge_m", 0),
                 "gauge must be between 1 and 2 m",
                 spec.gauge_m.to_string(),
             ));
         }
         if !(spec.rail_inclination.is_finite() && spec.rail_inclination >= 0.0) {
-            return Err(invalid(
+            return Err(src.invalid(
                 line_of(text, "rail_inclination", 0),
                 "rail inclination is the n of 1:n, ≥ 0",
                 spec.rail_inclination.to_string(),
             ));
         }
-        let segments = if spec.segments.is_empty() {
-            vec![Segment::Straight { length_m: 1e5 }]
-        } else {
-            spec.segments.clone()
-        };
         let mut turnout_spec = spec.turnout.clone();
         if let (Some(t), Some(r)) = (&mut turnout_spec, route) {
             t.route = r;
         }
         let segments = match &turnout_spec {
             Some(t) if t.route == Route::Diverging => Turnout::diverging_segments(t),
-            _ => segments,
+            _ if spec.segments.is_empty() => vec![Segment::Straight { length_m: 1e5 }],
+            _ => spec.segments.clone(),
         };
         let alignment = Alignment::new(&segments).map_err(|e| {
-            invalid(
+            src.invalid(
                 line_of(text, "[[segment]]", e.index),
                 &e.problem,
                 e.value.to_string(),
             )
         })?;
-        let vertical: Box<dyn VerticalGeometry> = match spec.vertical {
-            None | Some(VerticalSpec::Level) => Box::new(Level),
-            Some(VerticalSpec::CosineDip {
-                start_m,
-                length_m,
-                depth_m,
-            }) => {
-                if !(length_m.is_finite()
-                    && length_m > 0.0
-                    && start_m.is_finite()
-                    && depth_m.is_finite())
-                {
-                    return Err(invalid(
-                        line_of(text, "[vertical]", 0),
-                        "cosine dip needs a finite start, depth and positive length",
-                        format!("{start_m}, {length_m}, {depth_m}"),
-                    ));
-                }
-                Box::new(CosineDip {
-                    start_m,
-                    length_m,
-                    depth_m,
-                })
-            }
-        };
-        let rail_spec = if Path::new(&spec.rail_profile).is_relative()
-            && !matches!(
-                spec.rail_profile.to_ascii_uppercase().as_str(),
-                "60E1" | "UIC60"
-            ) {
-            file.parent()
-                .map(|d| d.join(&spec.rail_profile))
-                .unwrap_or_else(|| PathBuf::from(&spec.rail_profile))
-                .display()
-                .to_string()
-        } else {
-            spec.rail_profile.clone()
-        };
-        let rail = RailProfile::load(&rail_spec).map_err(|e| {
-            invalid(
-                line_of(text, "rail_profile", 0),
-                &e.to_string(),
-                spec.rail_profile.clone(),
-            )
-        })?;
-        let inc = if spec.rail_inclination > 0.0 {
-            (1.0 / spec.rail_inclination).atan()
-        } else {
-            0.0
-        };
-        let rail = rail.inclined_by(inc);
-        if rail.gauge_point().is_none() {
-            return Err(invalid(
-                line_of(text, "rail_profile", 0),
-                "the rail profile does not reach 14 mm below its top (no gauge point)",
-                spec.rail_profile.clone(),
-            ));
-        }
+        let vertical = src.vertical(&spec)?;
+        let (rail, inc) = src.rail(&spec)?;
         let turnout = match turnout_spec {
             None => None,
             Some(t) => Some(Turnout::new(t, &rail).map_err(|e| {
-                let key = e.name.rsplit('.').next().unwrap_or(&e.name).to_string();
-                let line = match line_of(text, &key, 0) {
-                    0 => line_of(text, "[turnout]", 0),
-                    l => l,
-                };
-                invalid(
+                let line = src.key_line(&e.name, "[turnout]");
+                src.invalid(
                     line,
                     &format!("[turnout] {}: {}", e.name, e.problem),
                     e.value.to_string(),
@@ -312,12 +246,8 @@ impl TrackFile {
         let flexible = spec.flexible.clone();
         if let Some(f) = &flexible {
             f.validate().map_err(|e| {
-                let key = e.name.rsplit('.').next().unwrap_or(&e.name).to_string();
-                let line = match line_of(text, &key, 0) {
-                    0 => line_of(text, "[flexible]", 0),
-                    l => l,
-                };
-                invalid(
+                let line = src.key_line(&e.name, "[flexible]");
+                src.invalid(
                     line,
                     &format!("[flexible] {}: {}", e.name, e.problem),
                     e.value.to_string(),
@@ -355,6 +285,99 @@ impl TrackFile {
             source,
         })?;
         Self::parse_route(&text, path, route)
+    }
+}
+
+/// The text of a track file and where it came from, for its errors.
+struct Source<'a> {
+    text: &'a str,
+    file: &'a Path,
+    name: String,
+}
+
+impl Source<'_> {
+    /// An invalid value on `line`.
+    fn invalid(&self, line: usize, problem: &str, value: String) -> TrackError {
+        TrackError::Invalid {
+            file: self.name.clone(),
+            line,
+            problem: problem.into(),
+            value,
+        }
+    }
+
+    /// The line of the last part of a dotted key (`section[2].x_m` → `x_m`), or of its table.
+    fn key_line(&self, key: &str, table: &str) -> usize {
+        let key = key.rsplit('.').next().unwrap_or(key);
+        match line_of(self.text, key, 0) {
+            0 => line_of(self.text, table, 0),
+            l => l,
+        }
+    }
+
+    /// The vertical geometry of the `[vertical]` table.
+    fn vertical(&self, spec: &TrackFile) -> Result<Box<dyn VerticalGeometry>, TrackError> {
+        match spec.vertical {
+            None | Some(VerticalSpec::Level) => Ok(Box::new(Level)),
+            Some(VerticalSpec::CosineDip {
+                start_m,
+                length_m,
+                depth_m,
+            }) => {
+                if !(length_m.is_finite()
+                    && length_m > 0.0
+                    && start_m.is_finite()
+                    && depth_m.is_finite())
+                {
+                    return Err(self.invalid(
+                        line_of(self.text, "[vertical]", 0),
+                        "cosine dip needs a finite start, depth and positive length",
+                        format!("{start_m}, {length_m}, {depth_m}"),
+                    ));
+                }
+                Ok(Box::new(CosineDip {
+                    start_m,
+                    length_m,
+                    depth_m,
+                }))
+            }
+        }
+    }
+
+    /// The rail profile (a file relative to the track file, or a built-in one), inclined, and
+    /// its inclination \[rad\].
+    fn rail(&self, spec: &TrackFile) -> Result<(RailProfile, f64), TrackError> {
+        let rail_spec = if Path::new(&spec.rail_profile).is_relative()
+            && !matches!(
+                spec.rail_profile.to_ascii_uppercase().as_str(),
+                "60E1" | "UIC60"
+            ) {
+            self.file
+                .parent()
+                .map(|d| d.join(&spec.rail_profile))
+                .unwrap_or_else(|| PathBuf::from(&spec.rail_profile))
+                .display()
+                .to_string()
+        } else {
+            spec.rail_profile.clone()
+        };
+        let line = line_of(self.text, "rail_profile", 0);
+        let rail = RailProfile::load(&rail_spec)
+            .map_err(|e| self.invalid(line, &e.to_string(), spec.rail_profile.clone()))?;
+        let inc = if spec.rail_inclination > 0.0 {
+            (1.0 / spec.rail_inclination).atan()
+        } else {
+            0.0
+        };
+        let rail = rail.inclined_by(inc);
+        if rail.gauge_point().is_none() {
+            return Err(self.invalid(
+                line,
+                "the rail profile does not reach 14 mm below its top (no gauge point)",
+                spec.rail_profile.clone(),
+            ));
+        }
+        Ok((rail, inc))
     }
 }
 

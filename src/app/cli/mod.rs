@@ -26,6 +26,7 @@
 mod args;
 mod contact;
 mod pressure;
+mod study;
 mod track;
 mod vehicle;
 
@@ -191,7 +192,7 @@ pub fn run(cli: Cli) -> i32 {
 /// Runs one parsed command line; returns what to print.
 fn execute(cli: Cli) -> CliResult {
     let Some(command) = cli.command else {
-        return crate::app::scenario::study::run_cli(None, &PathBuf::from("out"), None, false);
+        return study::study(None, &PathBuf::from("out"), None, false);
     };
     match command {
         Command::Contact { args, json } => contact::contact(&args, json),
@@ -231,7 +232,7 @@ fn execute(cli: Cli) -> CliResult {
             out,
             shard,
             merge,
-        } => crate::app::scenario::study::run_cli(study.as_deref(), &out, shard.as_deref(), merge),
+        } => study::study(study.as_deref(), &out, shard.as_deref(), merge),
         Command::Modes {
             urdf,
             contact_stiffness,

@@ -111,7 +111,8 @@ pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, json: bool) -
         for (i, s) in solved.iter().enumerate() {
             let p = &c.patches[k][s.patches[0]];
             let traction = fastsim::on_half_space(
-                p,
+                &p.hertz,
+                &p.creepage,
                 &s.solution,
                 ws.model.shear_pa(),
                 args.poisson,

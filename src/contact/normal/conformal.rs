@@ -3,7 +3,6 @@
 use super::half_space::half_space_law;
 use super::HertzContact;
 use crate::contact::geometry::{ContactPoint, PlacedRail, Wheel, WheelsetPose};
-use crate::contact::ContactModel;
 
 /// Half-space normal contact for conformal points in the time loop: a point whose lateral
 /// relative curvature B is below `flatness` times its rolling one A (a contact band flat
@@ -19,6 +18,14 @@ pub struct ConformalContact {
     pub element_m: f64,
     /// Approach at which the law is solved \[m\] (default 1e-4).
     pub reference_m: f64,
+}
+
+impl ConformalContact {
+    /// Whether a point is conformal: its lateral relative curvature below `flatness` times its
+    /// rolling one.
+    pub fn is_conformal(&self, p: &ContactPoint) -> bool {
+        p.b_curv < self.flatness * p.a_curv
+    }
 }
 
 impl Default for ConformalContact {
@@ -58,12 +65,13 @@ impl ConformalLaws {
     }
 
     /// The half-space law of point `p` of the wheel on `rail` (side index `k`, `on_blade` for a
-    /// switch blade), from the cache or solved and cached; `None` for a point that is not
-    /// conformal under `model` (or whose solve fails): Hertz applies.
+    /// switch blade; contact modulus `e_star_pa`), from the cache or solved and cached; `None`
+    /// for a point that is not conformal under `c` (or whose solve fails): Hertz applies.
     #[allow(clippy::too_many_arguments)]
     pub fn law(
         &mut self,
-        model: &ContactModel,
+        c: &ConformalContact,
+        e_star_pa: f64,
         k: usize,
         on_blade: bool,
         wheel: &Wheel,
@@ -71,8 +79,7 @@ impl ConformalLaws {
         pose: &WheelsetPose,
         p: &ContactPoint,
     ) -> Option<HertzContact> {
-        let c = model.conformal()?;
-        if !model.is_conformal(p) {
+        if !c.is_conformal(p) {
             return None;
         }
         let q = |v: f64| (v / 2.5e-4).round() as i64;
@@ -81,15 +88,7 @@ impl ConformalLaws {
         if let Some((_, law)) = self.laws.iter().find(|(kk, _)| *kk == key) {
             return Some(*law);
         }
-        let law = half_space_law(
-            wheel,
-            rail,
-            pose,
-            p,
-            model.e_star_pa(),
-            c.element_m,
-            c.reference_m,
-        )?;
+        let law = half_space_law(wheel, rail, pose, p, e_star_pa, c.element_m, c.reference_m)?;
         if self.laws.len() >= Self::CAPACITY {
             self.laws.remove(0);
         }

@@ -26,7 +26,7 @@
 use super::kalker::{CreepForces, KalkerCoefficients};
 use super::Creepages;
 use crate::contact::normal::half_space::{GapGrid, PressureSolution};
-use crate::contact::Patch;
+use crate::contact::normal::HertzContact;
 
 /// The three flexibilities [m/Pa].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -336,24 +336,25 @@ pub fn on_grid(
     t
 }
 
-/// FASTSIM on a patch's half-space pressure: the patch's creepages, Kalker's flexibilities of
-/// its Hertz ellipse (coefficients for Poisson's ratio `poisson`, shear modulus `shear_pa`),
-/// friction coefficient `friction`.
+/// FASTSIM on a patch's half-space pressure `solution`: the patch's `creepages`, Kalker's
+/// flexibilities of its Hertz ellipse `hertz` (coefficients for Poisson's ratio `poisson`,
+/// shear modulus `shear_pa`), friction coefficient `friction`.
 pub fn on_half_space(
-    patch: &Patch,
+    hertz: &HertzContact,
+    creepages: &Creepages,
     solution: &PressureSolution,
     shear_pa: f64,
     poisson: f64,
     friction: f64,
 ) -> Traction {
-    let (a, b) = (patch.hertz.a_m, patch.hertz.b_m);
+    let (a, b) = (hertz.a_m, hertz.b_m);
     let k = super::kalker::coefficients(a / b, poisson);
     let flex = Flexibility::kalker(&k, shear_pa, a, b);
     on_grid(
         &solution.grid,
         &solution.pressure_pa,
         &flex,
-        &patch.creepage,
+        creepages,
         friction,
     )
 }

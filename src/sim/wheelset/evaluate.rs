@@ -153,9 +153,11 @@ impl ContactWheelset {
                 blend: None,
             };
             for p in self.trackers[k].contact_points(&wheel, &rail, pose, model.search()) {
-                let law = self
-                    .conformal_laws
-                    .law(model, k, false, &wheel, &rail, pose, &p);
+                let law = model.conformal().and_then(|c| {
+                    let e = model.e_star_pa();
+                    self.conformal_laws
+                        .law(&c, e, k, false, &wheel, &rail, pose, &p)
+                });
                 found.push((p, RailKind::Stock, law));
             }
         }
@@ -169,9 +171,11 @@ impl ContactWheelset {
                 blend: Some((b, t)),
             };
             for p in self.switch_trackers[k].contact_points(&wheel, &blade, pose, model.search()) {
-                let law = self
-                    .conformal_laws
-                    .law(model, k, true, &wheel, &blade, pose, &p);
+                let law = model.conformal().and_then(|c| {
+                    let e = model.e_star_pa();
+                    self.conformal_laws
+                        .law(&c, e, k, true, &wheel, &blade, pose, &p)
+                });
                 found.push((p, RailKind::Blade, law));
             }
         }

@@ -25,113 +25,146 @@ impl<'a, 'i> Ctx<'a, 'i> {
         let mut joint_names: HashMap<String, u32> = HashMap::new();
         for node in robot.children().filter(|n| n.is_element()) {
             if is_rail(node) {
-                match node.tag_name().name() {
-                    "wheelset" => {
-                        self.check_attrs(
-                            node,
-                            &[
-                                "link",
-                                "nominal_rolling_radius",
-                                "flange_back_distance",
-                                "tread_datum_from_flange_back",
-                                "wheel_profile",
-                            ],
-                        )?;
-                        index.wheelsets.push(node);
-                    }
-                    "suspension" => {
-                        self.check_attrs(
-                            node,
-                            &[
-                                "name", "parent", "child", "xyz", "rpy", "kx", "ky", "kz", "cx",
-                                "cy", "cz",
-                            ],
-                        )?;
-                        index.suspensions.push(node);
-                    }
-                    other => {
-                        return Err(self.invalid(node, "", other, "unknown rail extension element (known: rail:wheelset, rail:suspension)"));
-                    }
-                }
+                self.scan_rail_element(node, &mut index)?;
                 continue;
             }
             match node.tag_name().name() {
-                "link" => {
-                    let name = self.attr(node, "name", "")?.to_string();
-                    let ctx = quoted("link", &name);
-                    if let Some(prev) = index.links.get(&name) {
-                        return Err(self.invalid(
-                            node,
-                            &ctx,
-                            &name,
-                            format!(
-                                "duplicate link name (first defined on line {})",
-                                self.line(prev.node)
-                            ),
-                        ));
-                    }
-                    let inertial = child_elem(node, "inertial");
-                    if let Some(inertial) = inertial {
-                        self.check_origin(inertial, &ctx)?;
-                        let mass = child_elem(inertial, "mass").ok_or_else(|| {
-                            self.invalid(
-                                inertial,
-                                &ctx,
-                                "missing",
-                                "<inertial> needs a <mass value=…/>",
-                            )
-                        })?;
-                        self.f64_attr(mass, "value", &ctx)?;
-                        let inertia = child_elem(inertial, "inertia").ok_or_else(|| {
-                            self.invalid(inertial, &ctx, "missing", "<inertial> needs an <inertia ixx=… ixy=… ixz=… iyy=… iyz=… izz=…/>")
-                        })?;
-                        for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
-                            self.f64_attr(inertia, a, &ctx)?;
-                        }
-                    }
-                    for col in node
-                        .children()
-                        .filter(|c| c.is_element() && c.tag_name().name() == "collision")
-                    {
-                        self.check_origin(col, &ctx)?;
-                        self.check_geometry(col, &ctx)?;
-                    }
-                    index.links.insert(name, LinkInfo { node, inertial });
-                }
-                "joint" => {
-                    let name = self.attr(node, "name", "")?.to_string();
-                    let ctx = quoted("joint", &name);
-                    if let Some(prev) = joint_names.get(&name) {
-                        return Err(self.invalid(
-                            node,
-                            &ctx,
-                            &name,
-                            format!("duplicate joint name (first defined on line {prev})"),
-                        ));
-                    }
-                    joint_names.insert(name.clone(), self.line(node));
-                    let ty = self.attr(node, "type", &ctx)?;
-                    if ty != "floating" && ty != "fixed" {
-                        return Err(self.invalid(node, &ctx, ty, "unsupported joint type: rail vehicles use `floating` joints (bodies joined by rail:suspension elements) or `fixed` joints (merged bodies)"));
-                    }
-                    for end in ["parent", "child"] {
-                        let e = child_elem(node, end).ok_or_else(|| {
-                            self.invalid(
-                                node,
-                                &ctx,
-                                "missing",
-                                format!("joint needs a <{end} link=…/>"),
-                            )
-                        })?;
-                        self.attr(e, "link", &ctx)?;
-                    }
-                    self.check_origin(node, &ctx)?;
-                    index.joints.push(node);
-                }
+                "link" => self.scan_link(node, &mut index)?,
+                "joint" => self.scan_joint(node, &mut index, &mut joint_names)?,
                 _ => {}
             }
         }
         Ok(index)
+    }
+
+    /// A `rail:` extension element: its attributes checked, indexed.
+    fn scan_rail_element(
+        &self,
+        node: Node<'a, 'i>,
+        index: &mut Index<'a, 'i>,
+    ) -> Result<(), VehicleError> {
+        match node.tag_name().name() {
+            "wheelset" => {
+                self.check_attrs(
+                    node,
+                    &[
+                        "link",
+                        "nominal_rolling_radius",
+                        "flange_back_distance",
+                        "tread_datum_from_flange_back",
+                        "wheel_profile",
+                    ],
+                )?;
+                index.wheelsets.push(node);
+            }
+            "suspension" => {
+                self.check_attrs(
+                    node,
+                    &[
+                        "name", "parent", "child", "xyz", "rpy", "kx", "ky", "kz", "cx", "cy", "cz",
+                    ],
+                )?;
+                index.suspensions.push(node);
+            }
+            other => {
+                return Err(self.invalid(
+                    node,
+                    "",
+                    other,
+                    "unknown rail extension element (known: rail:wheelset, rail:suspension)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A `<link>`: its name unique, its inertial and collision elements checked, indexed.
+    fn scan_link(&self, node: Node<'a, 'i>, index: &mut Index<'a, 'i>) -> Result<(), VehicleError> {
+        let name = self.attr(node, "name", "")?.to_string();
+        let ctx = quoted("link", &name);
+        if let Some(prev) = index.links.get(&name) {
+            return Err(self.invalid(
+                node,
+                &ctx,
+                &name,
+                format!(
+                    "duplicate link name (first defined on line {})",
+                    self.line(prev.node)
+                ),
+            ));
+        }
+        let inertial = child_elem(node, "inertial");
+        if let Some(inertial) = inertial {
+            self.check_origin(inertial, &ctx)?;
+            let mass = child_elem(inertial, "mass").ok_or_else(|| {
+                self.invalid(
+                    inertial,
+                    &ctx,
+                    "missing",
+                    "<inertial> needs a <mass value=…/>",
+                )
+            })?;
+            self.f64_attr(mass, "value", &ctx)?;
+            let inertia = child_elem(inertial, "inertia").ok_or_else(|| {
+                self.invalid(
+                    inertial,
+                    &ctx,
+                    "missing",
+                    "<inertial> needs an <inertia ixx=… ixy=… ixz=… iyy=… iyz=… izz=…/>",
+                )
+            })?;
+            for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+                self.f64_attr(inertia, a, &ctx)?;
+            }
+        }
+        for col in node
+            .children()
+            .filter(|c| c.is_element() && c.tag_name().name() == "collision")
+        {
+            self.check_origin(col, &ctx)?;
+            self.check_geometry(col, &ctx)?;
+        }
+        index.links.insert(name, LinkInfo { node, inertial });
+        Ok(())
+    }
+
+    /// A `<joint>`: its name unique (`names`: the line of each so far), a floating or fixed
+    /// type, parent and child links, origin; indexed.
+    fn scan_joint(
+        &self,
+        node: Node<'a, 'i>,
+        index: &mut Index<'a, 'i>,
+        names: &mut HashMap<String, u32>,
+    ) -> Result<(), VehicleError> {
+        let name = self.attr(node, "name", "")?.to_string();
+        let ctx = quoted("joint", &name);
+        if let Some(prev) = names.get(&name) {
+            return Err(self.invalid(
+                node,
+                &ctx,
+                &name,
+                format!("duplicate joint name (first defined on line {prev})"),
+            ));
+        }
+        names.insert(name.clone(), self.line(node));
+        let ty = self.attr(node, "type", &ctx)?;
+        if ty != "floating" && ty != "fixed" {
+            return Err(self.invalid(node, &ctx, ty, "unsupported joint type: rail vehicles use `floating` joints (bodies joined by rail:suspension elements) or `fixed` joints (merged bodies)"));
+        }
+        for end in ["parent", "child"] {
+            let e = child_elem(node, end).ok_or_else(|| {
+                self.invalid(
+                    node,
+                    &ctx,
+                    "missing",
+                    format!("joint needs a <{end} link=…/>"),
+                )
+            })?;
+            self.attr(e, "link", &ctx)?;
+        }
+        self.check_origin(node, &ctx)?;
+        index.joints.push(node);
+        Ok(())
     }
 
     fn check_attrs(&self, node: Node, known: &[&str]) -> Result<(), VehicleError> {

@@ -39,12 +39,11 @@ mod spec;
 
 pub use figures::{ellipse_sweep, switch_pressure};
 pub use results::{CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
-pub use shard::{merge, Shard};
+pub use shard::{merge, write_study, Shard};
 pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
 
 use super::{Scenario, ScenarioError};
 use crate::track::file::toml_error_message;
-use shard::write_study;
 use spec::check;
 
 /// A study read from its file.
@@ -179,102 +178,4 @@ pub fn default_study_file() -> PathBuf {
     } else {
         Path::new(env!("CARGO_MANIFEST_DIR")).join(local)
     }
-}
-
-/// `rapier-rail study` (and `rapier-rail` without arguments): runs or merges, and says where
-/// the results are.
-pub fn run_cli(
-    file: Option<&Path>,
-    out_dir: &Path,
-    shard: Option<&str>,
-    merge_only: bool,
-) -> Result<String, Box<dyn std::error::Error>> {
-    if merge_only {
-        return Ok(match merge(out_dir, None)? {
-            Some(r) => format!(
-                "joined {} cases into {}",
-                r.cases.len(),
-                out_dir.join("study.json").display()
-            ),
-            None => format!("shards missing in {}: nothing joined", out_dir.display()),
-        });
-    }
-    let file = file.map_or_else(default_study_file, Path::to_path_buf);
-    let study = Study::from_file(&file)?;
-    let shard = shard.map(Shard::parse).transpose()?;
-    crate::app::output::create_dir(out_dir)?;
-    let multi = indicatif::MultiProgress::new();
-    let bars: std::sync::Mutex<std::collections::HashMap<String, indicatif::ProgressBar>> =
-        Default::default();
-    let progress = |name: &str, p: super::Progress| {
-        let Ok(mut bars) = bars.lock() else { return };
-        let bar = bars
-            .entry(name.to_string())
-            .or_insert_with(|| multi.add(crate::app::cli::progress_bar(name, p.total_m)));
-        bar.set_position(p.distance_m.max(0.0) as u64);
-        bar.set_message(format!("{:.1}× real time", p.realtime_factor));
-    };
-    eprintln!(
-        "rapier-rail: study `{}` ({}), {} jobs{} into {}",
-        study.name,
-        file.display(),
-        study.job_count(),
-        shard.map_or(String::new(), |s| format!(
-            ", shard {}/{}",
-            s.index, s.count
-        )),
-        out_dir.display()
-    );
-    let result = study.run(out_dir, shard, &progress)?;
-    if let Ok(bars) = bars.lock() {
-        for b in bars.values() {
-            b.finish_and_clear();
-        }
-    }
-    let mut report = String::new();
-    for c in &result.cases {
-        let front = c.summary.wheels.first();
-        report.push_str(&format!(
-            "{:<28} {:>6.0} km/h  {:>7.1} m  {:>6.1}× real time  front-left normal force mean {:>7.2} kN, max {:>7.2} kN, mean of 5 largest {:>7.2} kN\n",
-            c.name,
-            c.speed_kmh,
-            c.summary.distance_m,
-            c.summary.realtime_factor,
-            front.map_or(0.0, |w| w.normal_force_n.mean / 1e3),
-            front.map_or(0.0, |w| w.normal_force_n.max / 1e3),
-            front.map_or(0.0, |w| w.normal_force_n.mean_of_5_largest / 1e3),
-        ));
-    }
-    match shard {
-        None => {
-            write_study(out_dir, &result, "study.json")?;
-            report.push_str(&format!(
-                "study `{}`: {} jobs in {:.1} s; results in {} (study.json, one directory per case with wheels.csv, summary.json and plots; contact_ellipse/)",
-                result.study,
-                result.total_cases,
-                result.wall_s,
-                out_dir.display()
-            ));
-        }
-        Some(s) => {
-            write_study(out_dir, &result, &s.file_name())?;
-            report.push_str(&format!(
-                "shard {}/{} of study `{}`: {} jobs in {:.1} s into {}",
-                s.index,
-                s.count,
-                result.study,
-                result.cases.len() + usize::from(!result.ellipse.is_empty()),
-                result.wall_s,
-                out_dir.display()
-            ));
-            if merge(out_dir, Some(&result.study))?.is_some() {
-                report.push_str(&format!(
-                    "\nall {} shards present: joined into {}",
-                    s.count,
-                    out_dir.join("study.json").display()
-                ));
-            }
-        }
-    }
-    Ok(report)
 }

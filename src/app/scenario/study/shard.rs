@@ -35,7 +35,8 @@ impl Shard {
         Ok(Self { index: i, count: n })
     }
 
-    pub(super) fn file_name(self) -> String {
+    /// The name of this shard's result file, `study_shard_I_of_N.json`.
+    pub fn file_name(self) -> String {
         format!("study_shard_{}_of_{}.json", self.index, self.count)
     }
 }
@@ -110,11 +111,8 @@ pub fn merge(
     Ok(Some(joined))
 }
 
-pub(super) fn write_study(
-    out_dir: &Path,
-    r: &StudyResult,
-    name: &str,
-) -> Result<(), ScenarioError> {
+/// Writes a study's (or a shard's) result as `name` in `out_dir`, atomically.
+pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
     let path = out_dir.join(name);
     let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Io {
         file: path.display().to_string(),

@@ -38,7 +38,7 @@ mod solver;
 pub use gap::{gap_from_profiles, ProfileGap};
 pub use grid::GapGrid;
 pub use influence::love_influence;
-pub use patches::{half_space_law, solve_patch, solve_wheel, PatchPressure};
+pub use patches::{half_space_law, solve_patch, solve_wheel, HertzPatch, PatchPressure};
 
 use solver::{solve_core, Prescribed};
 

@@ -3,7 +3,6 @@
 
 use crate::contact::geometry::{ContactPoint, PlacedRail, Wheel, WheelsetPose};
 use crate::contact::normal::HertzContact;
-use crate::contact::Patch;
 
 use super::gap::{check_element, tangent};
 use super::{
@@ -70,6 +69,17 @@ pub fn half_space_law(
     None
 }
 
+/// A Hertz patch of the contact search that the half-space solution is compared with (the
+/// contact's [`Patch`](crate::contact::Patch) is one).
+pub trait HertzPatch {
+    /// Its contact point.
+    fn point(&self) -> &ContactPoint;
+    /// Its Hertz solution.
+    fn hertz(&self) -> &HertzContact;
+    /// Its normal force \[N\].
+    fn normal_force_n(&self) -> f64;
+}
+
 /// A patch solved both ways: Hertz (as the time loop uses it) and on half-spaces.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatchPressure {
@@ -99,20 +109,13 @@ pub fn solve_patch(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
-    patch: &Patch,
+    patch: &impl HertzPatch,
     e_star_pa: f64,
     element_m: f64,
     opts: &PressureOptions,
 ) -> Result<PatchPressure, PressureError> {
-    let gap = ProfileGap::new(wheel, rail, pose, &patch.point);
-    solve_group(
-        &gap,
-        std::slice::from_ref(patch),
-        &[0],
-        e_star_pa,
-        element_m,
-        opts,
-    )
+    let gap = ProfileGap::new(wheel, rail, pose, patch.point());
+    solve_group(&gap, &[patch], &[0], e_star_pa, element_m, opts)
 }
 
 /// The patches of one wheel on one rail on half-spaces: patches whose contact points lie in
@@ -123,24 +126,24 @@ pub fn solve_wheel(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
-    patches: &[Patch],
+    patches: &[impl HertzPatch],
     e_star_pa: f64,
     element_m: f64,
     opts: &PressureOptions,
 ) -> Result<Vec<PatchPressure>, PressureError> {
     check_element(element_m)?;
     let mut order: Vec<usize> = (0..patches.len())
-        .filter(|&i| patches[i].normal_force_n > 0.0)
+        .filter(|&i| patches[i].normal_force_n() > 0.0)
         .collect();
     order.sort_by(|&a, &b| {
         patches[b]
-            .normal_force_n
-            .total_cmp(&patches[a].normal_force_n)
+            .normal_force_n()
+            .total_cmp(&patches[a].normal_force_n())
     });
     let reach = 1.3
         * patches
             .iter()
-            .map(|p| p.hertz.approach_m)
+            .map(|p| p.hertz().approach_m)
             .fold(1e-7, f64::max);
     let mut done = vec![false; patches.len()];
     let mut out = Vec::new();
@@ -149,15 +152,15 @@ pub fn solve_wheel(
             continue;
         }
         let main = &patches[i];
-        let gap = ProfileGap::new(wheel, rail, pose, &main.point);
+        let gap = ProfileGap::new(wheel, rail, pose, main.point());
         let ((lo, hi), _) = gap.extent(reach, 0.25 * element_m);
-        let (ty, tz, c) = tangent(&main.point);
+        let (ty, tz, c) = tangent(main.point());
         let mut group = vec![i];
         for &j in &order {
             if j == i || done[j] {
                 continue;
             }
-            let q = patches[j].point.rail_point_m;
+            let q = patches[j].point().rail_point_m;
             let eta = (q.y - c.y) * ty + (q.z - c.z) * tz;
             if eta >= lo && eta <= hi {
                 group.push(j);
@@ -166,7 +169,7 @@ pub fn solve_wheel(
         for &j in &group {
             done[j] = true;
         }
-        let members: Vec<Patch> = group.iter().map(|&j| patches[j]).collect();
+        let members: Vec<&dyn HertzPatch> = group.iter().map(|&j| &patches[j] as _).collect();
         out.push(solve_group(
             &gap, &members, &group, e_star_pa, element_m, opts,
         )?);
@@ -174,10 +177,11 @@ pub fn solve_wheel(
     Ok(out)
 }
 
-/// Solves a group of patches (the first the most loaded, whose tangent plane `gap` is about).
+/// Solves a group of patches (the first the most loaded, whose tangent plane `gap` is about)
+/// under their summed normal force: coarse, then fine over the coarse contact.
 fn solve_group(
     gap: &ProfileGap,
-    members: &[Patch],
+    members: &[&dyn HertzPatch],
     indices: &[usize],
     e_star_pa: f64,
     element_m: f64,
@@ -185,32 +189,71 @@ fn solve_group(
 ) -> Result<PatchPressure, PressureError> {
     check_element(element_m)?;
     let t0 = std::time::Instant::now();
-    let patch = &members[0];
-    let load: f64 = members.iter().map(|p| p.normal_force_n).sum();
-    let hc = 3.0 * element_m;
-    let mut reach = 1.3
+    let patch = members[0];
+    let load: f64 = members.iter().map(|p| p.normal_force_n()).sum();
+    let reach = 1.3
         * members
             .iter()
-            .map(|p| p.hertz.approach_m)
+            .map(|p| p.hertz().approach_m)
             .fold(1e-7, f64::max);
+    let (coarse, reach) = coarse_solve(gap, load, reach, e_star_pa, element_m, opts)?;
+    let solution = fine_solve(gap, &coarse, load, reach, e_star_pa, element_m, opts)?;
+    let (ty, _, c) = tangent(patch.point());
+    let centre_y_track_m = c.y + solution.centre_m.1 * ty;
+    Ok(PatchPressure {
+        hertz: *patch.hertz(),
+        patches: indices.to_vec(),
+        hertz_p0_pa: members.iter().map(|p| p.hertz().p0_pa).fold(0.0, f64::max),
+        hertz_area_m2: members
+            .iter()
+            .map(|p| std::f64::consts::PI * p.hertz().a_m * p.hertz().b_m)
+            .sum(),
+        solution,
+        centre_y_track_m,
+        solve_time_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The coarse solve on elements 3 × `element_m`, over the region where the undeformed gap is
+/// below `reach` (enlarged until the contact stays off the grid's edge); returns it and the
+/// reach.
+fn coarse_solve(
+    gap: &ProfileGap,
+    load: f64,
+    mut reach: f64,
+    e_star_pa: f64,
+    element_m: f64,
+    opts: &PressureOptions,
+) -> Result<(PressureSolution, f64), PressureError> {
+    let hc = 3.0 * element_m;
     let coarse_opts = PressureOptions {
         tolerance: opts.tolerance.max(1e-3),
         ..*opts
     };
-    let mut coarse = None;
     for _ in 0..4 {
         let ((lo, hi), xh) = gap.extent(reach, 0.25 * element_m);
         let grid = gap.grid(xh + hc, (lo - hc, hi + hc), hc, 10.0 * reach);
         let s = solve_normal(grid, load, e_star_pa, &coarse_opts)?;
         if !s.touches_edge {
-            coarse = Some(s);
-            break;
+            return Ok((s, reach));
         }
         reach *= 1.8;
     }
-    let Some(coarse) = coarse else {
-        return Err(PressureError::GridTooSmall { nx: 0, ny: 0 });
-    };
+    Err(PressureError::GridTooSmall { nx: 0, ny: 0 })
+}
+
+/// The fine solve on elements `element_m` over the coarse contact's bounding box plus a
+/// margin (doubled while the contact reaches the edge), started from the coarse pressure.
+fn fine_solve(
+    gap: &ProfileGap,
+    coarse: &PressureSolution,
+    load: f64,
+    reach: f64,
+    e_star_pa: f64,
+    element_m: f64,
+    opts: &PressureOptions,
+) -> Result<PressureSolution, PressureError> {
+    let hc = 3.0 * element_m;
     // the coarse contact's bounding box, one coarse element of margin
     let g = &coarse.grid;
     let (mut x0, mut x1, mut y0, mut y1) = (
@@ -249,20 +292,7 @@ fn solve_group(
             .collect();
         let solution = solve_normal_from(grid, load, e_star_pa, opts, Some(start))?;
         if !solution.touches_edge {
-            let (ty, _, c) = tangent(&patch.point);
-            let centre_y_track_m = c.y + solution.centre_m.1 * ty;
-            return Ok(PatchPressure {
-                hertz: patch.hertz,
-                patches: indices.to_vec(),
-                hertz_p0_pa: members.iter().map(|p| p.hertz.p0_pa).fold(0.0, f64::max),
-                hertz_area_m2: members
-                    .iter()
-                    .map(|p| std::f64::consts::PI * p.hertz.a_m * p.hertz.b_m)
-                    .sum(),
-                solution,
-                centre_y_track_m,
-                solve_time_s: t0.elapsed().as_secs_f64(),
-            });
+            return Ok(solution);
         }
         margin *= 2.0;
     }
