@@ -64,7 +64,8 @@ impl ContactWheelset {
         let mut torque = Vector::ZERO;
         for (k, side) in Side::BOTH.into_iter().enumerate() {
             let d = self.rail_geometry(k, track, flexible);
-            let found = self.find_points(k, side, track, origins[k], &d, &pose, model);
+            let mut found = Found::new();
+            self.find_points(k, side, track, origins[k], &d, &pose, model, &mut found);
             let speed = motion.velocity_m_s.x;
             let approaches = flexible.map(|f| self.approaches(k, f, speed, &found, model));
             let velocity = d.convective_velocity_m_s(speed);
@@ -115,7 +116,8 @@ impl ContactWheelset {
     }
 
     /// The contact points of wheel `k` on its stock rail (moved outwards on a turnout's switch
-    /// panel, or absent there) and on the switch blade, each with its half-space law.
+    /// panel, or absent there) and on the switch blade, each with its half-space law, into
+    /// `found` (filled in place: the points are large, and this is the step loop).
     #[allow(clippy::too_many_arguments)]
     fn find_points(
         &mut self,
@@ -126,7 +128,8 @@ impl ContactWheelset {
         d: &RailDeflection,
         pose: &WheelsetPose,
         model: &ContactModel,
-    ) -> Found {
+        found: &mut Found,
+    ) {
         let wheel = Wheel {
             profile: &self.wheel,
             side,
@@ -143,7 +146,6 @@ impl ContactWheelset {
             Some(p) => p.stock_offset_m.map(|o| origin + o),
             None => Some(origin),
         };
-        let mut found = Found::new();
         if let Some(o) = stock {
             let rail = PlacedRail {
                 profile: &track.rails[k],
@@ -179,7 +181,6 @@ impl ContactWheelset {
                 found.push((p, RailKind::Blade, law));
             }
         }
-        found
     }
 
     /// On a flexible rail: the normal approaches of wheel `k`'s points implicit in the rail's
