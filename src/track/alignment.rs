@@ -133,6 +133,61 @@ impl TrackFrame {
     }
 }
 
+impl Segment {
+    /// Curvature \[1/m\] and cant \[m\] at the segment's start and end (k0, k1, c0, c1), a
+    /// transition starting from the previous segment's end values `k`, `c`; or what is wrong
+    /// and the value.
+    fn ends(&self, k: f64, c: f64) -> Result<(f64, f64, f64, f64), (&'static str, f64)> {
+        let signed = |r: f64, d: Direction| {
+            if d == Direction::Left {
+                1.0 / r
+            } else {
+                -1.0 / r
+            }
+        };
+        Ok(match *self {
+            Segment::Straight { .. } => (0.0, 0.0, 0.0, 0.0),
+            Segment::Curve {
+                radius_m,
+                direction,
+                cant_m,
+                ..
+            } => {
+                if !(radius_m.is_finite() && radius_m > 0.0) {
+                    return Err(("radius must be positive", radius_m));
+                }
+                if !(cant_m.is_finite() && cant_m.abs() < CANT_BASE_M) {
+                    return Err(("cant must be below 1.5 m", cant_m));
+                }
+                let kk = signed(radius_m, direction);
+                (kk, kk, cant_m, cant_m)
+            }
+            Segment::Transition {
+                end_radius_m,
+                direction,
+                end_cant_m,
+                ..
+            } => {
+                if !(end_radius_m.is_finite() && end_radius_m >= 0.0) {
+                    return Err((
+                        "end radius must be positive (0 for a straight end)",
+                        end_radius_m,
+                    ));
+                }
+                if !(end_cant_m.is_finite() && end_cant_m.abs() < CANT_BASE_M) {
+                    return Err(("cant must be below 1.5 m", end_cant_m));
+                }
+                let kk = if end_radius_m == 0.0 {
+                    0.0
+                } else {
+                    signed(end_radius_m, direction)
+                };
+                (k, kk, c, end_cant_m)
+            }
+        })
+    }
+}
+
 impl Alignment {
     /// A straight of the given length \[m\], along +x from the origin.
     pub fn straight(length_m: f64) -> Self {
@@ -153,53 +208,9 @@ impl Alignment {
             if !(len.is_finite() && len > 0.0) {
                 return Err(bad("length must be positive", len));
             }
-            let signed = |r: f64, d: Direction| {
-                if d == Direction::Left {
-                    1.0 / r
-                } else {
-                    -1.0 / r
-                }
-            };
-            let (k0, k1, c0, c1) = match *seg {
-                Segment::Straight { .. } => (0.0, 0.0, 0.0, 0.0),
-                Segment::Curve {
-                    radius_m,
-                    direction,
-                    cant_m,
-                    ..
-                } => {
-                    if !(radius_m.is_finite() && radius_m > 0.0) {
-                        return Err(bad("radius must be positive", radius_m));
-                    }
-                    if !(cant_m.is_finite() && cant_m.abs() < CANT_BASE_M) {
-                        return Err(bad("cant must be below 1.5 m", cant_m));
-                    }
-                    let kk = signed(radius_m, direction);
-                    (kk, kk, cant_m, cant_m)
-                }
-                Segment::Transition {
-                    end_radius_m,
-                    direction,
-                    end_cant_m,
-                    ..
-                } => {
-                    if !(end_radius_m.is_finite() && end_radius_m >= 0.0) {
-                        return Err(bad(
-                            "end radius must be positive (0 for a straight end)",
-                            end_radius_m,
-                        ));
-                    }
-                    if !(end_cant_m.is_finite() && end_cant_m.abs() < CANT_BASE_M) {
-                        return Err(bad("cant must be below 1.5 m", end_cant_m));
-                    }
-                    let kk = if end_radius_m == 0.0 {
-                        0.0
-                    } else {
-                        signed(end_radius_m, direction)
-                    };
-                    (k, kk, c, end_cant_m)
-                }
-            };
+            let (k0, k1, c0, c1) = seg
+                .ends(k, c)
+                .map_err(|(problem, value)| bad(problem, value))?;
             pieces.push(Piece {
                 s0: s,
                 length: len,
@@ -238,8 +249,16 @@ impl Alignment {
             xy: Vec::with_capacity(n + 1),
             straight,
         };
+        a.tabulate(n);
+        Ok(a)
+    }
+
+    /// The positions (x, y) at `n + 1` stations evenly along the track, by 3-point
+    /// Gauss–Legendre integration of the heading.
+    fn tabulate(&mut self, n: usize) {
+        let step = self.step;
         let (mut x, mut y) = (0.0, 0.0);
-        a.xy.push((0.0, 0.0));
+        self.xy.push((0.0, 0.0));
         let gl = [
             (-0.774_596_669_241_483_4, 5.0 / 18.0),
             (0.0, 8.0 / 18.0),
@@ -249,13 +268,12 @@ impl Alignment {
             let (sa, sb) = (i as f64 * step, (i + 1) as f64 * step);
             let (m, h) = (0.5 * (sa + sb), 0.5 * (sb - sa));
             for (u, w) in gl {
-                let th = a.heading(m + h * u);
+                let th = self.heading(m + h * u);
                 x += 2.0 * h * w * th.cos();
                 y += 2.0 * h * w * th.sin();
             }
-            a.xy.push((x, y));
+            self.xy.push((x, y));
         }
-        Ok(a)
     }
 
     /// Total length \[m\].

@@ -4,9 +4,10 @@ use std::path::Path;
 
 use super::args::{ContactArgs, Patches};
 use super::CliResult;
-use crate::contact::normal::half_space::{solve_wheel, PressureOptions};
+use crate::contact::normal::half_space::{solve_wheel, PatchPressure, PressureOptions};
+use crate::contact::quasi_static::WheelsetOnRails;
 use crate::contact::tangential::fastsim;
-use crate::contact::{Side, WheelsetPose};
+use crate::contact::{Patch, Side, WheelsetPose};
 
 /// One patch of `rapier-rail pressure --json` (contract: `normal_force_n`, `area_m2`,
 /// `p_max_pa`, `hertz_p0_pa`, `hertz_area_m2`, `centre_y_track_m`, `solve_time_s`).
@@ -109,58 +110,11 @@ pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, json: bool) -
             &PressureOptions::default(),
         )?;
         for (i, s) in solved.iter().enumerate() {
-            let p = &c.patches[k][s.patches[0]];
-            let traction = fastsim::on_half_space(
-                &p.hertz,
-                &p.creepage,
-                &s.solution,
-                ws.model.shear_pa(),
-                args.poisson,
-                args.friction,
-            );
             let map = match out {
-                Some(d) => {
-                    let f = d.join(format!("pressure_{name}_{}.png", i + 1));
-                    crate::app::output::plot::pressure_map(
-                        &f,
-                        &format!(
-                            "{name} wheel, patch {}: N = {:.1} kN, p max {:.0} MPa (Hertz {:.0} MPa)",
-                            i + 1,
-                            s.solution.normal_force_n / 1e3,
-                            s.solution.p_max_pa / 1e6,
-                            s.hertz_p0_pa / 1e6
-                        ),
-                        &s.solution,
-                    )?;
-                    Some(f.display().to_string())
-                }
+                Some(d) => Some(pressure_map(d, name, i, s)?),
                 None => None,
             };
-            patches.push(PressurePatchOutput {
-                normal_force_n: s.solution.normal_force_n,
-                area_m2: s.solution.area_m2,
-                p_max_pa: s.solution.p_max_pa,
-                hertz_p0_pa: s.hertz_p0_pa,
-                hertz_area_m2: s.hertz_area_m2,
-                centre_y_track_m: s.centre_y_track_m,
-                solve_time_s: s.solve_time_s,
-                hertz_a_m: p.hertz.a_m,
-                hertz_b_m: p.hertz.b_m,
-                approach_m: s.solution.approach_m,
-                hertz_approach_m: p.hertz.approach_m,
-                contact_angle_rad: p.point.contact_angle_rad,
-                y_track_m: p.point.y_track_m,
-                search_patches: s.patches.clone(),
-                elements: [s.solution.grid.nx, s.solution.grid.ny],
-                element_m: grid,
-                iterations: s.solution.iterations,
-                fastsim_creep_force_x_n: traction.forces.fx_n,
-                fastsim_creep_force_y_n: traction.forces.fy_n,
-                stick_fraction: traction.stick_fraction,
-                creep_force_x_n: s.patches.iter().map(|&j| c.patches[k][j].creep.fx_n).sum(),
-                creep_force_y_n: s.patches.iter().map(|&j| c.patches[k][j].creep.fy_n).sum(),
-                map,
-            });
+            patches.push(patch_output(args, &ws, &c.patches[k], s, grid, map));
         }
         wheels.push(PressureWheelOutput {
             side: name,
@@ -172,6 +126,74 @@ pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, json: bool) -
         return Ok(serde_json::to_string_pretty(&o)?);
     }
     Ok(table(&o))
+}
+
+/// Writes the PNG map of patch `i` of the `name` wheel into `dir`; returns its path.
+fn pressure_map(
+    dir: &Path,
+    name: &str,
+    i: usize,
+    s: &PatchPressure,
+) -> Result<String, Box<dyn std::error::Error>> {
+    let f = dir.join(format!("pressure_{name}_{}.png", i + 1));
+    crate::app::output::plot::pressure_map(
+        &f,
+        &format!(
+            "{name} wheel, patch {}: N = {:.1} kN, p max {:.0} MPa (Hertz {:.0} MPa)",
+            i + 1,
+            s.solution.normal_force_n / 1e3,
+            s.solution.p_max_pa / 1e6,
+            s.hertz_p0_pa / 1e6
+        ),
+        &s.solution,
+    )?;
+    Ok(f.display().to_string())
+}
+
+/// The JSON of one solved patch `s` (of the wheel's Hertz patches `hertz`), with FASTSIM on
+/// its half-space pressure.
+fn patch_output(
+    args: &ContactArgs,
+    ws: &WheelsetOnRails,
+    hertz: &[Patch],
+    s: &PatchPressure,
+    grid: f64,
+    map: Option<String>,
+) -> PressurePatchOutput {
+    let p = &hertz[s.patches[0]];
+    let traction = fastsim::on_half_space(
+        &p.hertz,
+        &p.creepage,
+        &s.solution,
+        ws.model.shear_pa(),
+        args.poisson,
+        args.friction,
+    );
+    PressurePatchOutput {
+        normal_force_n: s.solution.normal_force_n,
+        area_m2: s.solution.area_m2,
+        p_max_pa: s.solution.p_max_pa,
+        hertz_p0_pa: s.hertz_p0_pa,
+        hertz_area_m2: s.hertz_area_m2,
+        centre_y_track_m: s.centre_y_track_m,
+        solve_time_s: s.solve_time_s,
+        hertz_a_m: p.hertz.a_m,
+        hertz_b_m: p.hertz.b_m,
+        approach_m: s.solution.approach_m,
+        hertz_approach_m: p.hertz.approach_m,
+        contact_angle_rad: p.point.contact_angle_rad,
+        y_track_m: p.point.y_track_m,
+        search_patches: s.patches.clone(),
+        elements: [s.solution.grid.nx, s.solution.grid.ny],
+        element_m: grid,
+        iterations: s.solution.iterations,
+        fastsim_creep_force_x_n: traction.forces.fx_n,
+        fastsim_creep_force_y_n: traction.forces.fy_n,
+        stick_fraction: traction.stick_fraction,
+        creep_force_x_n: s.patches.iter().map(|&j| hertz[j].creep.fx_n).sum(),
+        creep_force_y_n: s.patches.iter().map(|&j| hertz[j].creep.fy_n).sum(),
+        map,
+    }
 }
 
 /// The text table of `pressure`.

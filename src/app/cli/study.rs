@@ -5,7 +5,9 @@ use std::path::Path;
 
 use super::{progress_bar, CliResult};
 use crate::app::output::create_dir;
-use crate::app::scenario::study::{default_study_file, merge, write_study, Shard, Study};
+use crate::app::scenario::study::{
+    default_study_file, merge, write_study, Shard, Study, StudyResult,
+};
 use crate::app::scenario::Progress;
 
 /// `rapier-rail study` (and `rapier-rail` without arguments): runs or merges, and says where
@@ -58,20 +60,7 @@ pub fn study(
             b.finish_and_clear();
         }
     }
-    let mut report = String::new();
-    for c in &result.cases {
-        let front = c.summary.wheels.first();
-        report.push_str(&format!(
-            "{:<28} {:>6.0} km/h  {:>7.1} m  {:>6.1}× real time  front-left normal force mean {:>7.2} kN, max {:>7.2} kN, mean of 5 largest {:>7.2} kN\n",
-            c.name,
-            c.speed_kmh,
-            c.summary.distance_m,
-            c.summary.realtime_factor,
-            front.map_or(0.0, |w| w.normal_force_n.mean / 1e3),
-            front.map_or(0.0, |w| w.normal_force_n.max / 1e3),
-            front.map_or(0.0, |w| w.normal_force_n.mean_of_5_largest / 1e3),
-        ));
-    }
+    let mut report = case_lines(&result);
     match shard {
         None => {
             write_study(out_dir, &result, "study.json")?;
@@ -104,4 +93,23 @@ pub fn study(
         }
     }
     Ok(report)
+}
+
+/// One line per case: speed, distance, real-time factor, the front left wheel's normal force.
+fn case_lines(result: &StudyResult) -> String {
+    let mut report = String::new();
+    for c in &result.cases {
+        let front = c.summary.wheels.first();
+        report.push_str(&format!(
+            "{:<28} {:>6.0} km/h  {:>7.1} m  {:>6.1}× real time  front-left normal force mean {:>7.2} kN, max {:>7.2} kN, mean of 5 largest {:>7.2} kN\n",
+            c.name,
+            c.speed_kmh,
+            c.summary.distance_m,
+            c.summary.realtime_factor,
+            front.map_or(0.0, |w| w.normal_force_n.mean / 1e3),
+            front.map_or(0.0, |w| w.normal_force_n.max / 1e3),
+            front.map_or(0.0, |w| w.normal_force_n.mean_of_5_largest / 1e3),
+        ));
+    }
+    report
 }

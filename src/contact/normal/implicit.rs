@@ -21,31 +21,45 @@ pub fn implicit_approaches(
         return approach_m
             .iter()
             .enumerate()
-            .map(|(i, &d)| implicit_approaches(&[d], &[stiffness[i]], &|_, _| compliance(i, i))[0])
+            .map(|(i, &d)| single(d, compliance(i, i) * stiffness[i]))
             .collect();
     }
     if n == 1 {
-        // s + c K s^{3/2} = δ: Newton from above, starting at the smaller of the two bounds
-        // s ≤ δ and s ≤ (δ / c K)^{2/3} (both terms are positive)
-        let (d, ck) = (approach_m[0], compliance(0, 0) * stiffness[0]);
-        if !(d > 0.0) {
-            return smallvec::smallvec![0.0];
-        }
-        let mut s = if ck > 0.0 {
-            d.min((d / ck).powf(2.0 / 3.0))
-        } else {
-            d
-        };
-        for _ in 0..50 {
-            let r = s.sqrt();
-            let step = (s + ck * s * r - d) / (1.0 + 1.5 * ck * r);
-            s = (s - step).max(0.0);
-            if !(step.abs() >= 1e-7 * d) {
-                break;
-            }
-        }
-        return smallvec::smallvec![s];
+        return smallvec::smallvec![single(approach_m[0], compliance(0, 0) * stiffness[0])];
     }
+    coupled(approach_m, stiffness, compliance)
+}
+
+/// One point alone: `s + c K s^{3/2} = δ` for `δ = d`, `ck = c K`.
+fn single(d: f64, ck: f64) -> f64 {
+    // s + c K s^{3/2} = δ: Newton from above, starting at the smaller of the two bounds
+    // s ≤ δ and s ≤ (δ / c K)^{2/3} (both terms are positive)
+    if !(d > 0.0) {
+        return 0.0;
+    }
+    let mut s = if ck > 0.0 {
+        d.min((d / ck).powf(2.0 / 3.0))
+    } else {
+        d
+    };
+    for _ in 0..50 {
+        let r = s.sqrt();
+        let step = (s + ck * s * r - d) / (1.0 + 1.5 * ck * r);
+        s = (s - step).max(0.0);
+        if !(step.abs() >= 1e-7 * d) {
+            break;
+        }
+    }
+    s
+}
+
+/// Two to four coupled points (see [`implicit_approaches`]).
+fn coupled(
+    approach_m: &[f64],
+    stiffness: &[f64],
+    compliance: &dyn Fn(usize, usize) -> f64,
+) -> SmallVec<[f64; 4]> {
+    let n = approach_m.len();
     // unknowns: the approaches s_i; h_i(s) = s_i + Σ_j C_ij K_j s_j^{3/2} − δ_i = 0, convex
     // and increasing, so Newton's method from s = δ comes down monotonically. Its error
     // squares each step (relative error after a step ≤ ¼ of the square of the step's relative

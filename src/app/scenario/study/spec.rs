@@ -109,8 +109,20 @@ pub(super) fn invalid(
 
 /// Checks every value of a study file (`text`, read from `path`).
 pub(super) fn check(spec: &StudySpec, path: &Path, text: &str) -> Result<(), ScenarioError> {
+    check_cases(&spec.cases, path, text)?;
+    if let Some(e) = &spec.ellipse {
+        check_ellipse(e, path, text)?;
+    }
+    if let Some(sp) = &spec.switch_pressure {
+        check_switch_pressure(sp, path, text)?;
+    }
+    Ok(())
+}
+
+/// The cases: names unique and plain, overrides positive.
+fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), ScenarioError> {
     let mut seen = std::collections::HashSet::new();
-    for c in &spec.cases {
+    for c in cases {
         let ok = !c.name.is_empty()
             && c.name
                 .chars()
@@ -143,72 +155,82 @@ pub(super) fn check(spec: &StudySpec, path: &Path, text: &str) -> Result<(), Sce
             ));
         }
     }
-    if let Some(e) = &spec.ellipse {
-        if let Some(&l) = e.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
-            return Err(invalid(
-                path,
-                text,
-                "loads_n",
-                "loads must be positive".into(),
-                l.to_string(),
-            ));
-        }
-        if !(e.shift_max_m.is_finite() && e.shift_max_m >= 0.0 && e.shift_max_m < 0.02) {
-            return Err(invalid(
-                path,
-                text,
-                "shift_max_m",
-                "shift_max_m must be in [0, 0.02) m".into(),
-                e.shift_max_m.to_string(),
-            ));
-        }
-        if !(e.shift_step_m.is_finite() && e.shift_step_m > 1e-5) {
-            return Err(invalid(
-                path,
-                text,
-                "shift_step_m",
-                "shift_step_m must be above 1e-5 m".into(),
-                e.shift_step_m.to_string(),
-            ));
-        }
+    Ok(())
+}
+
+/// The `[ellipse]` table.
+fn check_ellipse(e: &EllipseSpec, path: &Path, text: &str) -> Result<(), ScenarioError> {
+    if let Some(&l) = e.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+        return Err(invalid(
+            path,
+            text,
+            "loads_n",
+            "loads must be positive".into(),
+            l.to_string(),
+        ));
     }
-    if let Some(sp) = &spec.switch_pressure {
-        if let Some(&l) = sp.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
-            return Err(invalid(
-                path,
-                text,
-                "loads_n",
-                "loads must be positive".into(),
-                l.to_string(),
-            ));
-        }
-        if !(sp.top_width_m.is_finite() && sp.top_width_m > 0.002 && sp.top_width_m < 0.08) {
-            return Err(invalid(
-                path,
-                text,
-                "top_width_m",
-                "top_width_m must be in (0.002, 0.08) m".into(),
-                sp.top_width_m.to_string(),
-            ));
-        }
-        if !(sp.shift_m.is_finite() && sp.shift_m.abs() < 0.02) {
-            return Err(invalid(
-                path,
-                text,
-                "shift_m",
-                "shift_m must be within ±0.02 m".into(),
-                sp.shift_m.to_string(),
-            ));
-        }
-        if !(sp.grid_m.is_finite() && (2e-5..=2e-3).contains(&sp.grid_m)) {
-            return Err(invalid(
-                path,
-                text,
-                "grid_m",
-                "grid_m must be in [2e-5, 2e-3] m".into(),
-                sp.grid_m.to_string(),
-            ));
-        }
+    if !(e.shift_max_m.is_finite() && e.shift_max_m >= 0.0 && e.shift_max_m < 0.02) {
+        return Err(invalid(
+            path,
+            text,
+            "shift_max_m",
+            "shift_max_m must be in [0, 0.02) m".into(),
+            e.shift_max_m.to_string(),
+        ));
+    }
+    if !(e.shift_step_m.is_finite() && e.shift_step_m > 1e-5) {
+        return Err(invalid(
+            path,
+            text,
+            "shift_step_m",
+            "shift_step_m must be above 1e-5 m".into(),
+            e.shift_step_m.to_string(),
+        ));
+    }
+    Ok(())
+}
+
+/// The `[switch_pressure]` table.
+fn check_switch_pressure(
+    sp: &SwitchPressureSpec,
+    path: &Path,
+    text: &str,
+) -> Result<(), ScenarioError> {
+    if let Some(&l) = sp.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+        return Err(invalid(
+            path,
+            text,
+            "loads_n",
+            "loads must be positive".into(),
+            l.to_string(),
+        ));
+    }
+    if !(sp.top_width_m.is_finite() && sp.top_width_m > 0.002 && sp.top_width_m < 0.08) {
+        return Err(invalid(
+            path,
+            text,
+            "top_width_m",
+            "top_width_m must be in (0.002, 0.08) m".into(),
+            sp.top_width_m.to_string(),
+        ));
+    }
+    if !(sp.shift_m.is_finite() && sp.shift_m.abs() < 0.02) {
+        return Err(invalid(
+            path,
+            text,
+            "shift_m",
+            "shift_m must be within ±0.02 m".into(),
+            sp.shift_m.to_string(),
+        ));
+    }
+    if !(sp.grid_m.is_finite() && (2e-5..=2e-3).contains(&sp.grid_m)) {
+        return Err(invalid(
+            path,
+            text,
+            "grid_m",
+            "grid_m must be in [2e-5, 2e-3] m".into(),
+            sp.grid_m.to_string(),
+        ));
     }
     Ok(())
 }
