@@ -93,7 +93,16 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
             });
         }
     }
-    // pair real roots: same label first, then by magnitude
+    modes.extend(overdamped(reals));
+    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    modes
+}
+
+/// The overdamped modes from the real roots, paired (same label first, then by magnitude): a
+/// pair s₁, s₂ is ω = √(s₁ s₂), ζ = (s₁ + s₂)/(2ω); a lone root (first-order motion) reports its
+/// rate as the frequency, ζ = 1.
+fn overdamped(mut reals: Vec<Root>) -> Vec<Mode> {
+    let mut modes = Vec::new();
     reals.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re).reverse());
     let mut used = vec![false; reals.len()];
     let mut pairs = Vec::new();
@@ -140,7 +149,6 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
             eigenvalue_im: 0.0,
         });
     }
-    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     modes
 }
 

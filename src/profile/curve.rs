@@ -96,28 +96,7 @@ impl Curve {
     /// spline. The domain is the longest run of the spline over which y increases (the part of
     /// a rail head above the under-head turn-back, for instance) that contains `keep_y` if given.
     pub fn from_points(points: &[(f64, f64)], keep_y: Option<f64>) -> Result<Self, CurveError> {
-        for (index, &(y, z)) in points.iter().enumerate() {
-            if !(y.is_finite() && z.is_finite()) {
-                return Err(CurveError::NotFinite { index, y, z });
-            }
-        }
-        // drop repeated points
-        let mut pts: Vec<(f64, f64)> = Vec::with_capacity(points.len());
-        for &p in points {
-            if pts
-                .last()
-                .is_none_or(|q: &(f64, f64)| (p.0 - q.0).hypot(p.1 - q.1) > 1e-12)
-            {
-                pts.push(p);
-            }
-        }
-        if pts.len() < 4 {
-            return Err(CurveError::TooFewPoints(pts.len()));
-        }
-        // orient so that y mostly increases
-        if pts[pts.len() - 1].0 < pts[0].0 {
-            pts.reverse();
-        }
+        let pts = clean_points(points)?;
         let mut t = vec![0.0; pts.len()];
         for i in 1..pts.len() {
             t[i] = t[i - 1] + (pts[i].0 - pts[i - 1].0).hypot(pts[i].1 - pts[i - 1].1);
@@ -135,32 +114,7 @@ impl Curve {
             })
             .collect();
         let ys: Vec<f64> = ts.iter().map(|&u| sy.eval(u).0).collect();
-        let mut runs: Vec<(usize, usize)> = Vec::new();
-        let mut start = 0;
-        for k in 1..=m {
-            let inc = ys[k] > ys[k - 1] && sy.eval(ts[k]).1 > 0.0;
-            if !inc {
-                if k - 1 > start {
-                    runs.push((start, k - 1));
-                }
-                start = k;
-            }
-        }
-        if m > start {
-            runs.push((start, m));
-        }
-        let pick = match keep_y {
-            Some(y) => runs
-                .iter()
-                .copied()
-                .find(|&(a, b)| ys[a] <= y && y <= ys[b]),
-            None => None,
-        }
-        .or_else(|| {
-            runs.iter()
-                .copied()
-                .max_by(|a, b| (ys[a.1] - ys[a.0]).total_cmp(&(ys[b.1] - ys[b.0])))
-        });
+        let pick = pick_run(&ts, &ys, &sy, keep_y);
         let Some((a, b)) = pick else {
             return Err(CurveError::TooFewPoints(0));
         };
@@ -355,6 +309,66 @@ impl Curve {
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((self.y0, self.z[0]))
     }
+}
+
+/// The points checked finite, repeated ones dropped, oriented so that y mostly increases; at
+/// least four.
+fn clean_points(points: &[(f64, f64)]) -> Result<Vec<(f64, f64)>, CurveError> {
+    for (index, &(y, z)) in points.iter().enumerate() {
+        if !(y.is_finite() && z.is_finite()) {
+            return Err(CurveError::NotFinite { index, y, z });
+        }
+    }
+    // drop repeated points
+    let mut pts: Vec<(f64, f64)> = Vec::with_capacity(points.len());
+    for &p in points {
+        if pts
+            .last()
+            .is_none_or(|q: &(f64, f64)| (p.0 - q.0).hypot(p.1 - q.1) > 1e-12)
+        {
+            pts.push(p);
+        }
+    }
+    if pts.len() < 4 {
+        return Err(CurveError::TooFewPoints(pts.len()));
+    }
+    // orient so that y mostly increases
+    if pts[pts.len() - 1].0 < pts[0].0 {
+        pts.reverse();
+    }
+    Ok(pts)
+}
+
+/// The run of the dense samples `ts`, `ys` (of the spline `sy`) over which y increases that
+/// contains `keep_y` if given, else the longest: its first and last sample.
+fn pick_run(ts: &[f64], ys: &[f64], sy: &Spline, keep_y: Option<f64>) -> Option<(usize, usize)> {
+    let m = ys.len() - 1;
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    let mut start = 0;
+    for k in 1..=m {
+        let inc = ys[k] > ys[k - 1] && sy.eval(ts[k]).1 > 0.0;
+        if !inc {
+            if k - 1 > start {
+                runs.push((start, k - 1));
+            }
+            start = k;
+        }
+    }
+    if m > start {
+        runs.push((start, m));
+    }
+    match keep_y {
+        Some(y) => runs
+            .iter()
+            .copied()
+            .find(|&(a, b)| ys[a] <= y && y <= ys[b]),
+        None => None,
+    }
+    .or_else(|| {
+        runs.iter()
+            .copied()
+            .max_by(|a, b| (ys[a.1] - ys[a.0]).total_cmp(&(ys[b.1] - ys[b.0])))
+    })
 }
 
 /// Solves a symmetric positive-definite pentadiagonal system by banded Gaussian elimination

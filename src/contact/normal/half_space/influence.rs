@@ -121,57 +121,7 @@ impl Convolution {
             tspec: vec![zero; mx * cy],
             scratch: vec![zero; scratch_len],
         };
-        // the kernel, wrapped circularly: offsets −(n−1) … n−1
-        let scale = 1.0 / (std::f64::consts::PI * e_star);
-        let offset = |j: usize, n: usize, m: usize| -> Option<f64> {
-            if j < n {
-                Some(j as f64)
-            } else if j > m - n {
-                Some(j as f64 - m as f64)
-            } else {
-                None
-            }
-        };
-        // the kernel is even in each offset: one quadrant, mirrored; and Love's h is odd in
-        // each argument, so the corners (k + ½) dx, (l + ½) dy of the quadrant's elements give
-        // every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) + H(i−1, j−1), H(−1, ·) = −H(0, ·)
-        let corner: Vec<f64> = (0..nx)
-            .flat_map(|k| {
-                (0..ny).map(move |l| love_h((k as f64 + 0.5) * dx, (l as f64 + 0.5) * dy))
-            })
-            .collect();
-        let hc = |k: isize, l: isize| -> f64 {
-            let (sk, kk) = if k < 0 {
-                (-1.0, (-k - 1) as usize)
-            } else {
-                (1.0, k as usize)
-            };
-            let (sl, ll) = if l < 0 {
-                (-1.0, (-l - 1) as usize)
-            } else {
-                (1.0, l as usize)
-            };
-            sk * sl * corner[kk * ny + ll]
-        };
-        let quad: Vec<f64> = (0..nx as isize)
-            .flat_map(|i| {
-                (0..ny as isize).map(move |j| {
-                    scale * (hc(i, j) - hc(i, j - 1) - hc(i - 1, j) + hc(i - 1, j - 1))
-                })
-            })
-            .collect();
-        let mut field = vec![0.0; mx * my];
-        for jx in 0..mx {
-            let Some(ox) = offset(jx, nx, mx) else {
-                continue;
-            };
-            for jy in 0..my {
-                let Some(oy) = offset(jy, ny, my) else {
-                    continue;
-                };
-                field[jx * my + jy] = quad[ox.abs() as usize * ny + oy.abs() as usize];
-            }
-        }
+        let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
         c.forward(&field, mx);
         let norm = 1.0 / (mx * my) as f64;
         c.kernel = c.tspec.iter().map(|z| z.re * norm).collect();
@@ -231,6 +181,67 @@ impl Convolution {
             out[ix * ny..(ix + 1) * ny].copy_from_slice(&self.row[..ny]);
         }
     }
+}
+
+/// The influence kernel of an `nx × ny` grid of `dx × dy` elements (times 1/(π E*)) on the
+/// padded `mx × my` grid, wrapped circularly: offsets −(n−1) … n−1, the rest zero.
+fn kernel_field(
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    dy: f64,
+    e_star: f64,
+    mx: usize,
+    my: usize,
+) -> Vec<f64> {
+    let scale = 1.0 / (std::f64::consts::PI * e_star);
+    let offset = |j: usize, n: usize, m: usize| -> Option<f64> {
+        if j < n {
+            Some(j as f64)
+        } else if j > m - n {
+            Some(j as f64 - m as f64)
+        } else {
+            None
+        }
+    };
+    // the kernel is even in each offset: one quadrant, mirrored; and Love's h is odd in
+    // each argument, so the corners (k + ½) dx, (l + ½) dy of the quadrant's elements give
+    // every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) + H(i−1, j−1), H(−1, ·) = −H(0, ·)
+    let corner: Vec<f64> = (0..nx)
+        .flat_map(|k| (0..ny).map(move |l| love_h((k as f64 + 0.5) * dx, (l as f64 + 0.5) * dy)))
+        .collect();
+    let hc = |k: isize, l: isize| -> f64 {
+        let (sk, kk) = if k < 0 {
+            (-1.0, (-k - 1) as usize)
+        } else {
+            (1.0, k as usize)
+        };
+        let (sl, ll) = if l < 0 {
+            (-1.0, (-l - 1) as usize)
+        } else {
+            (1.0, l as usize)
+        };
+        sk * sl * corner[kk * ny + ll]
+    };
+    let quad: Vec<f64> = (0..nx as isize)
+        .flat_map(|i| {
+            (0..ny as isize)
+                .map(move |j| scale * (hc(i, j) - hc(i, j - 1) - hc(i - 1, j) + hc(i - 1, j - 1)))
+        })
+        .collect();
+    let mut field = vec![0.0; mx * my];
+    for jx in 0..mx {
+        let Some(ox) = offset(jx, nx, mx) else {
+            continue;
+        };
+        for jy in 0..my {
+            let Some(oy) = offset(jy, ny, my) else {
+                continue;
+            };
+            field[jx * my + jy] = quad[ox.abs() as usize * ny + oy.abs() as usize];
+        }
+    }
+    field
 }
 
 /// `dst[c * rows + r] = src[r * cols + c]`.
