@@ -106,45 +106,7 @@ pub fn parse_simpack(
     file: &str,
     kind: FileKind,
 ) -> Result<Vec<(f64, f64)>, ProfileError> {
-    let mut settings = std::collections::HashMap::<String, f64>::new();
-    let mut in_points = false;
-    let mut raw = Vec::new();
-    for (i, line0) in text.lines().enumerate() {
-        let line = line0.split('!').next().unwrap_or("").trim();
-        if line.is_empty() {
-            continue;
-        }
-        let err = |problem: &str| ProfileError::Parse {
-            file: file.into(),
-            line: i + 1,
-            text: line0.into(),
-            problem: problem.into(),
-        };
-        if line.eq_ignore_ascii_case("point.begin") {
-            in_points = true;
-            continue;
-        }
-        if line.eq_ignore_ascii_case("point.end") {
-            in_points = false;
-            continue;
-        }
-        if in_points {
-            let v: Vec<f64> = line
-                .split_whitespace()
-                .map(|f| f.parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| err("expected numbers in the point block"))?;
-            if v.len() < 2 || !(v[0].is_finite() && v[1].is_finite()) {
-                return Err(err("expected two finite numbers in the point block"));
-            }
-            raw.push((v[0], v[1]));
-        } else if let Some((k, v)) = line.split_once('=') {
-            let v = v.trim().trim_matches('\'');
-            if let Ok(x) = v.parse::<f64>() {
-                settings.insert(k.trim().to_ascii_lowercase(), x);
-            }
-        }
-    }
+    let (settings, raw) = simpack_blocks(text, file)?;
     let get = |k: &str, d: f64| settings.get(k).copied().unwrap_or(d);
     let (sy, sz) = (get("shift.y", 0.0), get("shift.z", 0.0));
     let ang_f = get("units.ang.f", 1.0);
@@ -199,6 +161,55 @@ pub fn parse_simpack(
         });
     }
     Ok(pts)
+}
+
+/// The `spline` block's numeric settings (lower-case keys) and the raw points of the `point`
+/// block of a SIMPACK profile.
+#[allow(clippy::type_complexity)]
+fn simpack_blocks(
+    text: &str,
+    file: &str,
+) -> Result<(std::collections::HashMap<String, f64>, Vec<(f64, f64)>), ProfileError> {
+    let mut settings = std::collections::HashMap::<String, f64>::new();
+    let mut in_points = false;
+    let mut raw = Vec::new();
+    for (i, line0) in text.lines().enumerate() {
+        let line = line0.split('!').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let err = |problem: &str| ProfileError::Parse {
+            file: file.into(),
+            line: i + 1,
+            text: line0.into(),
+            problem: problem.into(),
+        };
+        if line.eq_ignore_ascii_case("point.begin") {
+            in_points = true;
+            continue;
+        }
+        if line.eq_ignore_ascii_case("point.end") {
+            in_points = false;
+            continue;
+        }
+        if in_points {
+            let v: Vec<f64> = line
+                .split_whitespace()
+                .map(|f| f.parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| err("expected numbers in the point block"))?;
+            if v.len() < 2 || !(v[0].is_finite() && v[1].is_finite()) {
+                return Err(err("expected two finite numbers in the point block"));
+            }
+            raw.push((v[0], v[1]));
+        } else if let Some((k, v)) = line.split_once('=') {
+            let v = v.trim().trim_matches('\'');
+            if let Ok(x) = v.parse::<f64>() {
+                settings.insert(k.trim().to_ascii_lowercase(), x);
+            }
+        }
+    }
+    Ok((settings, raw))
 }
 
 /// Writes a profile in the plain format (millimetres, one point per `every` nodes).

@@ -5,6 +5,7 @@
 use std::path::Path;
 use std::sync::Once;
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{temporary_path, OutputError};
@@ -186,39 +187,43 @@ pub fn pressure_map(
                 ))
             }))
             .map_err(|e| fail(e.to_string()))?;
-        // the colour scale [MPa]
         let (bar, _) = right.split_horizontally(140);
-        let top = pmax * 1e-6;
-        let mut scale = ChartBuilder::on(&bar)
-            .margin_top(15)
-            .margin_bottom(65)
-            .margin_left(10)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..1.0, 0.0..top)
-            .map_err(|e| fail(e.to_string()))?;
-        scale
-            .configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_desc("pressure [MPa]")
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 16))
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
-        let steps = 100;
-        scale
-            .draw_series((0..steps).map(|i| {
-                let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
-                let c = HSLColor(0.66 * (1.0 - b), 0.9, 0.5);
-                Rectangle::new([(0.0, a * top), (1.0, b * top)], c.filled())
-            }))
-            .map_err(|e| fail(e.to_string()))?;
+        colour_scale(&bar, pmax * 1e-6).map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
     std::fs::rename(&tmp, path).map_err(|source| OutputError::Io {
         file: path.display().to_string(),
         source,
     })
+}
+
+/// The colour scale of a pressure map, 0 … `top` MPa, into `bar`.
+fn colour_scale(bar: &DrawingArea<BitMapBackend<'_>, Shift>, top: f64) -> Result<(), String> {
+    let mut scale = ChartBuilder::on(bar)
+        .margin_top(15)
+        .margin_bottom(65)
+        .margin_left(10)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..1.0, 0.0..top)
+        .map_err(|e| e.to_string())?;
+    scale
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("pressure [MPa]")
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let steps = 100;
+    scale
+        .draw_series((0..steps).map(|i| {
+            let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
+            let c = HSLColor(0.66 * (1.0 - b), 0.9, 0.5);
+            Rectangle::new([(0.0, a * top), (1.0, b * top)], c.filled())
+        }))
+        .map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 #[cfg(test)]

@@ -49,10 +49,32 @@ pub fn ellipse_sweep(spec: &EllipseSpec, dir: &Path) -> Result<Vec<EllipsePoint>
             }
         }
     }
+    let csv = ellipse_csv(&points);
+    write_atomic(&dir.join("ellipse.csv"), csv.as_bytes())?;
+    let lines = ellipse_lines(spec, &points);
+    let series: Vec<Series<'_>> = lines
+        .iter()
+        .map(|(l, p)| Series {
+            label: l,
+            points: p,
+        })
+        .collect();
+    line_chart(
+        &dir.join("contact_ellipse.png"),
+        "contact ellipse, left wheel (most loaded patch): S1002 on 60E1 1:40",
+        "lateral shift of the wheelset [mm]",
+        "semi-axis [mm]",
+        &series,
+    )?;
+    Ok(points)
+}
+
+/// `ellipse.csv`: a row per point.
+fn ellipse_csv(points: &[EllipsePoint]) -> String {
     let mut csv = String::from(
         "load_n,shift_m,side,patch,normal_force_n,a_m,b_m,p0_pa,contact_angle_rad,y_track_m\n",
     );
-    for p in &points {
+    for p in points {
         csv.push_str(&format!(
             "{},{:.6},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
             p.load_n,
@@ -67,8 +89,12 @@ pub fn ellipse_sweep(spec: &EllipseSpec, dir: &Path) -> Result<Vec<EllipsePoint>
             p.y_track_m
         ));
     }
-    write_atomic(&dir.join("ellipse.csv"), csv.as_bytes())?;
-    // a and b of the left wheel's most loaded patch against the shift, a pair of lines per load
+    csv
+}
+
+/// The plot's lines: a and b of the left wheel's most loaded patch against the shift \[mm\], a
+/// pair of lines per load.
+fn ellipse_lines(spec: &EllipseSpec, points: &[EllipsePoint]) -> Vec<(String, Vec<(f64, f64)>)> {
     let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for &load in &spec.loads_n {
         let sel = |f: fn(&EllipsePoint) -> f64| -> Vec<(f64, f64)> {
@@ -100,21 +126,7 @@ pub fn ellipse_sweep(spec: &EllipseSpec, dir: &Path) -> Result<Vec<EllipsePoint>
         lines.push((format!("a, N = {:.0} kN", load / 1e3), sel(|p| p.a_m)));
         lines.push((format!("b, N = {:.0} kN", load / 1e3), sel(|p| p.b_m)));
     }
-    let series: Vec<Series<'_>> = lines
-        .iter()
-        .map(|(l, p)| Series {
-            label: l,
-            points: p,
-        })
-        .collect();
-    line_chart(
-        &dir.join("contact_ellipse.png"),
-        "contact ellipse, left wheel (most loaded patch): S1002 on 60E1 1:40",
-        "lateral shift of the wheelset [mm]",
-        "semi-axis [mm]",
-        &series,
-    )?;
-    Ok(points)
+    lines
 }
 
 /// The paper's Figs 12–13: the contact of an S1002 wheel on a switch-blade section (cut from
