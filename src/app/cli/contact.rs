@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::args::{ContactArgs, Patches};
-use super::CliResult;
+use super::{CliResult, Format};
 use crate::contact::Side;
 
 /// JSON of one patch (contract fields first).
@@ -68,7 +68,7 @@ pub struct ContactOutput {
 }
 
 /// `rapier-rail contact`: the loaded contact of one wheelset, as a table or JSON.
-pub fn contact(args: &ContactArgs, json: bool) -> CliResult {
+pub fn contact(args: &ContactArgs, format: Format) -> CliResult {
     let (_, c) = args.solve(Patches::AsAsked)?;
     let wheels = Side::BOTH
         .iter()
@@ -104,7 +104,7 @@ pub fn contact(args: &ContactArgs, json: bool) -> CliResult {
         axle_height_m: c.z_m,
         roll_rad: c.roll_rad,
     };
-    if json {
+    if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&out)?);
     }
     let mut t = format!(

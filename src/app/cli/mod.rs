@@ -44,6 +44,35 @@ use crate::contact::quasi_static::Roll;
 /// What a subcommand returns: the text to print, or the error.
 pub type CliResult = Result<String, Box<dyn std::error::Error>>;
 
+/// How a subcommand prints its result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// A table for people.
+    Text,
+    /// JSON (the contract fields).
+    Json,
+}
+
+impl Format {
+    /// `--json` given or not.
+    fn from_flag(json: bool) -> Self {
+        if json {
+            Format::Json
+        } else {
+            Format::Text
+        }
+    }
+}
+
+/// What `study` does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StudyAction {
+    /// Runs the study (or a shard of it).
+    Run,
+    /// Only joins the shards' results already in the output directory (`--merge`).
+    Merge,
+}
+
 /// Railway vehicle–track dynamics on rapier.
 #[derive(Debug, Parser)]
 #[command(name = "rapier-rail", version, about)]
@@ -192,16 +221,16 @@ pub fn run(cli: Cli) -> i32 {
 /// Runs one parsed command line; returns what to print.
 fn execute(cli: Cli) -> CliResult {
     let Some(command) = cli.command else {
-        return study::study(None, &PathBuf::from("out"), None, false);
+        return study::study(None, &PathBuf::from("out"), None, StudyAction::Run);
     };
     match command {
-        Command::Contact { args, json } => contact::contact(&args, json),
+        Command::Contact { args, json } => contact::contact(&args, Format::from_flag(json)),
         Command::Pressure {
             args,
             grid,
             out,
             json,
-        } => pressure::pressure(&args, grid, out.as_deref(), json),
+        } => pressure::pressure(&args, grid, out.as_deref(), Format::from_flag(json)),
         Command::Profile { name, out } => contact::profile(&name, &out),
         Command::Track {
             track,
@@ -209,7 +238,13 @@ fn execute(cli: Cli) -> CliResult {
             speed_kmh,
             foundation,
             json,
-        } => track::track(&track, load, speed_kmh, foundation.as_deref(), json),
+        } => track::track(
+            &track,
+            load,
+            speed_kmh,
+            foundation.as_deref(),
+            Format::from_flag(json),
+        ),
         Command::Conicity {
             pair,
             no_roll,
@@ -220,7 +255,7 @@ fn execute(cli: Cli) -> CliResult {
             } else {
                 Roll::Included
             };
-            track::conicity(&pair, roll, json)
+            track::conicity(&pair, roll, Format::from_flag(json))
         }
         Command::Simulate {
             scenario,
@@ -232,7 +267,14 @@ fn execute(cli: Cli) -> CliResult {
             out,
             shard,
             merge,
-        } => study::study(study.as_deref(), &out, shard.as_deref(), merge),
+        } => {
+            let action = if merge {
+                StudyAction::Merge
+            } else {
+                StudyAction::Run
+            };
+            study::study(study.as_deref(), &out, shard.as_deref(), action)
+        }
         Command::Modes {
             urdf,
             contact_stiffness,
@@ -245,7 +287,13 @@ fn execute(cli: Cli) -> CliResult {
             } else {
                 Coordinates::All
             };
-            vehicle::modes(&urdf, contact_stiffness, contact_damping, coordinates, json)
+            vehicle::modes(
+                &urdf,
+                contact_stiffness,
+                contact_damping,
+                coordinates,
+                Format::from_flag(json),
+            )
         }
     }
 }

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::args::{ContactArgs, Patches};
-use super::CliResult;
+use super::{CliResult, Format};
 use crate::contact::normal::half_space::{solve_wheel, PatchPressure, PressureOptions};
 use crate::contact::quasi_static::WheelsetOnRails;
 use crate::contact::tangential::fastsim;
@@ -82,7 +82,7 @@ pub struct PressureOutput {
 }
 
 /// `rapier-rail pressure`: every patch of `contact` on elastic half-spaces.
-pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, json: bool) -> CliResult {
+pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, format: Format) -> CliResult {
     if !(grid.is_finite() && (2e-5..=2e-3).contains(&grid)) {
         return Err(
             format!("invalid --grid {grid}: give the element size in metres, 2e-5 … 2e-3").into(),
@@ -122,7 +122,7 @@ pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, json: bool) -
         });
     }
     let o = PressureOutput { wheels };
-    if json {
+    if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&o)?);
     }
     Ok(table(&o))

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::{progress_bar, CliResult};
+use super::{progress_bar, CliResult, StudyAction};
 use crate::app::output::create_dir;
 use crate::app::scenario::study::{
     default_study_file, merge, write_study, Shard, Study, StudyResult,
@@ -16,9 +16,9 @@ pub fn study(
     file: Option<&Path>,
     out_dir: &Path,
     shard: Option<&str>,
-    merge_only: bool,
+    action: StudyAction,
 ) -> CliResult {
-    if merge_only {
+    if action == StudyAction::Merge {
         return Ok(match merge(out_dir, None)? {
             Some(r) => format!(
                 "joined {} cases into {}",

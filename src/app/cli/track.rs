@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::args::PairArgs;
-use super::CliResult;
+use super::{CliResult, Format};
 use crate::contact::quasi_static::{ConicityCurve, Roll};
 use crate::contact::ContactMaterial;
 use crate::track::flexible::FoundationKind;
@@ -17,7 +17,7 @@ pub fn track(
     load: f64,
     speed_kmh: f64,
     foundation: Option<&str>,
-    json: bool,
+    format: Format,
 ) -> CliResult {
     let t = crate::track::TrackFile::read(track)?;
     let mut config = t.flexible.unwrap_or_default();
@@ -34,7 +34,7 @@ pub fn track(
     }
     let r = moving_load(&config, load, speed_kmh / 3.6)
         .map_err(|e| format!("{}: {e}", track.display()))?;
-    if json {
+    if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&r)?);
     }
     Ok(format!(
@@ -56,10 +56,10 @@ pub fn track(
 }
 
 /// `rapier-rail conicity`: equivalent conicity against amplitude.
-pub fn conicity(pair: &PairArgs, roll: Roll, json: bool) -> CliResult {
+pub fn conicity(pair: &PairArgs, roll: Roll, format: Format) -> CliResult {
     let ws = pair.build(ContactMaterial::default())?;
     let out = ConicityCurve::of(&ws, roll);
-    if json {
+    if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&out)?);
     }
     let mut t = format!("{:>8} {:>8}\n", "ŷ [mm]", "tan γe");

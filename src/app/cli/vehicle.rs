@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{progress_bar, CliResult};
+use super::{progress_bar, CliResult, Format};
 use crate::analytical::{Axis, LinearModel, LinearModelOptions, Mode};
 use crate::vehicle::VehicleModel;
 
@@ -29,7 +29,7 @@ pub fn modes(
     contact_stiffness: Option<f64>,
     contact_damping: f64,
     coordinates: Coordinates,
-    json: bool,
+    format: Format,
 ) -> CliResult {
     let vehicle = VehicleModel::from_urdf_file(urdf)?;
     let options = LinearModelOptions {
@@ -44,7 +44,7 @@ pub fn modes(
     };
     let model = LinearModel::new(&vehicle, &options)?;
     let modes = model.modes();
-    if json {
+    if format == Format::Json {
         Ok(serde_json::to_string_pretty(&ModesOutput { modes })?)
     } else {
         let mut out = format!("{:>10} {:>8}  {}\n", "f [Hz]", "zeta", "mode");

@@ -21,7 +21,8 @@ mod sample;
 mod stats;
 mod wheels_csv;
 
-pub use sample::{PatchSample, RailKind, WearModel, WheelSample};
+pub use crate::contact::geometry::RailKind;
+pub use sample::{PatchSample, WearModel, WheelSample};
 pub use stats::{SignalStats, Stats, Summary, WheelStats, WheelSummary};
 pub use wheels_csv::{CsvWriter, CSV_PATCHES};
 

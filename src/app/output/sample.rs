@@ -1,6 +1,6 @@
 //! One wheel at one instant: its forces, safety quantities and patches, with the wear model.
 
-use crate::contact::geometry::Side;
+use crate::contact::geometry::{RailKind, Side};
 use crate::contact::Patch;
 use crate::sim::ContactWheelset;
 
@@ -39,25 +39,6 @@ impl WearModel {
             + p.creepage.lateral * p.creepage.lateral)
             .sqrt();
         self.archard_k * p.normal_force_n.max(0.0) * slip / self.hardness_pa
-    }
-}
-
-/// Which rail a patch is on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RailKind {
-    /// The running (stock) rail.
-    Stock,
-    /// A turnout's switch blade.
-    Blade,
-}
-
-impl RailKind {
-    /// `stock` or `blade`.
-    pub fn name(self) -> &'static str {
-        match self {
-            RailKind::Stock => "stock",
-            RailKind::Blade => "blade",
-        }
     }
 }
 

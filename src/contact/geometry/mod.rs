@@ -41,7 +41,7 @@ pub mod zone;
 use rapier3d_f64::math::Vector;
 use smallvec::SmallVec;
 
-pub use placed::{PlacedRail, Wheel};
+pub use placed::{PlacedRail, RailKind, Wheel};
 pub use search::{contact_points, min_gap};
 pub use slice::section;
 pub use tracker::{ContactTracker, TRACK_STILL};

@@ -111,3 +111,22 @@ impl PlacedRail<'_> {
         self.side.sign() * (y_rail + self.origin_m)
     }
 }
+
+/// Which rail a patch is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RailKind {
+    /// The running (stock) rail.
+    Stock,
+    /// A turnout's switch blade.
+    Blade,
+}
+
+impl RailKind {
+    /// `stock` or `blade`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RailKind::Stock => "stock",
+            RailKind::Blade => "blade",
+        }
+    }
+}

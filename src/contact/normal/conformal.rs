@@ -2,7 +2,7 @@
 
 use super::half_space::half_space_law;
 use super::HertzContact;
-use crate::contact::geometry::{ContactPoint, PlacedRail, Wheel, WheelsetPose};
+use crate::contact::geometry::{ContactPoint, PlacedRail, RailKind, Wheel, WheelsetPose};
 
 /// Half-space normal contact for conformal points in the time loop: a point whose lateral
 /// relative curvature B is below `flatness` times its rolling one A (a contact band flat
@@ -38,9 +38,9 @@ impl Default for ConformalContact {
     }
 }
 
-/// Key of a cached half-space law: side index, on a blade, wheel and rail profile coordinates
+/// Key of a cached half-space law: side index, the rail (stock or blade), wheel and rail profile coordinates
 /// in 0.25 mm steps, and the blade's blend weight in 1/16.
-type ConformalKey = (usize, bool, i64, i64, i64);
+type ConformalKey = (usize, RailKind, i64, i64, i64);
 
 /// The half-space laws of the conformal points one wheelset has met (see [`ConformalContact`]),
 /// cached by side, rail and profile coordinates in 0.25 mm; at most [`ConformalLaws::CAPACITY`]
@@ -64,8 +64,8 @@ impl ConformalLaws {
         self.laws.is_empty()
     }
 
-    /// The half-space law of point `p` of the wheel on `rail` (side index `k`, `on_blade` for a
-    /// switch blade; contact modulus `e_star_pa`), from the cache or solved and cached; `None`
+    /// The half-space law of point `p` of the wheel on `rail` (side index `k`, on the stock rail or
+    /// a switch blade; contact modulus `e_star_pa`), from the cache or solved and cached; `None`
     /// for a point that is not conformal under `c` (or whose solve fails): Hertz applies.
     #[allow(clippy::too_many_arguments)]
     pub fn law(
@@ -73,7 +73,7 @@ impl ConformalLaws {
         c: &ConformalContact,
         e_star_pa: f64,
         k: usize,
-        on_blade: bool,
+        rail_kind: RailKind,
         wheel: &Wheel,
         rail: &PlacedRail,
         pose: &WheelsetPose,
@@ -84,7 +84,7 @@ impl ConformalLaws {
         }
         let q = |v: f64| (v / 2.5e-4).round() as i64;
         let blend = rail.blend.map_or(0, |b| (b.1 * 16.0).round() as i64);
-        let key = (k, on_blade, q(p.s_wheel_m), q(p.y_rail_m), blend);
+        let key = (k, rail_kind, q(p.s_wheel_m), q(p.y_rail_m), blend);
         if let Some((_, law)) = self.laws.iter().find(|(kk, _)| *kk == key) {
             return Some(*law);
         }

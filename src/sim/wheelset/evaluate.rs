@@ -7,20 +7,11 @@ use rapier3d_f64::math::Vector;
 use smallvec::SmallVec;
 
 use super::ContactWheelset;
-use crate::contact::geometry::{ContactPoint, PlacedRail, Side, Wheel, WheelsetPose};
+use crate::contact::geometry::{ContactPoint, PlacedRail, RailKind, Side, Wheel, WheelsetPose};
 use crate::contact::normal::{implicit_approaches, HertzContact};
 use crate::contact::{ContactModel, RailMotion, WheelsetMotion};
 use crate::track::flexible::{FlexibleTrack, RailDeflection};
 use crate::track::Track;
-
-/// Where a contact point lies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum RailKind {
-    /// The running (stock) rail.
-    Stock,
-    /// A turnout's switch blade.
-    Blade,
-}
 
 /// The contact points of one wheel, with their rail and half-space law (None: Hertz).
 type Found = SmallVec<[(ContactPoint, RailKind, Option<HertzContact>); 4]>;
@@ -158,7 +149,7 @@ impl ContactWheelset {
                 let law = model.conformal().and_then(|c| {
                     let e = model.e_star_pa();
                     self.conformal_laws
-                        .law(&c, e, k, false, &wheel, &rail, pose, &p)
+                        .law(&c, e, k, RailKind::Stock, &wheel, &rail, pose, &p)
                 });
                 found.push((p, RailKind::Stock, law));
             }
@@ -176,7 +167,7 @@ impl ContactWheelset {
                 let law = model.conformal().and_then(|c| {
                     let e = model.e_star_pa();
                     self.conformal_laws
-                        .law(&c, e, k, true, &wheel, &blade, pose, &p)
+                        .law(&c, e, k, RailKind::Blade, &wheel, &blade, pose, &p)
                 });
                 found.push((p, RailKind::Blade, law));
             }
