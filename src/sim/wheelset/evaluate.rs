@@ -7,8 +7,9 @@ use rapier3d_f64::math::Vector;
 use smallvec::SmallVec;
 
 use super::ContactWheelset;
+use crate::contact::geometry::ContactTracker;
 use crate::contact::geometry::{ContactPoint, PlacedRail, RailKind, Side, Wheel, WheelsetPose};
-use crate::contact::normal::{implicit_approaches, HertzContact};
+use crate::contact::normal::{implicit_approaches, ConformalLaws, HertzContact};
 use crate::contact::{ContactModel, RailMotion, WheelsetMotion};
 use crate::track::flexible::{FlexibleTrack, RailDeflection};
 use crate::track::Track;
@@ -145,14 +146,12 @@ impl ContactWheelset {
                 height_m: d.vertical_m,
                 blend: None,
             };
-            for p in self.trackers[k].contact_points(&wheel, &rail, pose, model.search()) {
-                let law = model.conformal().and_then(|c| {
-                    let e = model.e_star_pa();
-                    self.conformal_laws
-                        .law(&c, e, k, RailKind::Stock, &wheel, &rail, pose, &p)
-                });
-                found.push((p, RailKind::Stock, law));
-            }
+            let (tracker, laws) = (&mut self.trackers[k], &mut self.conformal_laws);
+            let on = RailOf {
+                k,
+                kind: RailKind::Stock,
+            };
+            points_on(tracker, laws, model, on, &wheel, &rail, pose, found);
         }
         if let Some(p) = panel {
             let (a, b, t, lowering) = p.blade;
@@ -163,14 +162,12 @@ impl ContactWheelset {
                 height_m: d.vertical_m - lowering,
                 blend: Some((b, t)),
             };
-            for p in self.switch_trackers[k].contact_points(&wheel, &blade, pose, model.search()) {
-                let law = model.conformal().and_then(|c| {
-                    let e = model.e_star_pa();
-                    self.conformal_laws
-                        .law(&c, e, k, RailKind::Blade, &wheel, &blade, pose, &p)
-                });
-                found.push((p, RailKind::Blade, law));
-            }
+            let (tracker, laws) = (&mut self.switch_trackers[k], &mut self.conformal_laws);
+            let on = RailOf {
+                k,
+                kind: RailKind::Blade,
+            };
+            points_on(tracker, laws, model, on, &wheel, &blade, pose, found);
         }
     }
 
@@ -208,5 +205,36 @@ impl ContactWheelset {
             found[i].0.approach_gain * (a.z * b.z * cv + a.y * b.y * cl)
         };
         (implicit_approaches(&delta, &stiffness, &c), hertz)
+    }
+}
+
+/// Which rail of which side a search is on.
+#[derive(Clone, Copy)]
+struct RailOf {
+    /// Side index (0 left, 1 right).
+    k: usize,
+    /// Stock rail or blade.
+    kind: RailKind,
+}
+
+/// The tracked contact points of `wheel` on `rail`, each with its half-space law (conformal
+/// points, when the model has the laws), into `found`.
+#[allow(clippy::too_many_arguments)]
+fn points_on(
+    tracker: &mut ContactTracker,
+    laws: &mut ConformalLaws,
+    model: &ContactModel,
+    on: RailOf,
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    found: &mut Found,
+) {
+    for p in tracker.contact_points(wheel, rail, pose, model.search()) {
+        let law = model.conformal().and_then(|c| {
+            let e = model.e_star_pa();
+            laws.law(&c, e, on.k, on.kind, wheel, rail, pose, &p)
+        });
+        found.push((p, on.kind, law));
     }
 }
