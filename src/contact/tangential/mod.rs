@@ -42,6 +42,7 @@ impl TangentialModel {
     /// `b_m` under normal force `normal_n`, with Kalker's coefficients `k` for its a/b, shear
     /// modulus `shear_pa` and friction coefficient `friction`.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn creep_forces(
         &self,
         k: &KalkerCoefficients,

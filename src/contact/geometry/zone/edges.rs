@@ -50,6 +50,7 @@ fn march_out(
 /// `dir` (±1) up to the wheel profile's end `limit`; `guess` is where it ended at the last
 /// evaluation (the search starts there, with small steps).
 /// Returns the edge and the gap's slope there (|dg/ds|; infinite at the profile's end).
+#[inline]
 pub(super) fn edge(
     f: &dyn Fn(f64) -> f64,
     s0: f64,
@@ -133,6 +134,7 @@ pub(super) fn edge(
 /// The highest gap between two minima at `a` < `b` (place, gap): the best of five samples,
 /// refined by Brent's method between its neighbours (to 1 µm on the wheel profile: the
 /// saddle's level decides how a zone is shared, so it must move smoothly with the pose).
+#[inline]
 pub(super) fn saddle(g: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     let h = (b - a) / 6.0;
     let best = (1..6)

@@ -193,7 +193,8 @@ pub(crate) fn zone_points(
             before.map(|b| b.0).filter(|&l| l > prev),
         );
         let (right, slope_right) = right_edge(&m, &mut j, &mut zone, &g, hi, before);
-        let nodes = quadrature(wheel, rail, pose, iters, &zone, left, right);
+        let mut nodes = Nodes::new();
+        quadrature(wheel, rail, pose, iters, &zone, left, right, &mut nodes);
         let minima: SmallVec<[(f64, f64, f64); MAX_PATCHES]> = m[i..=j]
             .iter()
             .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
@@ -272,8 +273,10 @@ fn right_edge(
     (right, slope_right)
 }
 
-/// The quadrature nodes of a zone from `left` to `right`: 8 Gauss points on each stretch
-/// between the edges and the saddles (the parts' shares change slope at a saddle).
+/// The quadrature nodes of a zone from `left` to `right` into `nodes` (filled in place: they
+/// are large): 8 Gauss points on each stretch between the edges and the saddles (the parts'
+/// shares change slope at a saddle).
+#[allow(clippy::too_many_arguments)]
 fn quadrature(
     wheel: &Wheel,
     rail: &PlacedRail,
@@ -282,10 +285,10 @@ fn quadrature(
     zone: &Zone,
     left: f64,
     right: f64,
-) -> Nodes {
+    nodes: &mut Nodes,
+) {
     let sg = wheel.side.sign();
     let dy_ds = pose.axle.y.abs();
-    let mut nodes = Nodes::new();
     let mut cuts: SmallVec<[f64; MAX_PATCHES + 1]> = SmallVec::new();
     cuts.push(left);
     cuts.extend(zone.saddles.iter().map(|q| q.0.clamp(left, right)));
@@ -305,7 +308,6 @@ fn quadrature(
             });
         }
     }
-    nodes
 }
 
 /// The cosine that turns a slice's vertical interpenetration into the normal one: of the
