@@ -115,13 +115,9 @@ pub struct PanelAt<'a> {
     pub blade: (&'a RailProfile, &'a RailProfile, f64, f64),
 }
 
-/// Width step of the tabulated blade sections \[m\].
-const SECTION_STEP_M: f64 = 5e-4;
-
-impl Turnout {
-    /// Checks the specification and tabulates the blade sections cut from `rail` (the rail as
-    /// laid on the transfer side).
-    pub fn new(spec: TurnoutSpec, rail: &RailProfile) -> Result<Self, TurnoutError> {
+impl TurnoutSpec {
+    /// Checks every value of the specification.
+    fn check(&self) -> Result<(), TurnoutError> {
         let err = |name: String, value: f64, problem| {
             Err(TurnoutError {
                 name,
@@ -129,20 +125,20 @@ impl Turnout {
                 problem,
             })
         };
-        if !(spec.toe_m.is_finite()) {
-            return err("toe_m".into(), spec.toe_m, "must be finite");
+        if !(self.toe_m.is_finite()) {
+            return err("toe_m".into(), self.toe_m, "must be finite");
         }
-        if !(spec.radius_m.is_finite() && spec.radius_m > 50.0) {
-            return err("radius_m".into(), spec.radius_m, "must be above 50 m");
+        if !(self.radius_m.is_finite() && self.radius_m > 50.0) {
+            return err("radius_m".into(), self.radius_m, "must be above 50 m");
         }
-        if !(spec.curve_length_m.is_finite() && spec.curve_length_m > 0.0) {
+        if !(self.curve_length_m.is_finite() && self.curve_length_m > 0.0) {
             return err(
                 "curve_length_m".into(),
-                spec.curve_length_m,
+                self.curve_length_m,
                 "must be positive",
             );
         }
-        if spec.blade.is_empty() {
+        if self.blade.is_empty() {
             return err(
                 "blade".into(),
                 0.0,
@@ -150,7 +146,7 @@ impl Turnout {
             );
         }
         let mut last = f64::NEG_INFINITY;
-        for (i, b) in spec.blade.iter().enumerate() {
+        for (i, b) in self.blade.iter().enumerate() {
             if !(b.x_m.is_finite() && b.x_m > last && b.x_m >= 0.0) {
                 return err(
                     format!("blade[{i}].x_m"),
@@ -187,6 +183,18 @@ impl Turnout {
                 }
             }
         }
+        Ok(())
+    }
+}
+
+/// Width step of the tabulated blade sections \[m\].
+const SECTION_STEP_M: f64 = 5e-4;
+
+impl Turnout {
+    /// Checks the specification and tabulates the blade sections cut from `rail` (the rail as
+    /// laid on the transfer side).
+    pub fn new(spec: TurnoutSpec, rail: &RailProfile) -> Result<Self, TurnoutError> {
+        spec.check()?;
         // the transfer side: the blade closed on the side away from the turn (diverging) or
         // towards it (through)
         let turns_left = spec.hand == Direction::Left;

@@ -115,6 +115,15 @@ fn check_spec(
             s.fastsim_points.to_string(),
         ));
     }
+    check_output(s, invalid)
+}
+
+/// The `[output]` and `[wear]` tables.
+fn check_output(
+    s: &ScenarioSpec,
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    let positive = |v: f64| v.is_finite() && v > 0.0;
     let o = &s.output;
     if !(positive(o.sample_interval_s)) {
         return Err(invalid(
