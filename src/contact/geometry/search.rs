@@ -11,20 +11,46 @@ use super::{
 
 pub(crate) type Cands = SmallVec<[(f64, Slice); 8]>;
 
-/// Range of wheel profile coordinates whose slices lie over the searched part of the rail.
+/// The wheel profile coordinate whose slice's lowest point lies at track lateral position
+/// `y_track` \[m\]. A slice at `s` has its centre at `c_y + σ a_y (D + s)` and, the axle rolled,
+/// its lowest point `a_y a_z r(s) / √(1 − a_z²)` beside it (r sin φ: 2–5 mm at the rolls of
+/// flange contact); r(s) varies slowly against that factor (≤ 3 × 0.01), so three fixed-point
+/// iterations converge.
+fn s_below(wheel: &Wheel, pose: &WheelsetPose, y_track: f64) -> f64 {
+    let sg = wheel.side.sign();
+    let wc = &wheel.profile.curve;
+    let a = pose.axle;
+    let ay = a.y.max(1e-3);
+    let k = a.y * a.z / (1.0 - a.z * a.z).max(1e-24).sqrt();
+    let at = |r: f64| sg * (y_track - pose.centre_m.y - k * r) / ay - wheel.datum_m;
+    let mut s = at(wheel.radius_m);
+    for _ in 0..3 {
+        s = at(wheel.radius_m + wc.z(s.clamp(wc.y_min(), wc.y_max())));
+    }
+    s
+}
+
+/// Range of wheel profile coordinates whose slices' candidate points lie over the searched
+/// part of the rail: the rail's range mapped through the slices' lowest points, widened by a
+/// margin for a yawed axle (its candidate points lie ahead or behind, sideways by about
+/// r ψ² tan γ) and a millimetre.
 fn s_range(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
     opts: &SearchOptions,
 ) -> Option<(f64, f64)> {
-    let sg = wheel.side.sign();
     let wc = &wheel.profile.curve;
     let (yr0, yr1) = rail.search_range(opts.max_depth_m);
-    let ay = pose.axle.y.max(1e-3);
-    let to_s = |y_track: f64| (sg * (y_track - pose.centre_m.y) / ay) - wheel.datum_m;
-    let (s0, s1) = (to_s(rail.y_track(yr0)), to_s(rail.y_track(yr1)));
-    let (lo, hi) = (s0.min(s1).max(wc.y_min()), s0.max(s1).min(wc.y_max()));
+    let (s0, s1) = (
+        s_below(wheel, pose, rail.y_track(yr0)),
+        s_below(wheel, pose, rail.y_track(yr1)),
+    );
+    let margin = 1e-3 + 4.0 * (wheel.radius_m + 0.05) * pose.axle.x * pose.axle.x;
+    let (lo, hi) = (
+        (s0.min(s1) - margin).max(wc.y_min()),
+        (s0.max(s1) + margin).min(wc.y_max()),
+    );
     (hi > lo).then_some((lo, hi))
 }
 
@@ -40,24 +66,56 @@ pub fn contact_points(
     finish(wheel, rail, pose, opts, &cands, None)
 }
 
-/// Full scan: refined candidate minima `(s, slice)` with a gap below `max_gap + margin`.
+/// Full scan: refined candidate minima `(s, slice)` with a gap below `max_gap + margin`. A
+/// minimum on an end of the scanned range that is not the end of the wheel profile means the
+/// range was too small: that end moves out by 5 mm and the scan is done again (at most eight
+/// times; a minimum found on an end is never returned as a contact unless the profile ends
+/// there).
 pub(crate) fn scan(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
     opts: &SearchOptions,
 ) -> Cands {
-    let mut cands = Cands::new();
-    let Some((lo, hi)) = s_range(wheel, rail, pose, opts) else {
-        return cands;
+    let Some((mut lo, mut hi)) = s_range(wheel, rail, pose, opts) else {
+        return Cands::new();
     };
+    let wc = &wheel.profile.curve;
+    let widen = 5e-3;
+    for _ in 0..8 {
+        let cands = scan_range(wheel, rail, pose, opts, lo, hi);
+        let on_end = |end: f64| cands.iter().any(|c| (c.0 - end).abs() < 1e-6);
+        let (low, high) = (lo > wc.y_min() && on_end(lo), hi < wc.y_max() && on_end(hi));
+        if !low && !high {
+            return cands;
+        }
+        if low {
+            lo = (lo - widen).max(wc.y_min());
+        }
+        if high {
+            hi = (hi + widen).min(wc.y_max());
+        }
+    }
+    scan_range(wheel, rail, pose, opts, lo, hi)
+}
+
+/// The scan of [`scan`] on one range `[lo, hi]` of wheel profile coordinates.
+fn scan_range(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    opts: &SearchOptions,
+    lo: f64,
+    hi: f64,
+) -> Cands {
+    let mut cands = Cands::new();
     let mut gaps = [0.0f64; 256];
     let n = (((hi - lo) / opts.scan_step_m).ceil().max(2.0) as usize).min(gaps.len() - 1);
     let h = (hi - lo) / n as f64;
-    for (i, g) in gaps.iter_mut().enumerate().take(n + 1) {
-        *g = slice(wheel, rail, pose, lo + i as f64 * h, 1).gap;
-    }
     let iters = iterations(pose);
+    for (i, g) in gaps.iter_mut().enumerate().take(n + 1) {
+        *g = slice(wheel, rail, pose, lo + i as f64 * h, iters).gap;
+    }
     for i in 0..=n {
         let left = if i == 0 { f64::INFINITY } else { gaps[i - 1] };
         let right = if i == n { f64::INFINITY } else { gaps[i + 1] };

@@ -21,10 +21,16 @@ pub(crate) struct Slice {
     pub(crate) rail_dz: f64,
 }
 
+/// A slice's candidate point is converged when a fixed-point iteration moves it by less than
+/// this \[m\].
+pub(crate) const SLICE_TOLERANCE_M: f64 = 1e-9;
+
 /// The candidate point of the wheel slice at `s`: the point of the slice circle lowest in the
-/// direction of the rail normal below it (`iters` fixed-point iterations from the lowest point
-/// in the vertical; for a square axle every slice point has the same y and one iteration is
-/// exact), and its vertical gap to the rail.
+/// direction of the rail normal below it, and its vertical gap to the rail. Fixed-point
+/// iterations from the lowest point in the vertical, to [`SLICE_TOLERANCE_M`] or at most
+/// `iters` (for a square axle every slice point has the same y and the first is exact; for a
+/// yawed one each iteration moves the point along the circle by r ψ tan γ and the next one
+/// changes it by that times ψ and the rail's curvature: two or three converge).
 #[inline]
 pub(crate) fn slice(
     wheel: &Wheel,
@@ -43,11 +49,6 @@ pub(crate) fn slice(
     let mut yr = rail.y_rail(p.y);
     let (mut rz, mut rdz) = rail.z_dz(yr);
     for _ in 1..iters.max(1) {
-        // a flat contact needs no correction of the vertical candidate (the longitudinal
-        // offset under yaw is r ψ tan γ; below 6° its effect on the gap is < 1e-8 m)
-        if rdz.abs() < 0.1 {
-            break;
-        }
         let inv = 1.0 / (1.0 + rdz * rdz).sqrt();
         let n = Vector::new(0.0, -sg * rdz * inv, inv);
         let d = n - a * n.dot(a);
@@ -55,9 +56,15 @@ pub(crate) fn slice(
         if len < 1e-12 {
             break;
         }
-        p = centre - d * (r / len);
+        let q = centre - d * (r / len);
+        // converged: the point moves by less than a nanometre (the gap by far less)
+        let done = (q.x - p.x).abs() < SLICE_TOLERANCE_M && (q.y - p.y).abs() < SLICE_TOLERANCE_M;
+        p = q;
         yr = rail.y_rail(p.y);
         (rz, rdz) = rail.z_dz(yr);
+        if done {
+            break;
+        }
     }
     let rz = rz + rail.height_m;
     Slice {
@@ -93,12 +100,13 @@ pub fn section(
         .collect()
 }
 
-/// Fixed-point iterations a slice needs: one for a square axle, three for a yawed one.
+/// Fixed-point iterations a slice may take: one for a square axle (exact), at most eight for a
+/// yawed one (they stop at [`SLICE_TOLERANCE_M`]).
 pub(crate) fn iterations(pose: &WheelsetPose) -> usize {
     if pose.axle.x.abs() < 1e-9 {
         1
     } else {
-        3
+        8
     }
 }
 
