@@ -13,8 +13,8 @@ mod common;
 use std::path::PathBuf;
 
 use rapier_rail::contact::geometry::{self, PlacedRail, SearchOptions, Side, Wheel, WheelsetPose};
-use rapier_rail::contact::quasi_static::WheelsetOnRails;
-use rapier_rail::contact::ContactModel;
+use rapier_rail::contact::quasi_static::{EquilibriumError, WheelsetOnRails};
+use rapier_rail::contact::{ContactModel, PatchModel};
 use rapier_rail::profile::{RailProfile, WheelProfile};
 
 fn shared(path: &str) -> Option<PathBuf> {
@@ -143,7 +143,7 @@ fn yawed_contact_points_match_a_brute_force_3d_minimisation() {
                 let (bx, by, bg, angle, edge) =
                     brute_force(&wheel, &rail, &pose, p.wheel_point_m.y, 2.5e-3);
                 let (dx, dy, da) = (
-                    (bx - p.wheel_point_m.x).abs(),
+                    (bx - p.x_track_m).abs(),
                     (by - p.wheel_point_m.y).abs(),
                     (angle - p.contact_angle_rad).abs(),
                 );
@@ -159,7 +159,7 @@ fn yawed_contact_points_match_a_brute_force_3d_minimisation() {
                          gap {:.4} mm{}",
                         y,
                         yaw,
-                        p.wheel_point_m.x * 1e3,
+                        p.x_track_m * 1e3,
                         p.wheel_point_m.y * 1e3,
                         p.contact_angle_rad,
                         vertical_gap * 1e3,
@@ -180,4 +180,72 @@ fn yawed_contact_points_match_a_brute_force_3d_minimisation() {
         worst.2
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every benchmark shift, with and without yaw, for one pair and search: the loaded contact
+/// converges and each wheel carries the load.
+fn converges_everywhere(pair: &WheelsetOnRails, what: &str) {
+    let load = 10_000.0;
+    for (y, yaw) in cases() {
+        let c = pair
+            .loaded_contact(y, yaw, load, 1.0)
+            .unwrap_or_else(|e| panic!("{what}: shift {y} m, yaw {yaw} rad: {e}"));
+        for (k, ps) in c.patches.iter().enumerate() {
+            let fz: f64 = ps.iter().map(|p| p.force_n.z).sum();
+            assert!(
+                (fz - load).abs() < 1e-3 * load,
+                "{what}: shift {y} m, yaw {yaw} rad: wheel {k} carries {fz} N"
+            );
+        }
+    }
+}
+
+#[test]
+fn zone_and_point_searches_converge_at_every_benchmark_shift() {
+    for model in [
+        ContactModel::default(),
+        ContactModel::default().with_patches(PatchModel::Zones),
+    ] {
+        let what = format!("{:?} patches", model.search().patches);
+        if let Some(pair) = mbench(model.clone()) {
+            converges_everywhere(&pair, &format!("MBench, {what}"));
+        }
+        let builtin = WheelsetOnRails::new(
+            &WheelProfile::s1002(),
+            0.46,
+            1.360,
+            &RailProfile::uic60().inclined_by((1.0f64 / 40.0).atan()),
+            1.435,
+            model,
+        )
+        .expect("pair builds");
+        converges_everywhere(&builtin, &format!("built-in S1002 / UIC60, {what}"));
+    }
+}
+
+#[test]
+fn a_wheel_whose_flange_tip_passed_the_crown_has_climbed() {
+    let pair = WheelsetOnRails::standard(0.46, ContactModel::default()).expect("pair builds");
+    // the shift at which the right wheel's flange tip reaches the right rail's crown
+    let flange = pair.wheels[1].flange().expect("S1002 has a flange");
+    let rail = pair.rail(Side::Right);
+    let crown = rail.y_track(rail.profile.curve.highest().0);
+    let at_crown = crown + pair.datum_m + flange.tip_s_m;
+    assert!(pair.climbed(at_crown + 1e-4).is_none());
+    match pair.loaded_contact(at_crown - 1e-4, 0.0, 10_000.0, 1.0) {
+        Err(EquilibriumError::Climbed { side, beyond_m, .. }) => {
+            assert_eq!(side, Side::Right);
+            assert!((beyond_m - 1e-4).abs() < 1e-9, "beyond {beyond_m} m");
+        }
+        other => panic!("expected a climbed wheel, got {other:?}"),
+    }
+    // just before, the wheel still stands on its flange tip
+    let c = pair
+        .loaded_contact(at_crown + 2e-3, 0.0, 10_000.0, 1.0)
+        .expect("the wheel on its flange tip is in equilibrium");
+    let deepest = c.patches[1]
+        .iter()
+        .max_by(|a, b| a.normal_force_n.total_cmp(&b.normal_force_n))
+        .expect("the right wheel touches");
+    assert!(deepest.point.s_wheel_m < flange.max_angle_s_m);
 }

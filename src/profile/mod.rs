@@ -21,10 +21,12 @@
 //! * [`rail_head`]: analytic rail heads (60E1, UIC60) from arcs and lines.
 //! * [`blade`]: switch-blade sections cut from a rail.
 //! * [`files`]: the plain and SIMPACK readers and the plain writer.
+//! * [`flange`]: the flange's tip, height and largest angle.
 
 pub mod blade;
 pub mod curve;
 pub mod files;
+pub mod flange;
 pub mod rail_head;
 pub mod s1002;
 

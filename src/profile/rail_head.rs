@@ -242,6 +242,15 @@ impl RailProfile {
     }
 
     pub(super) fn from_segments(name: &str, segs: Vec<Segment>, inclination_rad: f64) -> Self {
+        // a flank turned vertical or back by the inclination (a 1:20 flank inclined 1:20) is no
+        // longer part of a surface z(y): the section ends where it starts
+        let segs: Vec<Segment> = segs
+            .into_iter()
+            .filter(|s| {
+                let (a, b) = s.y_range();
+                b > a + 1e-9
+            })
+            .collect();
         // origin at the highest point: the crown arc's top (θ = 0)
         let (ty, tz) = segs
             .iter()

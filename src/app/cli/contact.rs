@@ -45,6 +45,9 @@ pub struct PatchOutput {
     pub approach_m: f64,
     /// Total force on the wheel in the track frame (x, y, z) \[N\].
     pub force_track_n: [f64; 3],
+    /// Longitudinal position of the contact point from the axle's station, positive ahead
+    /// \[m\] (a yawed wheel's flange contact leads or trails its axle).
+    pub x_track_m: f64,
 }
 
 /// JSON of one wheel.
@@ -95,6 +98,7 @@ pub fn contact(args: &ContactArgs, format: Format) -> CliResult {
                     spin_moment_nm: p.creep.mz_nm,
                     approach_m: p.hertz.approach_m,
                     force_track_n: p.force_n.to_array(),
+                    x_track_m: p.point.x_track_m,
                 })
                 .collect(),
         })

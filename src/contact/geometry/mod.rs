@@ -68,6 +68,13 @@ impl Side {
             Side::Right => -1.0,
         }
     }
+    /// `left` or `right`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
     /// Both sides, left first.
     pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
 }
@@ -173,6 +180,10 @@ pub struct ContactPoint {
     pub y_rail_m: f64,
     /// Lateral position in the track frame \[m\].
     pub y_track_m: f64,
+    /// Longitudinal position in the local track frame, from the wheelset's station \[m\]
+    /// (positive ahead): 0 for a square axle; a yawed wheel's flange contact leads or trails
+    /// its axle by r ψ tan γ (15–20 mm at 20 mrad).
+    pub x_track_m: f64,
     /// Contact angle \[rad\]: the normal's tilt from vertical, positive towards the track centre
     /// (flange contact has a large positive angle).
     pub contact_angle_rad: f64,

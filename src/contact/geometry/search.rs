@@ -31,27 +31,33 @@ fn s_below(wheel: &Wheel, pose: &WheelsetPose, y_track: f64) -> f64 {
 }
 
 /// Range of wheel profile coordinates whose slices' candidate points lie over the searched
-/// part of the rail: the rail's range mapped through the slices' lowest points, widened by a
-/// margin for a yawed axle (its candidate points lie ahead or behind, sideways by about
-/// r ψ² tan γ) and a millimetre.
-fn s_range(
+/// part of the rail (`max_depth_m` below its top), and the range over the whole rail profile
+/// (how far a search may widen): the rail's ranges mapped through the slices' lowest points,
+/// widened by a margin for a yawed axle (its candidate points lie ahead or behind, sideways by
+/// about r ψ² tan γ) and a millimetre, within the wheel profile.
+fn s_ranges(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
     opts: &SearchOptions,
-) -> Option<(f64, f64)> {
+) -> Option<((f64, f64), (f64, f64))> {
     let wc = &wheel.profile.curve;
-    let (yr0, yr1) = rail.search_range(opts.max_depth_m);
-    let (s0, s1) = (
-        s_below(wheel, pose, rail.y_track(yr0)),
-        s_below(wheel, pose, rail.y_track(yr1)),
-    );
     let margin = 1e-3 + 4.0 * (wheel.radius_m + 0.05) * pose.axle.x * pose.axle.x;
-    let (lo, hi) = (
-        (s0.min(s1) - margin).max(wc.y_min()),
-        (s0.max(s1) + margin).min(wc.y_max()),
-    );
-    (hi > lo).then_some((lo, hi))
+    let map = |(y0, y1): (f64, f64), margin: f64| {
+        let (s0, s1) = (
+            s_below(wheel, pose, rail.y_track(y0)),
+            s_below(wheel, pose, rail.y_track(y1)),
+        );
+        (
+            (s0.min(s1) - margin).max(wc.y_min()),
+            (s0.max(s1) + margin).min(wc.y_max()),
+        )
+    };
+    let rc = &rail.profile.curve;
+    let whole = map((rc.y_min(), rc.y_max()), 0.0);
+    let (lo, hi) = map(rail.search_range(opts.max_depth_m), margin);
+    let (lo, hi) = (lo.max(whole.0), hi.min(whole.1));
+    (hi > lo).then_some(((lo, hi), whole))
 }
 
 /// Finds the contact points of one wheel on one rail: every penetrating local minimum of the
@@ -67,33 +73,32 @@ pub fn contact_points(
 }
 
 /// Full scan: refined candidate minima `(s, slice)` with a gap below `max_gap + margin`. A
-/// minimum on an end of the scanned range that is not the end of the wheel profile means the
-/// range was too small: that end moves out by 5 mm and the scan is done again (at most eight
-/// times; a minimum found on an end is never returned as a contact unless the profile ends
-/// there).
+/// minimum on an end of the scanned range that is not an end of the profiles (the wheel's, or
+/// the rail's under it) means the range was too small: that end moves out by 5 mm and the scan
+/// is done again (at most eight times; a minimum on an end is never returned as a contact
+/// unless a profile ends there).
 pub(crate) fn scan(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
     opts: &SearchOptions,
 ) -> Cands {
-    let Some((mut lo, mut hi)) = s_range(wheel, rail, pose, opts) else {
+    let Some(((mut lo, mut hi), whole)) = s_ranges(wheel, rail, pose, opts) else {
         return Cands::new();
     };
-    let wc = &wheel.profile.curve;
     let widen = 5e-3;
     for _ in 0..8 {
         let cands = scan_range(wheel, rail, pose, opts, lo, hi);
         let on_end = |end: f64| cands.iter().any(|c| (c.0 - end).abs() < 1e-6);
-        let (low, high) = (lo > wc.y_min() && on_end(lo), hi < wc.y_max() && on_end(hi));
+        let (low, high) = (lo > whole.0 && on_end(lo), hi < whole.1 && on_end(hi));
         if !low && !high {
             return cands;
         }
         if low {
-            lo = (lo - widen).max(wc.y_min());
+            lo = (lo - widen).max(whole.0);
         }
         if high {
-            hi = (hi + widen).min(wc.y_max());
+            hi = (hi + widen).min(whole.1);
         }
     }
     scan_range(wheel, rail, pose, opts, lo, hi)

@@ -221,6 +221,7 @@ pub(crate) fn make_point(
         s_wheel_m: s,
         y_rail_m: sl.y_rail,
         y_track_m: sl.p.y,
+        x_track_m: sl.p.x,
         contact_angle_rad: (-sg * normal.y).atan2(normal.z),
         rolling_radius_m: r,
         a_curv: 0.5 * k_wheel_roll,

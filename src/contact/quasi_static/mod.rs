@@ -30,6 +30,21 @@ pub enum EquilibriumError {
         /// Lateral shift \[m\].
         shift_m: f64,
     },
+    /// The wheel has climbed over its rail: its flange tip lies beyond the rail's crown, and
+    /// no equilibrium exists at this shift (the wheel would fall to the field side).
+    #[error(
+        "the {} wheel has climbed over its rail at lateral shift {shift_m} m: its flange tip \
+         is {beyond_m} m beyond the rail's crown, so no equilibrium exists at this shift",
+        side.name()
+    )]
+    Climbed {
+        /// The wheel that climbed.
+        side: Side,
+        /// Lateral shift \[m\].
+        shift_m: f64,
+        /// How far the flange tip lies beyond the crown, towards the field side \[m\].
+        beyond_m: f64,
+    },
     /// Newton's method did not converge.
     #[error("the contact equilibrium did not converge at lateral shift {shift_m} m (residual {residual})")]
     NoConvergence {
@@ -178,6 +193,22 @@ impl WheelsetOnRails {
             height_m: 0.0,
             blend: None,
         }
+    }
+
+    /// The wheel, if any, that has climbed over its rail at lateral shift `y_m` \[m\] and how
+    /// far its flange tip (the flange's highest point) lies beyond the rail's crown (its
+    /// highest point), towards the field side \[m\]. A wheel whose flange tip has passed the
+    /// crown has nothing left to hold it: the vertical load pushes it off.
+    pub fn climbed(&self, y_m: f64) -> Option<(Side, f64)> {
+        Side::BOTH.into_iter().find_map(|side| {
+            let (wheel, rail) = (self.wheel(side), self.rail(side));
+            let sg = side.sign();
+            let tip = wheel.profile.flange_tip()?;
+            let tip_y = y_m + sg * (wheel.datum_m + tip.0);
+            let crown_y = rail.y_track(rail.profile.curve.highest().0);
+            let beyond = sg * (tip_y - crown_y);
+            (beyond > 0.0).then_some((side, beyond))
+        })
     }
 
     /// Contact points of both wheels for a pose.

@@ -97,6 +97,13 @@ impl WheelsetOnRails {
     /// Rigid contact (both wheels touching with zero gap) at lateral shift `y_m` (positive to
     /// the left) and yaw `yaw_rad`.
     pub fn rigid_contact(&self, y_m: f64, yaw_rad: f64) -> Result<RigidContact, EquilibriumError> {
+        if let Some((side, beyond_m)) = self.climbed(y_m) {
+            return Err(EquilibriumError::Climbed {
+                side,
+                shift_m: y_m,
+                beyond_m,
+            });
+        }
         let start = (0.5 * (self.radii_m[0] + self.radii_m[1]), 0.0);
         let (z, phi) = match self.newton(y_m, yaw_rad, start, 1e-11, |p| {
             self.min_gaps(p).map(|g| [g[0].gap_m, g[1].gap_m])
