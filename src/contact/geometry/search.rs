@@ -119,7 +119,7 @@ fn scan_range(
     let h = (hi - lo) / n as f64;
     let iters = iterations(pose);
     for (i, g) in gaps.iter_mut().enumerate().take(n + 1) {
-        *g = slice(wheel, rail, pose, lo + i as f64 * h, iters).gap;
+        *g = slice(wheel, rail, pose, lo + i as f64 * h, 1).gap;
     }
     for i in 0..=n {
         let left = if i == 0 { f64::INFINITY } else { gaps[i - 1] };
@@ -129,16 +129,50 @@ fn scan_range(
         {
             continue;
         }
-        cands.push(refine(
+        cands.push(bracketed(
             wheel,
             rail,
             pose,
-            lo + (i.max(1) - 1) as f64 * h,
-            lo + (i + 1).min(n) as f64 * h,
+            (
+                lo + (i.max(1) - 1) as f64 * h,
+                lo + (i + 1).min(n) as f64 * h,
+            ),
+            (lo, hi),
             iters,
         ));
     }
     cands
+}
+
+/// Brent's refinement of a minimum bracketed by the scan on `[a, b]`. The scan's gaps are those
+/// of each slice's lowest point in the vertical (cheap); the refined ones are exact, and under
+/// yaw on a steep face their minimum may lie beyond the bracket: a minimum on a bracket's end
+/// (not the range's) moves the bracket on by its width and refines again (at most four times).
+fn bracketed(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    (mut a, mut b): (f64, f64),
+    (lo, hi): (f64, f64),
+    iters: usize,
+) -> (f64, Slice) {
+    let mut best = refine(wheel, rail, pose, a, b, iters);
+    for _ in 0..4 {
+        let w = b - a;
+        if (best.0 - a).abs() < 1e-6 && a > lo {
+            (a, b) = ((a - w).max(lo), a + 0.5 * w);
+        } else if (best.0 - b).abs() < 1e-6 && b < hi {
+            (a, b) = (b - 0.5 * w, (b + w).min(hi));
+        } else {
+            break;
+        }
+        let next = refine(wheel, rail, pose, a, b, iters);
+        if next.1.gap >= best.1.gap {
+            break;
+        }
+        best = next;
+    }
+    best
 }
 
 /// Patches from refined candidates: those below `max_gap`, one per interpenetration zone.

@@ -2,12 +2,15 @@
 //!
 //! * [`rigid`]: rigid (zero-gap) contact, the rolling-radius difference;
 //! * [`loaded`]: force-controlled contact for a given load per wheel;
-//! * [`conicity`]: EN 15302 equivalent conicity from the rolling-radius difference.
+//! * [`conicity`]: EN 15302 equivalent conicity from the rolling-radius difference;
+//! * [`climb`]: flange climb under a slowly growing lateral force (Nadal's limit).
 
+pub mod climb;
 pub mod conicity;
 pub mod loaded;
 pub mod rigid;
 
+pub use climb::{Climb, ClimbCase, ClimbState};
 pub use conicity::{ConicityCurve, RadiusDifference, Roll};
 
 use rapier3d_f64::math::Vector;
@@ -223,6 +226,17 @@ impl WheelsetOnRails {
             velocity_m_s: Vector::new(speed_m_s, 0.0, 0.0),
             angular_velocity_rad_s: pose.axle * (speed_m_s / r0),
         };
+        self.patches_moving(pose, &motion, speed_m_s)
+    }
+
+    /// Patches of both wheels for a pose and a motion of the wheelset (`speed_m_s` the rolling
+    /// speed the creepages are referred to).
+    pub fn patches_moving(
+        &self,
+        pose: &WheelsetPose,
+        motion: &WheelsetMotion,
+        speed_m_s: f64,
+    ) -> [Vec<Patch>; 2] {
         let mut k = 0;
         self.points(pose, self.model.search()).map(|pts| {
             let side = Side::BOTH[k];
@@ -249,7 +263,7 @@ impl WheelsetOnRails {
                         ..Default::default()
                     };
                     self.model
-                        .patch_on_moving_rail(p, pose.centre_m, &motion, speed_m_s, &rail)
+                        .patch_on_moving_rail(p, pose.centre_m, motion, speed_m_s, &rail)
                 })
                 .collect()
         })
