@@ -46,6 +46,7 @@ fn contact_json_has_the_contract_fields() {
                 "spin_1pm",
                 "creep_force_x_n",
                 "creep_force_y_n",
+                "x_track_m",
             ] {
                 assert!(p[key].is_number(), "missing {key}");
             }
@@ -380,4 +381,56 @@ fn contact_with_zone_patches_carries_the_load_on_the_whole_zone() {
     );
     assert!((fa / 68670.0 - 1.0).abs() < 1e-6 && (fb / 68670.0 - 1.0).abs() < 1e-6);
     assert!(bb > ba, "zones {bb} vs points {ba}");
+}
+
+#[test]
+fn climb_json_has_the_contract_fields_and_follows_nadal() {
+    let (ok, out, err) = run(&[
+        "climb",
+        "--load",
+        "50000",
+        "--yaw",
+        "0.01",
+        "--friction",
+        "0.3",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(json["climbed"], true);
+    for key in [
+        "y_q_at_climb",
+        "nadal_limit",
+        "max_contact_angle_rad",
+        "lateral_force_at_climb_n",
+    ] {
+        assert!(json[key].is_number(), "missing {key}");
+    }
+    let lift = json["wheel_lift_m"].as_array().expect("wheel_lift_m");
+    assert_eq!(lift.len(), 2);
+    // Nadal at the S1002 flange's 70°: (tan 70° − 0.3)/(1 + 0.3 tan 70°) = 1.342
+    let nadal = json["nadal_limit"].as_f64().unwrap();
+    assert!((nadal - 1.342).abs() < 0.002, "{nadal}");
+    let yq = json["y_q_at_climb"].as_f64().unwrap();
+    assert!(yq > 0.995 * nadal && yq < 1.05 * nadal, "{yq}");
+    // a yawed wheelset pushed into the flange: the yawed contact leads the axle
+    let (ok, out, _) = run(&[
+        "contact", "--load", "10000", "--shift", "0.0065", "--yaw", "0.0156", "--json",
+    ]);
+    assert!(ok);
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let flange = json["wheels"][0]["patches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .max_by(|a, b| {
+            a["contact_angle_rad"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["contact_angle_rad"].as_f64().unwrap())
+        })
+        .cloned()
+        .unwrap();
+    assert!(flange["contact_angle_rad"].as_f64().unwrap() > 1.0);
+    assert!(flange["x_track_m"].as_f64().unwrap().abs() > 2e-3);
 }

@@ -16,6 +16,10 @@
 //!   every patch of `contact` on elastic half-spaces, `{"wheels":[{"side", "patches":[{
 //!   "normal_force_n", "area_m2", "p_max_pa", "hertz_p0_pa", "hertz_area_m2",
 //!   "centre_y_track_m", "solve_time_s", …}]}]}`, and PNG pressure maps with `--out`.
+//! * `rapier-rail climb [--wheel F] [--rail F] … --load N --yaw PSI --friction MU [--speed V]
+//!   --json`: one wheelset pushed sideways by a slowly growing force until its flange climbs,
+//!   `{"climbed", "y_q_at_climb", "nadal_limit", "max_contact_angle_rad",
+//!   "lateral_force_at_climb_n", "wheel_lift_m":[left, right], "path":[…], …}`.
 //! * `rapier-rail conicity [--wheel F] [--rail F] [--gauge G] --json`: EN 15302 equivalent
 //!   conicity, `{"amplitude_m":[…], "conicity":[…]}`.
 //! * `rapier-rail track --track FILE --load N --speed-kmh V [--foundation continuous] --json`:
@@ -24,6 +28,7 @@
 //!   "foundation_modulus_n_m2", …}` (see [`MovingLoadResult`](crate::track::moving_load::MovingLoadResult)).
 
 mod args;
+mod climb;
 mod contact;
 mod pressure;
 mod study;
@@ -31,6 +36,7 @@ mod track;
 mod vehicle;
 
 pub use args::{ContactArgs, PairArgs, Patches};
+pub use climb::{ClimbArgs, ClimbOutput};
 pub use contact::{ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureOutput, PressurePatchOutput, PressureWheelOutput};
 pub use vehicle::{Coordinates, ModesOutput};
@@ -188,6 +194,16 @@ pub enum Command {
         #[arg(long)]
         merge: bool,
     },
+    /// Flange climb: one wheelset at an angle of attack, pushed sideways by a slowly growing
+    /// force at its axle until the flange climbs (Y/Q against Nadal's limit).
+    Climb {
+        /// The load case.
+        #[command(flatten)]
+        args: ClimbArgs,
+        /// Print JSON (otherwise a table).
+        #[arg(long)]
+        json: bool,
+    },
     /// Equivalent conicity against amplitude (EN 15302, integration of the kinematic equation
     /// over the rolling-radius difference of rigid contact).
     Conicity {
@@ -225,6 +241,7 @@ fn execute(cli: Cli) -> CliResult {
     };
     match command {
         Command::Contact { args, json } => contact::contact(&args, Format::from_flag(json)),
+        Command::Climb { args, json } => climb::climb(&args, Format::from_flag(json)),
         Command::Pressure {
             args,
             grid,

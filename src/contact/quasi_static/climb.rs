@@ -87,8 +87,12 @@ pub struct Climb {
     /// The state at the largest lateral force along the path.
     pub peak: ClimbState,
     /// Whether the flange climbed: the lateral force needed fell again past its peak (or the
-    /// flange tip passed the rail's crown) below `max_force_n`.
+    /// flange tip passed the rail's crown) below `max_force_n`, the right wheel still loaded.
     pub climbed: bool,
+    /// Whether the largest lateral force is where the right wheel unloads (below 1 % of the
+    /// load: the wheelset tips over it) rather than where the flange climbs: the climb Y/Q is
+    /// then above the peak's, which is a lower bound.
+    pub tipped: bool,
     /// Nadal's limit (tan γ − μ)/(1 + μ tan γ) at the wheel's largest flange angle.
     pub nadal_limit: f64,
     /// The left wheel's largest flange angle (profile) \[rad\].
@@ -139,12 +143,18 @@ impl WheelsetOnRails {
                     path.push(ws.state(case, y, &x, rest));
                     step = case.shift_step_m;
                 }
-                // a jump of the contact (a flange patch appearing): smaller steps across it
-                Err(_) if step > case.shift_step_m / 64.0 => {
+                // a jump of the contact (the flange flank taking over from its root):
+                // smaller steps towards it, then across it from fresh starts
+                Err(_) if step > case.shift_step_m / 16.0 => {
                     step *= 0.5;
                     continue;
                 }
-                Err(e) => return Err(e),
+                Err(e) => {
+                    let (v, at) = ws.jump(case, y, x).ok_or(e)?;
+                    (x, y) = (v, at);
+                    path.push(ws.state(case, y, &x, rest));
+                    step = case.shift_step_m;
+                }
             }
             let last = path.len() - 1;
             if path[last].lateral_force_n > path[peak].lateral_force_n {
@@ -164,12 +174,28 @@ impl WheelsetOnRails {
             path[peak] = ws.refine_peak(case, &path[peak - 1..=peak + 1], rest)?;
         }
         let peak_state = path[peak];
+        let tipped = peak_state.wheel_vertical_n[1] < 0.01 * case.load_n;
         Ok(Climb {
-            climbed: climbed && peak_state.lateral_force_n <= case.max_force_n,
+            climbed: climbed && !tipped && peak_state.lateral_force_n <= case.max_force_n,
+            tipped,
             peak: peak_state,
             path,
             nadal_limit: nadal_limit(flange.max_angle_rad, self.model.material().friction),
             max_flange_angle_rad: flange.max_angle_rad,
+        })
+    }
+
+    /// Across a shift range without a steady state near the last one (the contact jumping
+    /// along the profile): the first steady state within 2 mm past `y`, solved from the
+    /// loaded contact there, and its shift.
+    fn jump(&self, case: &ClimbCase, y: f64, x: Unknowns) -> Option<(Unknowns, f64)> {
+        (1..=20).find_map(|k| {
+            let at = y + k as f64 * case.shift_step_m;
+            let c = self
+                .loaded_contact(at, case.yaw_rad, case.load_n, case.speed_m_s)
+                .ok()?;
+            let v = self.steady(case, at, [c.z_m, c.roll_rad, x[2]]).ok()?;
+            Some((v, at))
         })
     }
 
@@ -183,9 +209,15 @@ impl WheelsetOnRails {
     ) -> Result<ClimbState, EquilibriumError> {
         let mid = around[1];
         let guess = [mid.axle_height_m, mid.roll_rad, mid.spin_rad_s];
+        // a shift without a steady state near the middle one counts as no force at all
         let at = |y: f64| -> Result<ClimbState, EquilibriumError> {
-            let x = self.steady(case, y, guess)?;
-            Ok(self.state(case, y, &x, rest))
+            Ok(match self.steady(case, y, guess) {
+                Ok(x) => self.state(case, y, &x, rest),
+                Err(_) => ClimbState {
+                    lateral_force_n: f64::NEG_INFINITY,
+                    ..mid
+                },
+            })
         };
         let (mut a, mut b) = (around[0].shift_m, around[2].shift_m);
         let g = 0.381_966_011_250_105;
@@ -293,7 +325,8 @@ impl WheelsetOnRails {
                 break;
             }
         }
-        if norm(&r) < 1e-7 {
+        // a relative residual of 1e-5: 0.5 N in 50 kN
+        if norm(&r) < 1e-5 {
             Ok(x)
         } else {
             Err(EquilibriumError::NoConvergence {
@@ -385,8 +418,8 @@ mod tests {
 
     #[test]
     fn nadal_limit_of_a_70_degree_flange() {
-        // tan 70° = 2.7475: (2.7475 − 0.3)/(1 + 0.3 · 2.7475) = 1.3413
-        assert!((nadal_limit(70f64.to_radians(), 0.3) - 1.3413).abs() < 1e-4);
+        // tan 70° = 2.7475: (2.7475 − 0.3)/(1 + 0.3 · 2.7475) = 2.4475/1.8243 = 1.3417
+        assert!((nadal_limit(70f64.to_radians(), 0.3) - 1.3417).abs() < 1e-4);
         assert!((nadal_limit(70f64.to_radians(), 0.0) - 70f64.to_radians().tan()).abs() < 1e-12);
     }
 
