@@ -91,6 +91,28 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
 
+    // the search alone, square and yawed, on the tread and on the flange (the flange contact
+    // of a yawed wheel needs the slice condition iterated: two or three iterations per slice)
+    let mut g = c.benchmark_group("contact search");
+    for (name, y, yaw) in [
+        ("tread, square", 1e-3, 0.0),
+        ("tread, yaw 5 mrad", 1e-3, 5e-3),
+        ("flange, square", 7e-3, 0.0),
+        ("flange, yaw 15.6 mrad", 7e-3, 15.6e-3),
+    ] {
+        let opts = geometry::SearchOptions {
+            max_gap_m: f64::INFINITY,
+            ..Default::default()
+        };
+        g.bench_function(format!("one wheel, full scan: {name}"), |b| {
+            b.iter(|| {
+                let pose = WheelsetPose::from_shift(black_box(y), 0.42973, 1e-4, yaw);
+                black_box(geometry::contact_points(&wheel, &placed, &pose, &opts))
+            })
+        });
+    }
+    g.finish();
+
     let coach =
         VehicleModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/coach.urdf"))
             .expect("coach");
