@@ -380,3 +380,55 @@ fn shipped_scenarios_and_the_seed_study_read_and_build() {
     let e = study.spec.ellipse.as_ref().expect("ellipse");
     assert_eq!(e.loads_n, vec![12_000.0, 13_000.0, 17_000.0, 22_000.0]);
 }
+
+#[test]
+fn flange_climb_scenario_derails_and_writes_a_flagged_summary() {
+    let out = scratch("flange_climb");
+    let (ok, err) = simulate(
+        &common::repo("tracks/scenarios/flange_climb.toml"),
+        &out,
+        &[],
+    );
+    assert!(!ok, "the run must stop with a derailment");
+    assert!(err.contains("derailment at t ="), "{err}");
+    let summary = read_json(&out.join("summary.json"));
+    let d = &summary["derailed"];
+    assert_eq!(d["wheelset"], "wheelset_1");
+    assert_eq!(d["side"], "left");
+    let t = d["time_s"].as_f64().expect("time");
+    assert!((summary["simulated_s"].as_f64().unwrap() - t).abs() < 1e-9);
+    // the wheel lifted by the flange's height (S1002: 28 mm) or ran onto the rail head
+    let lift = d["wheel_lift_m"].as_f64().unwrap();
+    assert!(lift > 0.02, "lift {lift}");
+    let w = &summary["wheels"][0];
+    assert_eq!(w["id"], "wheelset_1_left");
+    assert!(w["wheel_lift_m"]["max"].as_f64().unwrap() > 0.02);
+    assert!(w["y_q_2m_max"].as_f64().unwrap() > 0.8);
+    // Nadal in the time loop: while the flange climbs (the wheel 2–5 mm up) the left wheel's
+    // Y/Q sits on Nadal's limit at its contact angle (the quasi-static climb, dynamically)
+    let csv = std::fs::read_to_string(out.join("wheels.csv")).expect("wheels.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (wheel, yq, nadal, lift) = (
+        col("wheel"),
+        col("y_q"),
+        col("nadal_limit"),
+        col("wheel_lift_m"),
+    );
+    let climbing: Vec<(f64, f64)> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|r| r[wheel] == "wheelset_1_left")
+        .filter_map(|r| {
+            let l: f64 = r[lift].parse().ok()?;
+            if !(0.002..0.005).contains(&l) {
+                return None;
+            }
+            Some((r[yq].parse().ok()?, r[nadal].parse().ok()?))
+        })
+        .collect();
+    assert!(!climbing.is_empty(), "no samples while climbing");
+    for (q, n) in &climbing {
+        assert!((q / n - 1.0).abs() < 0.1, "Y/Q {q} against Nadal {n}");
+    }
+}

@@ -74,6 +74,7 @@ impl RailSystem {
             flex.prepare(dt_s);
         }
         self.apply_forces(bodies);
+        self.apply_loads(bodies);
         if let Some(flex) = &mut self.flexible {
             flex.step(dt_s);
         }

@@ -28,7 +28,7 @@
 //! The parts: [`error`] (what can go wrong), [`placement`] (where and how a vehicle starts),
 //! [`vehicle`] (handles, the inserted vehicle, energy), [`spawn`] (a vehicle's static contact,
 //! bodies, colliders and suspension), [`forces`] (the force pass before a step), [`monitor`]
-//! (the stability checks after it), [`hooks`] and [`colliders`] (rapier's wheel–rail contact
+//! (the stability and derailment checks after it), [`loads`] (external loads on bodies), [`hooks`] and [`colliders`] (rapier's wheel–rail contact
 //! dropped), [`wheelset`] (the contact force element), [`system`] and [`world`].
 
 pub mod colliders;
@@ -36,6 +36,7 @@ pub mod error;
 mod flexible;
 pub mod forces;
 pub mod hooks;
+pub mod loads;
 pub mod monitor;
 pub mod placement;
 pub mod spawn;
@@ -47,11 +48,12 @@ pub mod world;
 pub use colliders::{insert_rail_colliders, vehicle_collision_groups, VEHICLE_GROUP};
 pub use error::SimError;
 pub use hooks::{ColliderTag, RailContactHooks};
+pub use loads::BodyLoad;
 pub use monitor::DRIFT_CHECK_EVERY;
 pub use placement::{Colliders, Guidance, Start, VehiclePlacement};
 pub use system::{RailSystem, RailSystemBuilder};
 pub use vehicle::{Energy, VehicleHandle, VehicleInstance};
-pub use wheelset::{rail_origins, ContactWheelset, PrescribedWheelset};
+pub use wheelset::{rail_origins, ContactWheelset, PrescribedWheelset, WheelOnRail, YqWatch};
 pub use world::RailWorld;
 
 use rapier3d_f64::dynamics::IntegrationParameters;

@@ -6,6 +6,7 @@ use rapier3d_f64::dynamics::RigidBodySet;
 use rapier3d_f64::math::Vector;
 
 use super::{RailSystem, SimError, VehicleInstance};
+use crate::contact::geometry::Side;
 use crate::track::Track;
 
 /// Steps between two checks of the bodies' distance from their nominal motion (the finite-state
@@ -28,6 +29,7 @@ impl RailSystem {
             update_station(veh, &self.track, bodies, t);
         }
         self.check_flexible_window()?;
+        self.check_derailment(dt_s)?;
         let drift_check = self.steps % DRIFT_CHECK_EVERY == 0;
         for veh in &self.vehicles {
             let (worst, fastest) = check_bodies(veh, &self.track, bodies, t, drift_check)?;
@@ -47,6 +49,46 @@ impl RailSystem {
                     body: "suspension".into(),
                     what: "non-finite suspension force".into(),
                 });
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances every wheel's Y/Q watch and stops at the first derailed wheel.
+    fn check_derailment(&mut self, dt_s: f64) -> Result<(), SimError> {
+        let mu = self.contact.material().friction;
+        for veh in &mut self.vehicles {
+            for w in &mut veh.contact_wheelsets {
+                w.watch_y_q(mu, dt_s);
+                for (k, side) in Side::BOTH.into_iter().enumerate() {
+                    let on = w.wheel_on_rail(k);
+                    if !on.derailed(w.flange_height_m()) {
+                        continue;
+                    }
+                    let how = if on.lift_m > w.flange_height_m() {
+                        format!(
+                            "lifted past its flange's height ({:.4} m)",
+                            w.flange_height_m()
+                        )
+                    } else {
+                        format!(
+                            "runs on its flange over the rail head (the flange tip {:.4} m above the rail top, {:.4} m across the gauge point)",
+                            on.tip_over_top_m, on.tip_beyond_gauge_m
+                        )
+                    };
+                    let watch = w.y_q_watch(k);
+                    return Err(SimError::Derailed {
+                        time_s: self.time_s,
+                        station_m: w.station_m(),
+                        vehicle: veh.model.name.clone(),
+                        wheelset: veh.model.bodies[w.model_body()].name.clone(),
+                        side: side.name().into(),
+                        how,
+                        wheel_lift_m: on.lift_m,
+                        y_q_max: watch.y_q_max,
+                        y_q_duration_s: watch.longest_above_nadal_s,
+                    });
+                }
             }
         }
         Ok(())

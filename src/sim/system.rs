@@ -31,6 +31,7 @@ pub struct RailSystem {
     pub(crate) steps: u64,
     gravity: Vector,
     pub(crate) flexible: Option<FlexibleTrack>,
+    pub(crate) loads: Vec<super::loads::AttachedLoad>,
 }
 
 /// Builder of a [`RailSystem`]: `RailSystem::builder(track).gravity(g).contact(model).build()`.
@@ -71,6 +72,7 @@ impl RailSystemBuilder {
             steps: 0,
             gravity: self.gravity,
             flexible: None,
+            loads: Vec::new(),
         }
     }
 }

@@ -76,6 +76,9 @@ pub struct WheelSample {
     pub rail_deflection_m: f64,
     /// Lateral rail deflection under the axle \[m\].
     pub rail_lateral_deflection_m: f64,
+    /// Lift of the wheel over its rail since the run started \[m\] (see
+    /// [`ContactWheelset::wheel_lift_m`]).
+    pub wheel_lift_m: f64,
     /// Patches, stock rail first, each rail's in the order found (tread before flange).
     pub patches: smallvec::SmallVec<[PatchSample; 4]>,
 }
@@ -122,6 +125,7 @@ impl WheelSample {
             delta_q_q: if q0 > 0.0 { (q0 - q) / q0 } else { 0.0 },
             rail_deflection_m: d.vertical_m,
             rail_lateral_deflection_m: d.lateral_m,
+            wheel_lift_m: ws.wheel_lift_m(k),
             patches,
         }
     }

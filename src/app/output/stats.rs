@@ -2,6 +2,7 @@
 
 use super::{side_name, WheelSample};
 use crate::contact::geometry::Side;
+use crate::sim::SimError;
 
 /// Minimum, maximum, mean and the mean of the five largest peaks of a signal, accumulated one
 /// value at a time in constant memory.
@@ -126,6 +127,62 @@ pub struct WheelStats {
     pub archard: SignalStats,
     /// Steps with the wheel lifted (no contact).
     pub lifted_steps: u64,
+    /// Lift of the wheel over its rail \[m\].
+    pub wheel_lift: SignalStats,
+    /// Y/Q averaged over the last 2 m run (EN 14363).
+    pub y_q_2m: SlidingMean,
+}
+
+/// The mean of a signal over the last `window_m` metres of track, and its largest value once
+/// a whole window has been run (EN 14363 evaluates Y/Q as its 2 m sliding mean).
+#[derive(Clone, Debug)]
+pub struct SlidingMean {
+    window_m: f64,
+    samples: std::collections::VecDeque<(f64, f64)>,
+    sum: f64,
+    first_m: Option<f64>,
+    max: f64,
+}
+
+impl Default for SlidingMean {
+    fn default() -> Self {
+        Self::new(2.0)
+    }
+}
+
+impl SlidingMean {
+    /// A sliding mean over `window_m` metres.
+    pub fn new(window_m: f64) -> Self {
+        Self {
+            window_m,
+            samples: Default::default(),
+            sum: 0.0,
+            first_m: None,
+            max: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Adds the value `v` at station `x_m` (stations non-decreasing).
+    pub fn push(&mut self, x_m: f64, v: f64) {
+        let first = *self.first_m.get_or_insert(x_m);
+        self.samples.push_back((x_m, v));
+        self.sum += v;
+        while let Some(&(x0, v0)) = self.samples.front() {
+            if x_m - x0 <= self.window_m {
+                break;
+            }
+            self.samples.pop_front();
+            self.sum -= v0;
+        }
+        if x_m - first >= self.window_m {
+            self.max = self.max.max(self.sum / self.samples.len() as f64);
+        }
+    }
+
+    /// The largest mean over a whole window (None before one has been run).
+    pub fn max(&self) -> Option<f64> {
+        self.max.is_finite().then_some(self.max)
+    }
 }
 
 impl WheelStats {
@@ -150,6 +207,8 @@ impl WheelStats {
         if s.patches.is_empty() {
             self.lifted_steps += 1;
         }
+        self.wheel_lift.push(s.wheel_lift_m);
+        self.y_q_2m.push(s.station_m, s.y_q);
     }
 }
 
@@ -187,6 +246,13 @@ pub struct WheelSummary {
     pub archard_m3_per_m: Stats,
     /// Fraction of the steps with the wheel lifted.
     pub lifted_fraction: f64,
+    /// Lift of the wheel over its rail \[m\].
+    #[serde(default)]
+    pub wheel_lift_m: Stats,
+    /// The largest 2 m sliding mean of Y/Q (EN 14363 compares it with 0.8; 0 when the run
+    /// covered less than 2 m).
+    #[serde(default)]
+    pub y_q_2m_max: f64,
 }
 
 impl WheelSummary {
@@ -210,6 +276,8 @@ impl WheelSummary {
             wear_number_n: s.wear_number.stats(),
             archard_m3_per_m: s.archard.stats(),
             lifted_fraction: s.lifted_steps as f64 / n,
+            wheel_lift_m: s.wheel_lift.stats(),
+            y_q_2m_max: s.y_q_2m.max().unwrap_or(0.0),
         }
     }
 }
@@ -238,11 +306,81 @@ pub struct Summary {
     pub rails: String,
     /// Every wheel, front wheelset first, left before right.
     pub wheels: Vec<WheelSummary>,
+    /// Present when a wheel derailed: the run stopped there, and everything above covers the
+    /// run up to it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derailed: Option<Derailment>,
+}
+
+/// `summary.json`'s `derailed` object: where and how a wheel derailed.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Derailment {
+    /// Simulated time \[s\].
+    pub time_s: f64,
+    /// Station of the wheelset's axle \[m\].
+    pub station_m: f64,
+    /// Wheelset link name.
+    pub wheelset: String,
+    /// `left` or `right`.
+    pub side: String,
+    /// What happened.
+    pub how: String,
+    /// Lift of the wheel \[m\].
+    pub wheel_lift_m: f64,
+    /// The wheel's largest Y/Q.
+    pub y_q_max: f64,
+    /// The longest time its Y/Q stayed above Nadal's limit \[s\].
+    pub y_q_duration_s: f64,
+}
+
+impl Derailment {
+    /// The summary of a [`SimError::Derailed`] (None for any other error).
+    pub fn of(e: &SimError) -> Option<Self> {
+        match e {
+            SimError::Derailed {
+                time_s,
+                station_m,
+                wheelset,
+                side,
+                how,
+                wheel_lift_m,
+                y_q_max,
+                y_q_duration_s,
+                ..
+            } => Some(Self {
+                time_s: *time_s,
+                station_m: *station_m,
+                wheelset: wheelset.clone(),
+                side: side.clone(),
+                how: how.clone(),
+                wheel_lift_m: *wheel_lift_m,
+                y_q_max: *y_q_max,
+                y_q_duration_s: *y_q_duration_s,
+            }),
+            _ => None,
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sliding_mean_over_two_metres() {
+        let mut m = SlidingMean::new(2.0);
+        // 1 for 3 m, then 3 for 1 m, sampled every 0.5 m: the last window (2 m back, both
+        // ends in) is 1, 1, 1, 3, 3: mean 1.8
+        for i in 0..=6 {
+            m.push(0.5 * i as f64, 1.0);
+        }
+        assert!((m.max().unwrap() - 1.0).abs() < 1e-12);
+        for i in 7..=8 {
+            m.push(0.5 * i as f64, 3.0);
+        }
+        assert!((m.max().unwrap() - (1.0 + 1.0 + 1.0 + 3.0 + 3.0) / 5.0).abs() < 1e-12);
+        assert!(SlidingMean::new(2.0).max().is_none());
+    }
 
     #[test]
     fn five_largest_peaks_not_samples() {

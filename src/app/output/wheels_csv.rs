@@ -16,7 +16,7 @@ pub const CSV_PATCHES: usize = 4;
 ///
 /// Columns: `time_s, distance_m, wheel, wheelset, side, station_m, n_patches, normal_force_n,
 /// vertical_force_n, lateral_force_n, y_q, nadal_limit, delta_q_q, rail_deflection_m,
-/// rail_lateral_deflection_m`, then for each patch `rail` (stock or blade), `normal_force_n,
+/// rail_lateral_deflection_m, wheel_lift_m`, then for each patch `rail` (stock or blade), `normal_force_n,
 /// creep_force_x_n, creep_force_y_n, spin_moment_nm, a_m, b_m, p0_pa, contact_angle_rad,
 /// rolling_radius_m, y_wheel_m` (wheel profile coordinate from the tread datum), `y_rail_m`
 /// (rail profile coordinate), `y_track_m` (lateral position in the track frame),
@@ -72,6 +72,7 @@ impl CsvWriter {
             "delta_q_q",
             "rail_deflection_m",
             "rail_lateral_deflection_m",
+            "wheel_lift_m",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -131,6 +132,7 @@ impl CsvWriter {
             s.delta_q_q,
             s.rail_deflection_m,
             s.rail_lateral_deflection_m,
+            s.wheel_lift_m,
         ] {
             field(format_args!("{v:.6e}"))?;
         }

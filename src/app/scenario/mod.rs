@@ -36,6 +36,13 @@
 //! [wear]
 //! archard_k = 1e-4
 //! hardness_pa = 3e9
+//!
+//! [[loads]]                          # optional, any number: a force on a vehicle body
+//! body = "wheelset_1"                # link name in the vehicle file
+//! force_n = [0.0, 1.5e5, 0.0]        # local track frame at the body [N] (y to the left)
+//! from_s = 0.5                       # start [s] (default 0)
+//! ramp_s = 1.0                       # linear ramp to full [s] (default 0: a step)
+//! until_s = 3.0                      # end [s] (default: the end of the run)
 //! ```
 //!
 //! Unknown keys and out-of-range values are errors naming the file and line.
@@ -45,7 +52,7 @@ mod run;
 mod spec;
 pub mod study;
 
-pub use spec::{OutputSpec, RailsChoice, ScenarioSpec, Tangential};
+pub use spec::{LoadSpec, OutputSpec, RailsChoice, ScenarioSpec, Tangential};
 
 use std::path::{Path, PathBuf};
 

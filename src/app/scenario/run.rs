@@ -8,14 +8,16 @@ use std::time::Instant;
 use super::{Progress, RailsChoice, Scenario, ScenarioError, Tangential};
 use crate::app::output::plot::{line_chart, Series};
 use crate::app::output::{
-    write_atomic, CsvWriter, OutputError, Summary, WearModel, WheelSample, WheelStats, WheelSummary,
+    write_atomic, CsvWriter, Derailment, OutputError, Summary, WearModel, WheelSample, WheelStats,
+    WheelSummary,
 };
 use crate::contact::geometry::Side;
 use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
-use crate::sim::{RailSystem, RailWorld, SimError, VehicleHandle, VehiclePlacement};
+use crate::sim::{BodyLoad, RailSystem, RailWorld, SimError, VehicleHandle, VehiclePlacement};
 use crate::track::flexible::FlexibleTrackConfig;
 use crate::track::irregularity::Irregularity;
 use crate::track::{Level, Track, TrackFile};
+use rapier3d_f64::math::Vector;
 
 /// Plot points of one wheel: distance \[m\], normal force \[N\], a, b \[m\], p₀ \[Pa\].
 type PlotRow = [f64; 5];
@@ -188,16 +190,50 @@ impl Scenario {
                     .without_colliders(),
             )
             .map_err(|e| self.sim_error(e))?;
+        for l in &s.loads {
+            let load = BodyLoad {
+                force_n: Vector::new(l.force_n[0], l.force_n[1], l.force_n[2]),
+                from_s: l.from_s,
+                ramp_s: l.ramp_s,
+                until_s: l.until_s.unwrap_or(f64::INFINITY),
+            };
+            world
+                .rail
+                .add_load(h, &l.body, load)
+                .map_err(|e| self.sim_error(e))?;
+        }
         let mut rec = self.recorder(&world, h, out_dir)?;
         let wall = Instant::now();
-        world
-            .run_until(self.duration_s(), |w| {
-                rec.observe(w, h, &wall, &mut progress)
-            })
-            .map_err(|e| self.sim_error(e))?;
+        let ran = world.run_until(self.duration_s(), |w| {
+            rec.observe(w, h, &wall, &mut progress)
+        });
+        // a derailment ends the run: what was recorded up to it is written, flagged
+        let derailed = match ran {
+            Ok(()) => None,
+            Err(e @ SimError::Derailed { .. }) => Some(e),
+            Err(e) => return Err(self.sim_error(e)),
+        };
         std::mem::replace(&mut rec.result, Ok(()))?;
         let wall_s = wall.elapsed().as_secs_f64();
-        let simulated_s = world.time_s();
+        let summary = self.write_results(out_dir, rec, world.time_s(), wall_s, rails, &derailed)?;
+        match derailed {
+            Some(e) => Err(self.sim_error(e)),
+            None => Ok(summary),
+        }
+    }
+
+    /// Writes `wheels.csv` (closing it), `summary.json` and the plots of a run that ended at
+    /// `simulated_s` (derailed or not).
+    fn write_results(
+        &self,
+        out_dir: &Path,
+        rec: Recorder,
+        simulated_s: f64,
+        wall_s: f64,
+        rails: &str,
+        derailed: &Option<SimError>,
+    ) -> Result<Summary, ScenarioError> {
+        let s = &self.spec;
         let wheels = rec.wheel_summaries();
         let Recorder {
             csv,
@@ -219,6 +255,7 @@ impl Scenario {
             steps: step,
             rails: rails.into(),
             wheels,
+            derailed: derailed.as_ref().and_then(Derailment::of),
         };
         if s.output.plots {
             self.plots(out_dir, &names[plot_wheelset], &plot)?;

@@ -131,6 +131,28 @@ pub struct ScenarioSpec {
     /// Wear model.
     #[serde(default)]
     pub wear: WearModel,
+    /// External loads on vehicle bodies (`[[loads]]` tables; none by default).
+    #[serde(default)]
+    pub loads: Vec<LoadSpec>,
+}
+
+/// One `[[loads]]` table: a force on a body of the vehicle over a time window.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    /// Link name of the body in the vehicle file.
+    pub body: String,
+    /// The force in the local track frame at the body, [x, y, z] \[N\] (y to the left).
+    pub force_n: [f64; 3],
+    /// Start \[s\] (default 0).
+    #[serde(default)]
+    pub from_s: f64,
+    /// Linear ramp from zero to full \[s\] (default 0: a step).
+    #[serde(default)]
+    pub ramp_s: f64,
+    /// End \[s\] (default: the end of the run).
+    #[serde(default)]
+    pub until_s: Option<f64>,
 }
 
 fn default_speed() -> f64 {
@@ -173,6 +195,7 @@ impl Default for ScenarioSpec {
             irregularities: None,
             output: OutputSpec::default(),
             wear: WearModel::default(),
+            loads: Vec::new(),
         }
     }
 }

@@ -56,6 +56,7 @@ impl ContactWheelset {
         let mut torque = Vector::ZERO;
         for (k, side) in Side::BOTH.into_iter().enumerate() {
             let d = self.rail_geometry(k, track, flexible);
+            self.update_flange_state(k, track, origins[k], &d, &pose);
             let mut found = Found::new();
             self.find_points(k, side, track, origins[k], &d, &pose, model, &mut found);
             let speed = motion.velocity_m_s.x;

@@ -3,7 +3,10 @@
 //! analytical model's assumption).
 
 mod evaluate;
+mod flange;
 mod prescribed;
+
+pub use flange::{WheelOnRail, YqWatch};
 
 pub use prescribed::PrescribedWheelset;
 
@@ -15,6 +18,7 @@ use rapier3d_f64::math::Vector;
 use crate::contact::geometry::ContactTracker;
 use crate::contact::normal::ConformalLaws;
 use crate::contact::{ContactModel, Patch};
+use crate::profile::flange::Flange;
 use crate::profile::WheelProfile;
 use crate::track::flexible::{FlexibleTrack, RailDeflection};
 use crate::track::{Track, TrackFrame};
@@ -40,6 +44,14 @@ pub struct ContactWheelset {
     switch_patches: [Vec<Patch>; 2],
     switch_trackers: [ContactTracker; 2],
     conformal_laws: ConformalLaws,
+    /// The wheel profile's flange (None: a profile without one).
+    flange: Option<Flange>,
+    /// Each wheel's tread-datum clearance over its rail at the first evaluation \[m\].
+    rest_clearance_m: [Option<f64>; 2],
+    /// Each wheel against its rail at the last evaluation.
+    on_rail: [WheelOnRail; 2],
+    /// The watch on each wheel's Y/Q.
+    y_q_watch: [YqWatch; 2],
 }
 
 /// What a [`ContactWheelset`] is made from.
@@ -63,6 +75,7 @@ pub fn rail_origins(track: &Track) -> [f64; 2] {
 
 impl ContactWheelset {
     pub(crate) fn new(spec: ContactWheelsetSpec) -> Self {
+        let flange = spec.wheel.flange();
         Self {
             body: spec.body,
             model_body: spec.model_body,
@@ -79,6 +92,10 @@ impl ContactWheelset {
             switch_patches: [Vec::new(), Vec::new()],
             switch_trackers: Default::default(),
             conformal_laws: ConformalLaws::default(),
+            flange,
+            rest_clearance_m: [None; 2],
+            on_rail: Default::default(),
+            y_q_watch: Default::default(),
         }
     }
 
