@@ -7,7 +7,7 @@ mod common;
 use rapier3d_f64::math::Vector;
 use rapier_rail::prelude::*;
 use rapier_rail::profile::WheelProfile;
-use rapier_rail::sim::{BodyLoad, SimError};
+use rapier_rail::sim::{BodyLoad, Derailed, SimError};
 
 #[test]
 fn a_pushed_wheelset_climbs_its_flange_and_the_run_stops_derailed() {
@@ -55,15 +55,16 @@ fn a_pushed_wheelset_climbs_its_flange_and_the_run_stops_derailed() {
         max_lift = max_lift.max(ws.wheel_lift_m(0));
     });
     match res {
-        Err(SimError::Derailed {
-            wheelset,
-            side,
-            time_s,
-            wheel_lift_m,
-            y_q_max,
-            y_q_duration_s,
-            ..
-        }) => {
+        Err(SimError::Derailed(d)) => {
+            let Derailed {
+                wheelset,
+                side,
+                time_s,
+                wheel_lift_m,
+                y_q_max,
+                y_q_duration_s,
+                ..
+            } = *d;
             println!(
                 "derailed at {time_s:.3} s: {wheelset} {side}, lift {:.1} mm, largest Y/Q {y_q_max:.3}, above Nadal for {y_q_duration_s:.3} s; largest contact angle {max_angle:.3} rad (flange {:.3}), last {last_angle:.3}",
                 wheel_lift_m * 1e3,

@@ -36,29 +36,8 @@ pub enum SimError {
     },
     /// A wheel derailed (see [`WheelOnRail::derailed`](super::WheelOnRail::derailed)): the
     /// run stops here; what was recorded up to now is valid.
-    #[error("derailment at t = {time_s:.4} s, station {station_m:.3} m: the {side} wheel of wheelset `{wheelset}` of vehicle `{vehicle}` {how} (wheel lift {wheel_lift_m:.4} m); its largest Y/Q {y_q_max:.3}, above Nadal's limit for {y_q_duration_s:.3} s at most")]
-    Derailed {
-        /// Simulated time \[s\].
-        time_s: f64,
-        /// Station of the wheelset's axle \[m\].
-        station_m: f64,
-        /// Vehicle name.
-        vehicle: String,
-        /// Wheelset link name.
-        wheelset: String,
-        /// `left` or `right`.
-        side: String,
-        /// What happened: the flange tip on the rail head, or the wheel lifted past the
-        /// flange's height.
-        how: String,
-        /// Lift of the wheel \[m\].
-        wheel_lift_m: f64,
-        /// The wheel's largest Y/Q up to now.
-        y_q_max: f64,
-        /// The longest time its Y/Q stayed above Nadal's limit (at the contact angle of the
-        /// moment) \[s\].
-        y_q_duration_s: f64,
-    },
+    #[error("{0}")]
+    Derailed(Box<Derailed>),
     /// A handle that is not in this system.
     #[error("no vehicle with handle {0:?}")]
     NoSuchVehicle(VehicleHandle),
@@ -103,4 +82,30 @@ pub enum SimError {
         /// Window end \[m\].
         end_m: f64,
     },
+}
+
+/// Where and how a wheel derailed ([`SimError::Derailed`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("derailment at t = {time_s:.4} s, station {station_m:.3} m: the {side} wheel of wheelset `{wheelset}` of vehicle `{vehicle}` {how} (wheel lift {wheel_lift_m:.4} m); its largest Y/Q {y_q_max:.3}, above Nadal's limit for {y_q_duration_s:.3} s at most")]
+pub struct Derailed {
+    /// Simulated time \[s\].
+    pub time_s: f64,
+    /// Station of the wheelset's axle \[m\].
+    pub station_m: f64,
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Wheelset link name.
+    pub wheelset: String,
+    /// `left` or `right`.
+    pub side: String,
+    /// What happened: the flange tip on the rail head, or the wheel lifted past the flange's
+    /// height.
+    pub how: String,
+    /// Lift of the wheel \[m\].
+    pub wheel_lift_m: f64,
+    /// The wheel's largest Y/Q up to now.
+    pub y_q_max: f64,
+    /// The longest time its Y/Q stayed above Nadal's limit (at the contact angle of the
+    /// moment) \[s\].
+    pub y_q_duration_s: f64,
 }

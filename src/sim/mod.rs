@@ -46,7 +46,7 @@ pub mod wheelset;
 pub mod world;
 
 pub use colliders::{insert_rail_colliders, vehicle_collision_groups, VEHICLE_GROUP};
-pub use error::SimError;
+pub use error::{Derailed, SimError};
 pub use hooks::{ColliderTag, RailContactHooks};
 pub use loads::BodyLoad;
 pub use monitor::DRIFT_CHECK_EVERY;

@@ -5,6 +5,7 @@
 use rapier3d_f64::dynamics::RigidBodySet;
 use rapier3d_f64::math::Vector;
 
+use super::error::Derailed;
 use super::{RailSystem, SimError, VehicleInstance};
 use crate::contact::geometry::Side;
 use crate::track::Track;
@@ -77,7 +78,7 @@ impl RailSystem {
                         )
                     };
                     let watch = w.y_q_watch(k);
-                    return Err(SimError::Derailed {
+                    return Err(SimError::Derailed(Box::new(Derailed {
                         time_s: self.time_s,
                         station_m: w.station_m(),
                         vehicle: veh.model.name.clone(),
@@ -87,7 +88,7 @@ impl RailSystem {
                         wheel_lift_m: on.lift_m,
                         y_q_max: watch.y_q_max,
                         y_q_duration_s: watch.longest_above_nadal_s,
-                    });
+                    })));
                 }
             }
         }

@@ -337,25 +337,15 @@ impl Derailment {
     /// The summary of a [`SimError::Derailed`] (None for any other error).
     pub fn of(e: &SimError) -> Option<Self> {
         match e {
-            SimError::Derailed {
-                time_s,
-                station_m,
-                wheelset,
-                side,
-                how,
-                wheel_lift_m,
-                y_q_max,
-                y_q_duration_s,
-                ..
-            } => Some(Self {
-                time_s: *time_s,
-                station_m: *station_m,
-                wheelset: wheelset.clone(),
-                side: side.clone(),
-                how: how.clone(),
-                wheel_lift_m: *wheel_lift_m,
-                y_q_max: *y_q_max,
-                y_q_duration_s: *y_q_duration_s,
+            SimError::Derailed(d) => Some(Self {
+                time_s: d.time_s,
+                station_m: d.station_m,
+                wheelset: d.wheelset.clone(),
+                side: d.side.clone(),
+                how: d.how.clone(),
+                wheel_lift_m: d.wheel_lift_m,
+                y_q_max: d.y_q_max,
+                y_q_duration_s: d.y_q_duration_s,
             }),
             _ => None,
         }

@@ -210,7 +210,7 @@ impl Scenario {
         // a derailment ends the run: what was recorded up to it is written, flagged
         let derailed = match ran {
             Ok(()) => None,
-            Err(e @ SimError::Derailed { .. }) => Some(e),
+            Err(e @ SimError::Derailed(_)) => Some(e),
             Err(e) => return Err(self.sim_error(e)),
         };
         std::mem::replace(&mut rec.result, Ok(()))?;
