@@ -269,3 +269,59 @@ pub fn min_gap(
         .into_iter()
         .min_by(|a, b| a.gap_m.total_cmp(&b.gap_m))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::geometry::Side;
+    use crate::profile::{RailProfile, WheelProfile};
+
+    /// A flange contact below a searched depth far too small is still found, where the full
+    /// depth finds it: the range widens while its minimum sits on the range's end.
+    #[test]
+    fn a_minimum_on_the_range_end_widens_the_range() {
+        let wheel_p = WheelProfile::s1002();
+        let rail_p = RailProfile::e60e1().inclined_by((1.0f64 / 40.0).atan());
+        let wheel = Wheel {
+            profile: &wheel_p,
+            side: Side::Left,
+            datum_m: 0.75,
+            radius_m: 0.46,
+        };
+        let rail = PlacedRail::at_gauge(&rail_p, Side::Left, 1.435).expect("gauge point");
+        // shifted onto the flange, yawed and rolled, a little into the rail
+        let pose = WheelsetPose::from_shift(0.0075, 0.4598, 0.004, 0.015);
+        let full = SearchOptions {
+            max_gap_m: f64::INFINITY,
+            ..SearchOptions::default()
+        };
+        let shallow = SearchOptions {
+            max_depth_m: 0.002,
+            ..full
+        };
+        let deepest = |o: &SearchOptions| {
+            contact_points(&wheel, &rail, &pose, o)
+                .into_iter()
+                .min_by(|a, b| a.gap_m.total_cmp(&b.gap_m))
+                .expect("a point")
+        };
+        let (a, b) = (deepest(&full), deepest(&shallow));
+        assert!(
+            a.contact_angle_rad > 0.8,
+            "flange contact: {}",
+            a.contact_angle_rad
+        );
+        assert!(
+            (a.s_wheel_m - b.s_wheel_m).abs() < 1e-7,
+            "{} vs {}",
+            a.s_wheel_m,
+            b.s_wheel_m
+        );
+        assert!(
+            (a.gap_m - b.gap_m).abs() < 1e-9,
+            "{} vs {}",
+            a.gap_m,
+            b.gap_m
+        );
+    }
+}
