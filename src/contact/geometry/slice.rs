@@ -21,6 +21,11 @@ pub(crate) struct Slice {
     pub(crate) rail_dz: f64,
 }
 
+/// A yawed slice's candidate point is taken at the bottom of its circle when the normal's
+/// point lies closer to it than this along the circle \[m\] (r ψ tan γ: on the tread at the yaw
+/// of straight running).
+pub(crate) const SLICE_SHIFT_M: f64 = 1e-5;
+
 /// A slice's candidate point is converged when a fixed-point iteration moves it by less than
 /// this \[m\].
 pub(crate) const SLICE_TOLERANCE_M: f64 = 1e-9;
@@ -30,7 +35,9 @@ pub(crate) const SLICE_TOLERANCE_M: f64 = 1e-9;
 /// iterations from the lowest point in the vertical, to [`SLICE_TOLERANCE_M`] or at most
 /// `iters` (for a square axle every slice point has the same y and the first is exact; for a
 /// yawed one each iteration moves the point along the circle by r ψ tan γ and the next one
-/// changes it by that times ψ and the rail's curvature: two or three converge).
+/// changes it by that times ψ and the rail's curvature: two or three converge). On a flat
+/// rail (slope below 0.1) one correction with the rail to first order is exact to 1e-8 m in
+/// place and far below that in gap; a move below [`SLICE_SHIFT_M`] is left out.
 #[inline]
 pub(crate) fn slice(
     wheel: &Wheel,
@@ -49,6 +56,11 @@ pub(crate) fn slice(
     let mut yr = rail.y_rail(p.y);
     let (mut rz, mut rdz) = rail.z_dz(yr);
     for _ in 1..iters.max(1) {
+        // the point's move along the circle, r ψ tan γ: below 10 µm it is left out (the gap
+        // changes by its square over the radius, 1e-10 m)
+        if r * (a.x * rdz).abs() < SLICE_SHIFT_M {
+            break;
+        }
         let inv = 1.0 / (1.0 + rdz * rdz).sqrt();
         let n = Vector::new(0.0, -sg * rdz * inv, inv);
         let d = n - a * n.dot(a);
@@ -57,6 +69,16 @@ pub(crate) fn slice(
             break;
         }
         let q = centre - d * (r / len);
+        if rdz.abs() < 0.1 {
+            // a flat contact (below 6°): the point moves along the circle by r ψ tan γ and
+            // across by ψ times that (µm), where the rail is its tangent to 1e-12 m; the
+            // next correction would move it by 1e-8 m: one step, the rail to first order
+            let dy = rail.y_rail(q.y) - yr;
+            rz += rdz * dy;
+            yr += dy;
+            p = q;
+            break;
+        }
         // converged: the point moves by less than a nanometre (the gap by far less)
         let done = (q.x - p.x).abs() < SLICE_TOLERANCE_M && (q.y - p.y).abs() < SLICE_TOLERANCE_M;
         p = q;

@@ -66,7 +66,6 @@ impl ContactWheelset {
     ) {
         let side = Side::BOTH[k];
         let sg = side.sign();
-        let rail = &track.rails[k];
         let origin = origin_m + sg * d.lateral_m;
         let top = d.vertical_m;
         let datum = lowest(
@@ -83,7 +82,7 @@ impl ContactWheelset {
             tip_over_top_m: f64::NEG_INFINITY,
             tip_beyond_gauge_m: f64::NEG_INFINITY,
         };
-        if let (Some(f), Some(g)) = (self.flange, rail.gauge_point()) {
+        if let Some(f) = self.flange {
             let tip = lowest(
                 pose,
                 sg,
@@ -91,7 +90,8 @@ impl ContactWheelset {
                 f.tip_s_m,
                 self.radius_m + self.wheel.curve.z(f.tip_s_m),
             );
-            let gauge_y = sg * (g + origin);
+            // the rail's origin sits at half the gauge less its gauge point (`rail_origins`)
+            let gauge_y = sg * (0.5 * track.gauge_m - origin_m + origin);
             state.tip_over_top_m = tip.z - top;
             state.tip_beyond_gauge_m = sg * (tip.y - gauge_y);
         }
