@@ -2,6 +2,7 @@
 
 use super::args::PairArgs;
 use super::{CliResult, Format};
+use crate::contact::quasi_static::climb::nadal_limit;
 use crate::contact::quasi_static::{ClimbCase, ClimbState};
 use crate::contact::{ContactMaterial, TangentialModel};
 
@@ -47,6 +48,9 @@ pub struct ClimbOutput {
     pub wheel_lift_m: [f64; 2],
     /// The wheel profile's largest flange angle \[rad\].
     pub max_flange_angle_rad: f64,
+    /// Nadal's limit at `max_contact_angle_rad`, the largest contact angle reached (a yawed
+    /// flange meets the rail at less than the profile's steepest angle).
+    pub nadal_limit_at_contact: f64,
     /// The largest lateral force came where the right wheel unloaded (the wheelset tipped over
     /// it) before the flange climbed: `y_q_at_climb` is then a lower bound.
     pub tipped: bool,
@@ -104,6 +108,7 @@ pub fn climb(args: &ClimbArgs, format: Format) -> CliResult {
         lateral_force_at_climb_n: c.peak.lateral_force_n,
         wheel_lift_m: c.peak.wheel_lift_m,
         max_flange_angle_rad: c.max_flange_angle_rad,
+        nadal_limit_at_contact: nadal_limit(upto, args.friction),
         tipped: c.tipped,
         shift_at_climb_m: c.peak.shift_m,
         path: c.path,
