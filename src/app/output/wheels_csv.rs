@@ -20,7 +20,8 @@ pub const CSV_PATCHES: usize = 4;
 /// creep_force_x_n, creep_force_y_n, spin_moment_nm, a_m, b_m, p0_pa, contact_angle_rad,
 /// rolling_radius_m, y_wheel_m` (wheel profile coordinate from the tread datum), `y_rail_m`
 /// (rail profile coordinate), `y_track_m` (lateral position in the track frame),
-/// `creepage_x, creepage_y, spin_1pm, wear_number_n, archard_m3_per_m`. `distance_m` is
+/// `creepage_x, creepage_y, spin_1pm, wear_number_n, archard_m3_per_m, x_track_m` (the point's
+/// place along the track from the axle, positive ahead). `distance_m` is
 /// the distance run by the vehicle; `station_m` that of the wheel's axle.
 pub struct CsvWriter {
     path: PathBuf,
@@ -29,7 +30,7 @@ pub struct CsvWriter {
     buf: String,
 }
 
-const PATCH_COLUMNS: [&str; 18] = [
+const PATCH_COLUMNS: [&str; 19] = [
     "rail",
     "normal_force_n",
     "creep_force_x_n",
@@ -48,6 +49,7 @@ const PATCH_COLUMNS: [&str; 18] = [
     "spin_1pm",
     "wear_number_n",
     "archard_m3_per_m",
+    "x_track_m",
 ];
 
 impl CsvWriter {
@@ -159,6 +161,7 @@ impl CsvWriter {
                         q.creepage.spin_1pm,
                         p.wear_number_n,
                         p.archard_m3_per_m,
+                        q.point.x_track_m,
                     ] {
                         field(format_args!("{v:.6e}"))?;
                     }
