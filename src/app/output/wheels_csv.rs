@@ -141,28 +141,8 @@ impl CsvWriter {
         for i in 0..CSV_PATCHES {
             match s.patches.get(i) {
                 Some(p) => {
-                    let q = &p.patch;
                     field(format_args!("{}", p.rail.name()))?;
-                    for v in [
-                        q.normal_force_n,
-                        q.creep.fx_n,
-                        q.creep.fy_n,
-                        q.creep.mz_nm,
-                        q.hertz.a_m,
-                        q.hertz.b_m,
-                        q.hertz.p0_pa,
-                        q.point.contact_angle_rad,
-                        q.point.rolling_radius_m,
-                        q.point.s_wheel_m,
-                        q.point.y_rail_m,
-                        q.point.y_track_m,
-                        q.creepage.longitudinal,
-                        q.creepage.lateral,
-                        q.creepage.spin_1pm,
-                        p.wear_number_n,
-                        p.archard_m3_per_m,
-                        q.point.x_track_m,
-                    ] {
+                    for v in patch_values(p) {
                         field(format_args!("{v:.6e}"))?;
                     }
                 }
@@ -198,4 +178,29 @@ fn csv_err(path: &Path, e: csv::Error) -> OutputError {
         file: path.display().to_string(),
         source: std::io::Error::other(e.to_string()),
     }
+}
+
+/// The numeric columns of one patch, in [`PATCH_COLUMNS`]' order after `rail`.
+fn patch_values(p: &super::PatchSample) -> [f64; 18] {
+    let q = &p.patch;
+    [
+        q.normal_force_n,
+        q.creep.fx_n,
+        q.creep.fy_n,
+        q.creep.mz_nm,
+        q.hertz.a_m,
+        q.hertz.b_m,
+        q.hertz.p0_pa,
+        q.point.contact_angle_rad,
+        q.point.rolling_radius_m,
+        q.point.s_wheel_m,
+        q.point.y_rail_m,
+        q.point.y_track_m,
+        q.creepage.longitudinal,
+        q.creepage.lateral,
+        q.creepage.spin_1pm,
+        p.wear_number_n,
+        p.archard_m3_per_m,
+        q.point.x_track_m,
+    ]
 }
