@@ -79,6 +79,13 @@ pub struct WheelSample {
     /// Lift of the wheel over its rail since the run started \[m\] (see
     /// [`ContactWheelset::wheel_lift_m`]).
     pub wheel_lift_m: f64,
+    /// The wheelset's angle of attack \[mrad\] (positive towards the outer rail: see
+    /// [`ContactWheelset::angle_of_attack_rad`]).
+    pub angle_of_attack_mrad: f64,
+    /// The wheelset's track shift force ΣY \[N\] (positive towards the outer rail).
+    pub track_shift_force_n: f64,
+    /// Prud'homme's limit of ΣY, 10 kN + P/3 with P the static axle load \[N\].
+    pub prud_homme_limit_n: f64,
     /// Patches, stock rail first, each rail's in the order found (tread before flange).
     pub patches: smallvec::SmallVec<[PatchSample; 4]>,
 }
@@ -126,6 +133,9 @@ impl WheelSample {
             rail_deflection_m: d.vertical_m,
             rail_lateral_deflection_m: d.lateral_m,
             wheel_lift_m: ws.wheel_lift_m(k),
+            angle_of_attack_mrad: 1e3 * ws.angle_of_attack_rad(),
+            track_shift_force_n: ws.track_shift_force_n(),
+            prud_homme_limit_n: 1e4 + 2.0 * q0 / 3.0,
             patches,
         }
     }

@@ -131,6 +131,12 @@ pub struct WheelStats {
     pub wheel_lift: SignalStats,
     /// Y/Q averaged over the last 2 m run (EN 14363).
     pub y_q_2m: SlidingMean,
+    /// The wheelset's angle of attack \[mrad\].
+    pub angle_of_attack: SignalStats,
+    /// The wheelset's track shift force ΣY \[N\].
+    pub track_shift_force: SignalStats,
+    /// Prud'homme's limit of ΣY \[N\].
+    pub prud_homme_limit_n: f64,
 }
 
 /// The mean of a signal over the last `window_m` metres of track, and its largest value once
@@ -209,6 +215,9 @@ impl WheelStats {
         }
         self.wheel_lift.push(s.wheel_lift_m);
         self.y_q_2m.push(s.station_m, s.y_q);
+        self.angle_of_attack.push(s.angle_of_attack_mrad);
+        self.track_shift_force.push(s.track_shift_force_n);
+        self.prud_homme_limit_n = s.prud_homme_limit_n;
     }
 }
 
@@ -253,6 +262,15 @@ pub struct WheelSummary {
     /// covered less than 2 m).
     #[serde(default)]
     pub y_q_2m_max: f64,
+    /// The wheelset's angle of attack \[mrad\], positive towards the outer rail.
+    #[serde(default)]
+    pub angle_of_attack_mrad: Stats,
+    /// The wheelset's track shift force ΣY \[N\], positive towards the outer rail.
+    #[serde(default)]
+    pub track_shift_force_n: Stats,
+    /// Prud'homme's limit of ΣY, 10 kN + P/3 (P the static axle load) \[N\].
+    #[serde(default)]
+    pub prud_homme_limit_n: f64,
 }
 
 impl WheelSummary {
@@ -278,6 +296,9 @@ impl WheelSummary {
             lifted_fraction: s.lifted_steps as f64 / n,
             wheel_lift_m: s.wheel_lift.stats(),
             y_q_2m_max: s.y_q_2m.max().unwrap_or(0.0),
+            angle_of_attack_mrad: s.angle_of_attack.stats(),
+            track_shift_force_n: s.track_shift_force.stats(),
+            prud_homme_limit_n: s.prud_homme_limit_n,
         }
     }
 }

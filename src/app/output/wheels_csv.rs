@@ -16,7 +16,8 @@ pub const CSV_PATCHES: usize = 4;
 ///
 /// Columns: `time_s, distance_m, wheel, wheelset, side, station_m, n_patches, normal_force_n,
 /// vertical_force_n, lateral_force_n, y_q, nadal_limit, delta_q_q, rail_deflection_m,
-/// rail_lateral_deflection_m, wheel_lift_m`, then for each patch `rail` (stock or blade), `normal_force_n,
+/// rail_lateral_deflection_m, wheel_lift_m, angle_of_attack_mrad, track_shift_force_n` (the
+/// wheelset's, positive towards the outer rail), then for each patch `rail` (stock or blade), `normal_force_n,
 /// creep_force_x_n, creep_force_y_n, spin_moment_nm, a_m, b_m, p0_pa, contact_angle_rad,
 /// rolling_radius_m, y_wheel_m` (wheel profile coordinate from the tread datum), `y_rail_m`
 /// (rail profile coordinate), `y_track_m` (lateral position in the track frame),
@@ -75,6 +76,8 @@ impl CsvWriter {
             "rail_deflection_m",
             "rail_lateral_deflection_m",
             "wheel_lift_m",
+            "angle_of_attack_mrad",
+            "track_shift_force_n",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -135,6 +138,8 @@ impl CsvWriter {
             s.rail_deflection_m,
             s.rail_lateral_deflection_m,
             s.wheel_lift_m,
+            s.angle_of_attack_mrad,
+            s.track_shift_force_n,
         ] {
             field(format_args!("{v:.6e}"))?;
         }

@@ -34,6 +34,10 @@ struct Recorder {
     every: u64,
     plot_wheelset: usize,
     plot: [Vec<PlotRow>; 2],
+    /// Track shift force ΣY of each wheelset at the samples: (distance \[m\], ΣY \[N\]).
+    shift: Vec<Vec<(f64, f64)>>,
+    /// Prud'homme's limit of the front wheelset \[N\].
+    prud_homme_n: f64,
     step: u64,
     /// The first error writing the CSV.
     result: Result<(), ScenarioError>,
@@ -79,6 +83,10 @@ impl Recorder {
                 self.stats[j][k].push(&ws_sample);
                 if !sample {
                     continue;
+                }
+                if k == 0 {
+                    self.shift[j].push((dist, ws_sample.track_shift_force_n));
+                    self.prud_homme_n = ws_sample.prud_homme_limit_n;
                 }
                 if j == self.plot_wheelset {
                     let (a, b, p0) = ws_sample.main_patch();
@@ -241,6 +249,8 @@ impl Scenario {
             step,
             names,
             plot_wheelset,
+            shift,
+            prud_homme_n,
             ..
         } = rec;
         csv.finish()?;
@@ -259,6 +269,7 @@ impl Scenario {
         };
         if s.output.plots {
             self.plots(out_dir, &names[plot_wheelset], &plot)?;
+            self.shift_plot(out_dir, &names, &shift, prud_homme_n)?;
         }
         let json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError::Io {
             file: out_dir.join("summary.json").display().to_string(),
@@ -336,6 +347,8 @@ impl Scenario {
             every: ((s.output.sample_interval_s / s.dt_s).round() as u64).max(1),
             plot_wheelset: s.output.plot_wheelset - 1,
             plot: [Vec::new(), Vec::new()],
+            shift: vec![Vec::new(); front_first.len()],
+            prud_homme_n: 0.0,
             step: 0,
             result: Ok(()),
             start_m: s.start_m,
@@ -344,6 +357,46 @@ impl Scenario {
             wear: s.wear,
             record_from_m: s.output.record_from_m,
         })
+    }
+
+    /// `track_shift_force.png`: ΣY of every wheelset against the distance run, with
+    /// Prud'homme's limit.
+    fn shift_plot(
+        &self,
+        out_dir: &Path,
+        names: &[String],
+        shift: &[Vec<(f64, f64)>],
+        limit_n: f64,
+    ) -> Result<(), ScenarioError> {
+        let kn: Vec<Vec<(f64, f64)>> = shift
+            .iter()
+            .map(|v| v.iter().map(|&(d, f)| (d, f * 1e-3)).collect())
+            .collect();
+        let end = kn.iter().flatten().map(|p| p.0).fold(0.0, f64::max);
+        let line = [(0.0, limit_n * 1e-3), (end, limit_n * 1e-3)];
+        let mut series: Vec<Series> = names
+            .iter()
+            .zip(&kn)
+            .map(|(n, p)| Series {
+                label: n.as_str(),
+                points: p,
+            })
+            .collect();
+        series.push(Series {
+            label: "Prud'homme 10 kN + P/3",
+            points: &line,
+        });
+        line_chart(
+            &out_dir.join("track_shift_force.png"),
+            &format!(
+                "{}: track shift force, {:.0} km/h",
+                self.name, self.spec.speed_kmh
+            ),
+            "distance run [m]",
+            "ΣY towards the outer rail [kN]",
+            &series,
+        )?;
+        Ok(())
     }
 
     fn plots(

@@ -52,6 +52,7 @@ impl ContactWheelset {
     ) -> Option<(Vector, Vector)> {
         let rb = bodies.get(self.body)?;
         let (pose, motion) = self.local_state(track, rb);
+        self.axle_local = pose.axle;
         let mut force = Vector::ZERO;
         let mut torque = Vector::ZERO;
         for (k, side) in Side::BOTH.into_iter().enumerate() {

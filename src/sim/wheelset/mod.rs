@@ -52,6 +52,8 @@ pub struct ContactWheelset {
     on_rail: [WheelOnRail; 2],
     /// The watch on each wheel's Y/Q.
     y_q_watch: [YqWatch; 2],
+    /// The axle's direction in the local track frame at the last evaluation.
+    axle_local: Vector,
 }
 
 /// What a [`ContactWheelset`] is made from.
@@ -96,6 +98,7 @@ impl ContactWheelset {
             rest_clearance_m: [None; 2],
             on_rail: Default::default(),
             y_q_watch: Default::default(),
+            axle_local: Vector::Y,
         }
     }
 
@@ -154,6 +157,38 @@ impl ContactWheelset {
     /// Deflection of rail `k` under the axle at the last evaluation (zero on rigid track).
     pub fn rail_deflection(&self, k: usize) -> RailDeflection {
         self.rail_deflection[k]
+    }
+
+    /// The wheelset's yaw relative to the track at the last evaluation \[rad\] (positive
+    /// turning left, as the track frame's z).
+    pub fn yaw_rel_track_rad(&self) -> f64 {
+        (-self.axle_local.x).atan2(self.axle_local.y)
+    }
+
+    /// Angle of attack \[rad\]: the yaw relative to the track, positive when the wheelset
+    /// points towards the outer rail of the curve at its station (towards the right rail on
+    /// straight track and in left curves, the left rail in right curves).
+    pub fn angle_of_attack_rad(&self) -> f64 {
+        if self.frame.curvature_1pm < 0.0 {
+            self.yaw_rel_track_rad()
+        } else {
+            -self.yaw_rel_track_rad()
+        }
+    }
+
+    /// Track shift force ΣY \[N\]: the lateral force of the wheelset on the track (both wheels,
+    /// local track frame), positive towards the outer rail as [`Self::angle_of_attack_rad`].
+    pub fn track_shift_force_n(&self) -> f64 {
+        let fy: f64 = (0..2)
+            .flat_map(|k| self.all_patches(k))
+            .map(|p| p.force_n.y)
+            .sum();
+        // the rails' force on the wheelset is −(its force on the track)
+        if self.frame.curvature_1pm < 0.0 {
+            -fy
+        } else {
+            fy
+        }
     }
 
     /// Full scans of the contact search so far, left and right wheel (stock rails).
