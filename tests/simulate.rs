@@ -353,12 +353,15 @@ fn shipped_scenarios_and_the_seed_study_read_and_build() {
         "straight_irregular",
         "turnout_through",
         "turnout_diverging",
+        "flange_climb",
+        "curve_r400",
     ] {
         let s = Scenario::from_file(common::repo(&format!("tracks/scenarios/{name}.toml")))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(s.name, name);
         let track = s.build_track().unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(track.flexible.is_some(), name != "straight_rigid", "{name}");
+        let rigid = ["straight_rigid", "flange_climb", "curve_r400"];
+        assert_eq!(track.flexible.is_some(), !rigid.contains(&name), "{name}");
         assert_eq!(
             track.irregularity.is_some(),
             name == "straight_irregular",
