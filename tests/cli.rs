@@ -434,3 +434,45 @@ fn climb_json_has_the_contract_fields_and_follows_nadal() {
     assert!(flange["contact_angle_rad"].as_f64().unwrap() > 1.0);
     assert!(flange["x_track_m"].as_f64().unwrap().abs() > 2e-3);
 }
+
+#[test]
+fn statics_json_has_the_contract_fields_and_carries_the_weight() {
+    let urdf = common::repo("urdf/coach.urdf");
+    let (ok, out, err) = run(&["statics", urdf.to_str().unwrap(), "--json"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let model = common::coach();
+    let g = rapier_rail::STANDARD_GRAVITY_M_S2;
+    let weight = model.total_mass_kg() * g;
+    // the wheels carry the weight
+    let loads: f64 = json["wheel_loads_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|w| w.as_array().unwrap().iter().map(|q| q.as_f64().unwrap()))
+        .sum();
+    assert!((loads / weight - 1.0).abs() < 1e-6, "{loads} vs {weight}");
+    // the secondary springs carry the carbody, the primary ones everything above the axles
+    let mass = |name: &str| model.bodies[model.body_index(name).unwrap()].mass_kg;
+    let wheelsets: f64 = (1..=4).map(|i| mass(&format!("wheelset_{i}"))).sum();
+    let elements = json["elements"].as_array().unwrap();
+    let fz = |prefix: &str| -> f64 {
+        elements
+            .iter()
+            .filter(|e| e["name"].as_str().unwrap().starts_with(prefix))
+            .map(|e| {
+                assert_eq!(e["deflection_m"].as_array().unwrap().len(), 3);
+                e["force_n"][2].as_f64().unwrap().abs()
+            })
+            .sum()
+    };
+    assert!((fz("secondary") / (mass("carbody") * g) - 1.0).abs() < 1e-6);
+    assert!((fz("primary") / (weight - wheelsets * g) - 1.0).abs() < 1e-6);
+    let bodies = json["bodies"].as_array().unwrap();
+    assert_eq!(bodies.len(), model.bodies.len());
+    for b in bodies {
+        assert!(b["name"].is_string());
+        assert_eq!(b["position_m"].as_array().unwrap().len(), 3);
+        assert_eq!(b["rpy_rad"].as_array().unwrap().len(), 3);
+    }
+}

@@ -7,6 +7,9 @@
 //! * `rapier-rail modes FILE.urdf [--contact-stiffness K] [--vertical] [--json]`: the linear
 //!   model's modes, `{"modes":[{"frequency_hz", "damping_ratio", "label", …}]}` sorted by
 //!   frequency (wheelsets on rigid rails unless a contact stiffness per wheel is given).
+//! * `rapier-rail statics FILE.urdf [--json]`: the static equilibrium a simulation starts from,
+//!   `{"wheel_loads_n":[[left, right], …], "elements":[{"name", "deflection_m":[x,y,z],
+//!   "force_n":[x,y,z]}], "bodies":[{"name", "position_m":[x,y,z], "rpy_rad":[r,p,y]}], …}`.
 //! * `rapier-rail contact --load N [--shift Y] [--yaw PSI] … --json`: one wheelset on two
 //!   rails, force-controlled: `{"wheels":[{"side", "patches":[{"y_track_m", "y_rail_m",
 //!   "s_wheel_m", "contact_angle_rad", "rolling_radius_m", "normal_force_n", "a_m", "b_m",
@@ -31,6 +34,7 @@ mod args;
 mod climb;
 mod contact;
 mod pressure;
+mod statics;
 mod study;
 mod track;
 mod vehicle;
@@ -39,6 +43,7 @@ pub use args::{ContactArgs, PairArgs, Patches};
 pub use climb::{ClimbArgs, ClimbOutput};
 pub use contact::{ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureOutput, PressurePatchOutput, PressureWheelOutput};
+pub use statics::{BodyOutput, ElementOutput, StaticsOutput};
 pub use vehicle::{Coordinates, ModesOutput};
 
 use std::path::PathBuf;
@@ -105,6 +110,15 @@ pub enum Command {
         /// Only the vertical bounce–pitch coordinates (the model of eq. (2)–(11); others held).
         #[arg(long)]
         vertical: bool,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The static equilibrium a simulation starts from: wheel loads, suspension deflections
+    /// and forces, body poses.
+    Statics {
+        /// Vehicle URDF file.
+        urdf: PathBuf,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -242,6 +256,7 @@ fn execute(cli: Cli) -> CliResult {
     match command {
         Command::Contact { args, json } => contact::contact(&args, Format::from_flag(json)),
         Command::Climb { args, json } => climb::climb(&args, Format::from_flag(json)),
+        Command::Statics { urdf, json } => statics::statics(&urdf, Format::from_flag(json)),
         Command::Pressure {
             args,
             grid,
