@@ -1,4 +1,5 @@
-//! Suspension force elements: linear 3-D spring–dampers between two bodies.
+//! Suspension force elements: 3-D spring–dampers between two bodies, linear, with optional
+//! bump stops per axis.
 //!
 //! An element joins a point of a parent body and a point of a child body that coincide at rest.
 //! Its axes are fixed in the parent body's frame. With `R` the rotation of the element axes in
@@ -15,9 +16,46 @@
 //! Applying both forces at `p_c` makes the pair collinear, so the element conserves angular
 //! momentum, and with `C = 0` it derives from the potential `V = ½ dᵀ K d − F₀ · d`, so it
 //! conserves energy (up to the integrator's bounded error).
+//!
+//! **Bump stops** ([`BumpStop`]): along an axis, free play `c` either side of the rest
+//! geometry, then a stiffness `k_s`: `f_s(d) = k_s (d − c)` for `d > c`, `k_s (d + c)` for
+//! `d < −c`, zero between (added to `f`), with potential `½ k_s (|d| − c)²` beyond the play.
+//! The linear model ([`crate::analytical`]) and the static preloads take the stops open: a stop
+//! the static load closes is not supported (its play must exceed the static deflection, zero
+//! with a preloaded start).
 
 use rapier3d_f64::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
 use rapier3d_f64::math::{Rotation, Vector};
+
+/// A bump stop along one axis of an element: free play either side, then a stiffness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BumpStop {
+    /// Free play either side of the rest geometry \[m\].
+    pub clearance_m: f64,
+    /// Stiffness once the play is taken up [N/m].
+    pub stiffness_n_per_m: f64,
+}
+
+impl BumpStop {
+    /// The stop's force on the parent along its axis at deflection `d_m` \[N\] (zero within
+    /// the play).
+    #[inline]
+    pub fn force_n(&self, d_m: f64) -> f64 {
+        let over = d_m.abs() - self.clearance_m;
+        if over > 0.0 {
+            self.stiffness_n_per_m * over * d_m.signum()
+        } else {
+            0.0
+        }
+    }
+
+    /// The stop's potential energy at deflection `d_m` \[J\].
+    #[inline]
+    pub fn energy_j(&self, d_m: f64) -> f64 {
+        let over = (d_m.abs() - self.clearance_m).max(0.0);
+        0.5 * self.stiffness_n_per_m * over * over
+    }
+}
 
 /// A suspension element as described in the vehicle file (plain data).
 #[derive(Clone, Debug, PartialEq)]
@@ -36,6 +74,8 @@ pub struct SpringDamper {
     pub stiffness_n_per_m: Vector,
     /// Damping along the element's x, y, z axes [N·s/m].
     pub damping_n_s_per_m: Vector,
+    /// Bump stops along the element's x, y, z axes (None: no stop).
+    pub bump_stops: [Option<BumpStop>; 3],
     /// 1-based line of the element in its source file (0 when built in code).
     pub line: u32,
 }
@@ -83,6 +123,8 @@ pub struct SuspensionElement {
     pub damping_n_s_per_m: Vector,
     /// Preload `F₀` (force on the child at zero deflection) in element axes \[N\].
     pub preload_n: Vector,
+    /// Bump stops along element axes.
+    pub bump_stops: [Option<BumpStop>; 3],
 }
 
 impl SuspensionElement {
@@ -119,16 +161,31 @@ impl SuspensionElement {
             - (parent.linvel() + parent.angvel().cross(p_child - com_p));
         let d_dot = inv * v_rel;
         let k_d = self.stiffness_n_per_m * d;
-        let f = k_d + self.damping_n_s_per_m * d_dot - self.preload_n;
+        let (stop, stop_energy) = self.stops(d);
+        let f = k_d + stop + self.damping_n_s_per_m * d_dot - self.preload_n;
         let reading = SuspensionReading {
             deflection_m: d,
             deflection_rate_m_s: d_dot,
             force_on_parent_n: f,
             force_on_parent_world_n: axes * f,
             point_world_m: p_child,
-            potential_energy_j: 0.5 * d.dot(k_d) - self.preload_n.dot(d),
+            potential_energy_j: 0.5 * d.dot(k_d) - self.preload_n.dot(d) + stop_energy,
         };
         (reading, com_p, com_c)
+    }
+
+    /// The bump stops' force (element axes) and energy at deflection `d`.
+    #[inline]
+    fn stops(&self, d: Vector) -> (Vector, f64) {
+        let mut f = [0.0; 3];
+        let mut e = 0.0;
+        for (i, stop) in self.bump_stops.iter().enumerate() {
+            if let Some(s) = stop {
+                f[i] = s.force_n(d[i]);
+                e += s.energy_j(d[i]);
+            }
+        }
+        (Vector::from_array(f), e)
     }
 
     /// Adds the element's forces to both bodies (dynamic bodies only). Returns the reading.
@@ -146,5 +203,33 @@ impl SuspensionElement {
             }
         }
         Some(reading)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bump_stop_is_free_then_stiff_either_side_and_derives_from_its_energy() {
+        let s = BumpStop {
+            clearance_m: 0.01,
+            stiffness_n_per_m: 2e6,
+        };
+        assert_eq!(s.force_n(0.0), 0.0);
+        assert_eq!(s.force_n(0.009), 0.0);
+        assert_eq!(s.force_n(-0.0099), 0.0);
+        assert!((s.force_n(0.015) - 2e6 * 0.005).abs() < 1e-9);
+        assert!((s.force_n(-0.013) + 2e6 * 0.003).abs() < 1e-9);
+        // f = dV/dd by central differences, across the play's edge too
+        for d in [-0.02, -0.0101, 0.005, 0.0102, 0.03] {
+            let h = 1e-7;
+            let dv = (s.energy_j(d + h) - s.energy_j(d - h)) / (2.0 * h);
+            assert!(
+                (dv - s.force_n(d)).abs() < 1e-3,
+                "{d}: {dv} vs {}",
+                s.force_n(d)
+            );
+        }
     }
 }

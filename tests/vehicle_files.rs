@@ -184,3 +184,99 @@ fn other_vehicles_have_modes() {
             .all(|m| m.frequency_hz > 0.0 && m.frequency_hz.is_finite()));
     }
 }
+
+#[test]
+fn bump_stops_are_read_from_the_suspension_element_and_checked() {
+    let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).expect("coach");
+    let with = |attrs: &str| {
+        text.replacen(
+            "<rail:suspension name=\"secondary_front_left\"",
+            &format!("<rail:suspension name=\"secondary_front_left\" {attrs}"),
+            1,
+        )
+    };
+    let v = VehicleModel::from_urdf_str(&with("stop_z=\"0.04\" kstop_z=\"5e6\""), "stops.urdf")
+        .expect("a vehicle with a bump stop");
+    let s = v
+        .suspensions
+        .iter()
+        .find(|s| s.name == "secondary_front_left")
+        .expect("element");
+    let stop = s.bump_stops[2].expect("a vertical bump stop");
+    assert_eq!((stop.clearance_m, stop.stiffness_n_per_m), (0.04, 5e6));
+    assert!(s.bump_stops[0].is_none() && s.bump_stops[1].is_none());
+    // half a stop, or a negative play, is an error naming the file, the element and the value
+    let e = VehicleModel::from_urdf_str(&with("stop_y=\"0.01\""), "half.urdf")
+        .expect_err("a stop without its stiffness");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("half.urdf") && msg.contains("kstop_y"),
+        "{msg}"
+    );
+    let e = VehicleModel::from_urdf_str(&with("stop_x=\"-0.01\" kstop_x=\"1e6\""), "neg.urdf")
+        .expect_err("a negative play");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("neg.urdf") && msg.contains("-0.01") && msg.contains("secondary_front_left"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_loaded_carbody_settles_on_its_bump_stops_as_the_closed_form_says() {
+    use rapier3d_f64::math::Vector;
+    use rapier_rail::prelude::*;
+    use rapier_rail::sim::BodyLoad;
+    // vertical stops on the four secondary springs: 30 mm of play, then 5 MN/m
+    let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).expect("coach");
+    let stops = text.replace(
+        "kz=\"1.48e5\" cx=\"3.43e5\"",
+        "kz=\"1.48e5\" stop_z=\"0.03\" kstop_z=\"5e6\" cx=\"3.43e5\"",
+    );
+    assert_eq!(stops.matches("kstop_z").count(), 4);
+    let coach = VehicleModel::from_urdf_str(&stops, "stops.urdf").expect("coach with stops");
+    let mut world = RailWorld::new(Level, 2.5e-4).expect("world");
+    let h = world
+        .add_vehicle(&coach, VehiclePlacement::at_m(50.0).without_colliders())
+        .expect("coach");
+    // 200 kN more on the carbody, ramped in over a second
+    let extra = 2e5;
+    let load = BodyLoad {
+        force_n: Vector::new(0.0, 0.0, -extra),
+        from_s: 0.0,
+        ramp_s: 1.0,
+        until_s: f64::INFINITY,
+    };
+    world.rail.add_load(h, "carbody", load).expect("load");
+    world.run_until(5.0, |_| {}).expect("stable");
+    let readings = world
+        .rail
+        .suspension_readings(h, &world.physics.bodies)
+        .expect("readings");
+    let (k, c, ks) = (1.48e5, 0.03, 5e6);
+    // four springs in parallel: 4 k d = F up to the play, then 4 (k + ks) beyond it
+    let expected = c + (extra - 4.0 * k * c) / (4.0 * (k + ks));
+    for (e, r) in world
+        .rail
+        .vehicle(h)
+        .unwrap()
+        .suspension()
+        .iter()
+        .zip(&readings)
+        .filter(|(e, _)| {
+            coach.suspensions[e.model_index]
+                .name
+                .starts_with("secondary")
+        })
+    {
+        let d = -r.deflection_m.z;
+        println!(
+            "{}: deflection {:.3} mm against {:.3} mm (without stops {:.1} mm)",
+            coach.suspensions[e.model_index].name,
+            d * 1e3,
+            expected * 1e3,
+            extra / (4.0 * k) * 1e3
+        );
+        assert!((d / expected - 1.0).abs() < 0.01);
+    }
+}

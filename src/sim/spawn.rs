@@ -342,6 +342,7 @@ fn bind_suspension(
                 stiffness_n_per_m: s.stiffness_n_per_m,
                 damping_n_s_per_m: s.damping_n_s_per_m,
                 preload_n: *f0,
+                bump_stops: s.bump_stops,
             }
         })
         .collect()

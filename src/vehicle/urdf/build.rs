@@ -366,6 +366,30 @@ impl<'a, 'i> Ctx<'a, 'i> {
         Ok(wheelsets)
     }
 
+    /// A `<rail:suspension>`'s bump stop along `axis`: `stop_<axis>` (free play either side
+    /// \[m\]) and `kstop_<axis>` (its stiffness [N/m]), both or neither.
+    fn bump_stop(
+        &self,
+        node: roxmltree::Node,
+        axis: &str,
+        ctx: &str,
+    ) -> Result<Option<crate::suspension::BumpStop>, VehicleError> {
+        let (play, stiff) = (format!("stop_{axis}"), format!("kstop_{axis}"));
+        match (node.has_attribute(play.as_str()), node.has_attribute(stiff.as_str())) {
+            (false, false) => Ok(None),
+            (true, true) => Ok(Some(crate::suspension::BumpStop {
+                clearance_m: self.nonneg_attr(node, &play, ctx, None)?,
+                stiffness_n_per_m: self.positive_attr(node, &stiff, ctx)?,
+            })),
+            _ => Err(self.invalid(
+                node,
+                ctx,
+                axis,
+                format!("a bump stop needs both `{play}` (its free play [m]) and `{stiff}` (its stiffness [N/m])"),
+            )),
+        }
+    }
+
     /// The `<rail:suspension>` elements.
     fn suspensions(
         &self,
@@ -410,9 +434,11 @@ impl<'a, 'i> Ctx<'a, 'i> {
             let rpy = self.vec3_attr(*node, "rpy", &ctx, Some(Vector::ZERO))?;
             let mut k = [0.0; 3];
             let mut c = [0.0; 3];
+            let mut stops = [None; 3];
             for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
                 k[i] = self.nonneg_attr(*node, &format!("k{axis}"), &ctx, None)?;
                 c[i] = self.nonneg_attr(*node, &format!("c{axis}"), &ctx, Some(0.0))?;
+                stops[i] = self.bump_stop(*node, axis, &ctx)?;
             }
             suspensions.push(SpringDamper {
                 name,
@@ -422,6 +448,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 axes_parent: link_pose.rotation * rotation_from_rpy(rpy),
                 stiffness_n_per_m: Vector::from_array(k),
                 damping_n_s_per_m: Vector::from_array(c),
+                bump_stops: stops,
                 line: self.line(*node),
             });
         }

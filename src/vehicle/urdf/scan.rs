@@ -61,7 +61,8 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 self.check_attrs(
                     node,
                     &[
-                        "name", "parent", "child", "xyz", "rpy", "kx", "ky", "kz", "cx", "cy", "cz",
+                        "name", "parent", "child", "xyz", "rpy", "kx", "ky", "kz", "cx", "cy",
+                        "cz", "stop_x", "stop_y", "stop_z", "kstop_x", "kstop_y", "kstop_z",
                     ],
                 )?;
                 index.suspensions.push(node);
