@@ -27,6 +27,94 @@
 use rapier3d_f64::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
 use rapier3d_f64::math::{Rotation, Vector};
 
+/// A piecewise-linear characteristic along one axis of an element: force against deflection
+/// (a progressive spring) or against deflection rate (a damper with blow-off), linear between
+/// its points and along its end segments beyond them, through (0, 0): the force relative to
+/// the rest geometry, the preload added as for a linear element. The linear model takes its
+/// slope at zero (the mean of the two segments meeting there).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Characteristic {
+    points: Vec<(f64, f64)>,
+}
+
+impl Characteristic {
+    /// A characteristic through `points` (x, force): at least two, finite, x strictly
+    /// increasing, one of them (0, 0). The error says which rule failed.
+    pub fn new(points: Vec<(f64, f64)>) -> Result<Self, String> {
+        if points.len() < 2 {
+            return Err("needs at least two points".into());
+        }
+        if let Some(p) = points
+            .iter()
+            .find(|p| !(p.0.is_finite() && p.1.is_finite()))
+        {
+            return Err(format!("point {}:{} is not finite", p.0, p.1));
+        }
+        if let Some(w) = points.windows(2).find(|w| w[1].0 <= w[0].0) {
+            return Err(format!("points must increase: {} after {}", w[1].0, w[0].0));
+        }
+        if !points.iter().any(|p| p.0 == 0.0 && p.1 == 0.0) {
+            return Err("must pass through 0:0 (the rest geometry; the preload is added)".into());
+        }
+        Ok(Self { points })
+    }
+
+    /// The segment index for `x`: the last segment whose start is at or below it, clamped.
+    #[inline]
+    fn segment(&self, x: f64) -> usize {
+        let n = self.points.len();
+        self.points[1..n - 1].partition_point(|p| p.0 <= x)
+    }
+
+    /// The force at `x` \[N\].
+    #[inline]
+    pub fn value(&self, x: f64) -> f64 {
+        let i = self.segment(x);
+        let ((x0, f0), (x1, f1)) = (self.points[i], self.points[i + 1]);
+        f0 + (f1 - f0) * (x - x0) / (x1 - x0)
+    }
+
+    /// The slope at zero, the mean of the segments meeting there [N per unit of x].
+    pub fn slope_at_zero(&self) -> f64 {
+        let slope = |i: usize| {
+            let ((x0, f0), (x1, f1)) = (self.points[i], self.points[i + 1]);
+            (f1 - f0) / (x1 - x0)
+        };
+        let n = self.points.len();
+        match self.points.iter().position(|p| p.0 == 0.0) {
+            Some(0) => slope(0),
+            Some(k) if k == n - 1 => slope(n - 2),
+            Some(k) => 0.5 * (slope(k - 1) + slope(k)),
+            None => slope(self.segment(0.0)),
+        }
+    }
+
+    /// ∫₀ˣ f, the potential energy of a force–deflection characteristic \[J\].
+    pub fn energy_j(&self, x: f64) -> f64 {
+        // the integral from 0 of a piecewise-linear function: trapezoids over the nodes
+        // between 0 and x, then the part segment
+        let (lo, hi, sign) = if x >= 0.0 {
+            (0.0, x, 1.0)
+        } else {
+            (x, 0.0, -1.0)
+        };
+        let mut nodes: Vec<f64> = vec![lo];
+        nodes.extend(
+            self.points
+                .iter()
+                .map(|p| p.0)
+                .filter(|&v| v > lo && v < hi),
+        );
+        nodes.push(hi);
+        let sum: f64 = nodes
+            .windows(2)
+            .map(|w| 0.5 * (self.value(w[0]) + self.value(w[1])) * (w[1] - w[0]))
+            .sum();
+        // ∫₀ˣ = −∫ₓ⁰ for x < 0
+        sign * sum
+    }
+}
+
 /// A bump stop along one axis of an element: free play either side, then a stiffness.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BumpStop {
@@ -76,6 +164,12 @@ pub struct SpringDamper {
     pub damping_n_s_per_m: Vector,
     /// Bump stops along the element's x, y, z axes (None: no stop).
     pub bump_stops: [Option<BumpStop>; 3],
+    /// Force–deflection characteristics replacing the linear stiffness along x, y, z (None:
+    /// linear; `stiffness_n_per_m` then holds each one's slope at zero for the linear model).
+    pub stiffness_tables: [Option<Characteristic>; 3],
+    /// Force–rate characteristics replacing the linear damping along x, y, z (None: linear;
+    /// `damping_n_s_per_m` holds each one's slope at zero).
+    pub damping_tables: [Option<Characteristic>; 3],
     /// 1-based line of the element in its source file (0 when built in code).
     pub line: u32,
 }
@@ -125,6 +219,10 @@ pub struct SuspensionElement {
     pub preload_n: Vector,
     /// Bump stops along element axes.
     pub bump_stops: [Option<BumpStop>; 3],
+    /// Force–deflection characteristics along element axes (None: linear).
+    pub stiffness_tables: [Option<Characteristic>; 3],
+    /// Force–rate characteristics along element axes (None: linear).
+    pub damping_tables: [Option<Characteristic>; 3],
 }
 
 impl SuspensionElement {
@@ -160,18 +258,57 @@ impl SuspensionElement {
         let v_rel = (child.linvel() + child.angvel().cross(p_child - com_c))
             - (parent.linvel() + parent.angvel().cross(p_child - com_p));
         let d_dot = inv * v_rel;
-        let k_d = self.stiffness_n_per_m * d;
+        let (k_d, table_energy) = self.spring(d);
         let (stop, stop_energy) = self.stops(d);
-        let f = k_d + stop + self.damping_n_s_per_m * d_dot - self.preload_n;
+        let f = k_d + stop + self.damper(d_dot) - self.preload_n;
         let reading = SuspensionReading {
             deflection_m: d,
             deflection_rate_m_s: d_dot,
             force_on_parent_n: f,
             force_on_parent_world_n: axes * f,
             point_world_m: p_child,
-            potential_energy_j: 0.5 * d.dot(k_d) - self.preload_n.dot(d) + stop_energy,
+            potential_energy_j: table_energy - self.preload_n.dot(d) + stop_energy,
         };
         (reading, com_p, com_c)
+    }
+
+    /// The spring force (element axes, without the preload) and its energy at deflection `d`:
+    /// linear, or a characteristic per axis.
+    #[inline]
+    fn spring(&self, d: Vector) -> (Vector, f64) {
+        let k_d = self.stiffness_n_per_m * d;
+        if self.stiffness_tables.iter().all(Option::is_none) {
+            return (k_d, 0.5 * d.dot(k_d));
+        }
+        let mut f = k_d.to_array();
+        let mut e = 0.0;
+        for (i, t) in self.stiffness_tables.iter().enumerate() {
+            match t {
+                Some(t) => {
+                    f[i] = t.value(d[i]);
+                    e += t.energy_j(d[i]);
+                }
+                None => e += 0.5 * f[i] * d[i],
+            }
+        }
+        (Vector::from_array(f), e)
+    }
+
+    /// The damper force (element axes) at deflection rate `d_dot`: linear, or a
+    /// characteristic per axis.
+    #[inline]
+    fn damper(&self, d_dot: Vector) -> Vector {
+        let mut f = self.damping_n_s_per_m * d_dot;
+        if self.damping_tables.iter().any(Option::is_some) {
+            let mut a = f.to_array();
+            for (i, t) in self.damping_tables.iter().enumerate() {
+                if let Some(t) = t {
+                    a[i] = t.value(d_dot[i]);
+                }
+            }
+            f = Vector::from_array(a);
+        }
+        f
     }
 
     /// The bump stops' force (element axes) and energy at deflection `d`.
@@ -209,6 +346,81 @@ impl SuspensionElement {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn characteristic_interpolates_extrapolates_and_derives_from_its_energy() {
+        // progressive: 1e5 N/m to ±20 mm, then 4e5 N/m
+        let t = Characteristic::new(vec![
+            (-0.02, -2000.0),
+            (0.0, 0.0),
+            (0.02, 2000.0),
+            (0.04, 10000.0),
+        ])
+        .expect("valid");
+        assert!((t.value(0.01) - 1000.0).abs() < 1e-9);
+        assert!((t.value(0.03) - 6000.0).abs() < 1e-9);
+        // beyond the ends along the end segments
+        assert!((t.value(0.05) - 14000.0).abs() < 1e-9);
+        assert!((t.value(-0.03) + 3000.0).abs() < 1e-9);
+        assert!((t.slope_at_zero() - 1e5).abs() < 1e-6);
+        // ½ k x² up to 20 mm, then plus the trapezoid
+        assert!((t.energy_j(0.02) - 0.5 * 1e5 * 0.02 * 0.02).abs() < 1e-9);
+        assert!((t.energy_j(0.03) - (20.0 + 0.5 * (2000.0 + 6000.0) * 0.01)).abs() < 1e-9);
+        for x in [-0.03, -0.01, 0.015, 0.025, 0.045] {
+            let h = 1e-7;
+            let dv = (t.energy_j(x + h) - t.energy_j(x - h)) / (2.0 * h);
+            assert!(
+                (dv - t.value(x)).abs() < 1e-3,
+                "{x}: {dv} vs {}",
+                t.value(x)
+            );
+        }
+        for bad in [
+            vec![(0.0, 0.0)],
+            vec![(0.0, 0.0), (0.0, 1.0)],
+            vec![(0.0, 1.0), (1.0, 2.0)],
+            vec![(0.0, 0.0), (f64::NAN, 2.0)],
+        ] {
+            assert!(Characteristic::new(bad).is_err());
+        }
+    }
+
+    #[test]
+    fn a_damper_with_blow_off_follows_its_table() {
+        // 1e4 N·s/m up to ±0.1 m/s, then 1e3 N·s/m (the valve open), vertical axis only
+        let t = Characteristic::new(vec![
+            (-0.1, -1000.0),
+            (0.0, 0.0),
+            (0.1, 1000.0),
+            (0.3, 1200.0),
+        ])
+        .expect("valid");
+        let e = SuspensionElement {
+            model_index: 0,
+            parent: RigidBodyHandle::invalid(),
+            child: RigidBodyHandle::invalid(),
+            attachment_parent_m: Vector::ZERO,
+            attachment_child_m: Vector::ZERO,
+            axes_parent: Rotation::IDENTITY,
+            parent_com_m: Vector::ZERO,
+            child_com_m: Vector::ZERO,
+            stiffness_n_per_m: Vector::ZERO,
+            damping_n_s_per_m: Vector::new(500.0, 500.0, t.slope_at_zero()),
+            preload_n: Vector::ZERO,
+            bump_stops: [None; 3],
+            stiffness_tables: Default::default(),
+            damping_tables: [None, None, Some(t)],
+        };
+        let f = e.damper(Vector::new(0.2, 0.0, 0.2));
+        // x linear, z on the table: 1000 + 1e3 · 0.1
+        assert!(
+            (f.x - 100.0).abs() < 1e-9 && (f.z - 1100.0).abs() < 1e-9,
+            "{f:?}"
+        );
+        // beyond the table's end, and in rebound, along the end segments
+        assert!((e.damper(Vector::new(0.0, 0.0, 0.5)).z - 1400.0).abs() < 1e-9);
+        assert!((e.damper(Vector::new(0.0, 0.0, -0.2)).z + 2000.0).abs() < 1e-9);
+    }
 
     #[test]
     fn bump_stop_is_free_then_stiff_either_side_and_derives_from_its_energy() {

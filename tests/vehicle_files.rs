@@ -280,3 +280,68 @@ fn a_loaded_carbody_settles_on_its_bump_stops_as_the_closed_form_says() {
         assert!((d / expected - 1.0).abs() < 0.01);
     }
 }
+
+#[test]
+fn a_progressive_spring_table_carries_the_load_like_the_same_stiffness_with_stops() {
+    use rapier3d_f64::math::Vector;
+    use rapier_rail::prelude::*;
+    use rapier_rail::sim::BodyLoad;
+    // the secondary vertical spring as a table: 1.48e5 N/m over ±30 mm, then 5.148e6 N/m
+    // (the bump-stop test's spring and stops in one characteristic)
+    let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).expect("coach");
+    let (k, c, ks) = (1.48e5, 0.03, 5e6);
+    let (f1, f2) = (k * c, k * c + (k + ks) * 0.05);
+    let table = format!(
+        "table_z=\"-0.08:{} -0.03:{} 0:0 0.03:{f1} 0.08:{f2}\"",
+        -f2, -f1
+    );
+    let progressive = text.replace("kz=\"1.48e5\" cx", &format!("{table} cx"));
+    assert_eq!(progressive.matches("table_z").count(), 4);
+    let coach = VehicleModel::from_urdf_str(&progressive, "table.urdf").expect("coach");
+    // the linear model sees the slope at zero
+    let s = &coach.suspensions[0];
+    assert!(s.name.starts_with("secondary") && (s.stiffness_n_per_m.z - k).abs() < 1e-6);
+    let mut world = RailWorld::new(Level, 2.5e-4).expect("world");
+    let h = world
+        .add_vehicle(&coach, VehiclePlacement::at_m(50.0).without_colliders())
+        .expect("coach");
+    let extra = 2e5;
+    let load = BodyLoad {
+        force_n: Vector::new(0.0, 0.0, -extra),
+        from_s: 0.0,
+        ramp_s: 1.0,
+        until_s: f64::INFINITY,
+    };
+    world.rail.add_load(h, "carbody", load).expect("load");
+    world.run_until(5.0, |_| {}).expect("stable");
+    let readings = world
+        .rail
+        .suspension_readings(h, &world.physics.bodies)
+        .expect("readings");
+    let expected = c + (extra - 4.0 * k * c) / (4.0 * (k + ks));
+    let d = -readings[0].deflection_m.z;
+    println!(
+        "table: deflection {:.3} mm against {:.3} mm",
+        d * 1e3,
+        expected * 1e3
+    );
+    assert!((d / expected - 1.0).abs() < 0.01);
+    // both attributes at once, or a table off the origin, name the file and the attribute
+    let both = text.replacen(
+        "kz=\"1.48e5\" cx",
+        "kz=\"1.48e5\" table_z=\"0:0 1:1\" cx",
+        1,
+    );
+    let msg = VehicleModel::from_urdf_str(&both, "both.urdf")
+        .expect_err("both")
+        .to_string();
+    assert!(
+        msg.contains("both.urdf") && msg.contains("table_z"),
+        "{msg}"
+    );
+    let off = text.replacen("kz=\"1.48e5\" cx", "table_z=\"0:5 1:6\" cx", 1);
+    let msg = VehicleModel::from_urdf_str(&off, "off.urdf")
+        .expect_err("off the origin")
+        .to_string();
+    assert!(msg.contains("off.urdf") && msg.contains("0:0"), "{msg}");
+}

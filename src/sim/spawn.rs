@@ -343,6 +343,8 @@ fn bind_suspension(
                 damping_n_s_per_m: s.damping_n_s_per_m,
                 preload_n: *f0,
                 bump_stops: s.bump_stops,
+                stiffness_tables: s.stiffness_tables.clone(),
+                damping_tables: s.damping_tables.clone(),
             }
         })
         .collect()

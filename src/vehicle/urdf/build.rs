@@ -7,7 +7,17 @@ use rapier3d_f64::math::{Matrix, Pose, Vector};
 use roxmltree::Node;
 
 use super::{child_elem, pose_from_urdf, principal_moments, quoted, rotation_from_rpy, Ctx, Index};
-use crate::suspension::SpringDamper;
+use crate::suspension::{BumpStop, Characteristic, SpringDamper};
+
+/// What a `<rail:suspension>` gives along its three axes.
+#[derive(Default)]
+struct ElementAxes {
+    k: [f64; 3],
+    c: [f64; 3],
+    stops: [Option<BumpStop>; 3],
+    tables: [Option<Characteristic>; 3],
+    dtables: [Option<Characteristic>; 3],
+}
 use crate::vehicle::{
     BodyModel, BodyRole, CollisionShape, ShapeGeometry, VehicleError, VehicleModel, WheelsetModel,
 };
@@ -373,11 +383,11 @@ impl<'a, 'i> Ctx<'a, 'i> {
         node: roxmltree::Node,
         axis: &str,
         ctx: &str,
-    ) -> Result<Option<crate::suspension::BumpStop>, VehicleError> {
+    ) -> Result<Option<BumpStop>, VehicleError> {
         let (play, stiff) = (format!("stop_{axis}"), format!("kstop_{axis}"));
         match (node.has_attribute(play.as_str()), node.has_attribute(stiff.as_str())) {
             (false, false) => Ok(None),
-            (true, true) => Ok(Some(crate::suspension::BumpStop {
+            (true, true) => Ok(Some(BumpStop {
                 clearance_m: self.nonneg_attr(node, &play, ctx, None)?,
                 stiffness_n_per_m: self.positive_attr(node, &stiff, ctx)?,
             })),
@@ -388,6 +398,66 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 format!("a bump stop needs both `{play}` (its free play [m]) and `{stiff}` (its stiffness [N/m])"),
             )),
         }
+    }
+
+    /// A `<rail:suspension>`'s stiffness, damping, stops and characteristics along x, y, z.
+    fn element_axes(&self, node: roxmltree::Node, ctx: &str) -> Result<ElementAxes, VehicleError> {
+        let mut a = ElementAxes::default();
+        for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
+            a.tables[i] =
+                self.characteristic(node, &format!("table_{axis}"), &format!("k{axis}"), ctx)?;
+            a.dtables[i] =
+                self.characteristic(node, &format!("dtable_{axis}"), &format!("c{axis}"), ctx)?;
+            a.k[i] = match &a.tables[i] {
+                Some(t) => t.slope_at_zero(),
+                None => self.nonneg_attr(node, &format!("k{axis}"), ctx, None)?,
+            };
+            a.c[i] = match &a.dtables[i] {
+                Some(t) => t.slope_at_zero(),
+                None => self.nonneg_attr(node, &format!("c{axis}"), ctx, Some(0.0))?,
+            };
+            a.stops[i] = self.bump_stop(node, axis, ctx)?;
+        }
+        Ok(a)
+    }
+
+    /// A `<rail:suspension>`'s characteristic `attr` ("x:f x:f …", deflection [m] or rate [m/s]
+    /// against force [N]) replacing the linear coefficient `linear` (not both).
+    fn characteristic(
+        &self,
+        node: roxmltree::Node,
+        attr: &str,
+        linear: &str,
+        ctx: &str,
+    ) -> Result<Option<Characteristic>, VehicleError> {
+        let Some(text) = node.attribute(attr) else {
+            return Ok(None);
+        };
+        if node.has_attribute(linear) {
+            return Err(self.invalid(
+                node,
+                ctx,
+                text,
+                format!("give `{attr}` or `{linear}`, not both"),
+            ));
+        }
+        let bad = |why: String| self.invalid(node, ctx, text, format!("`{attr}`: {why}"));
+        let mut points = Vec::new();
+        for pair in text
+            .split([' ', ',', ';', '\n', '\t'])
+            .filter(|p| !p.is_empty())
+        {
+            let (a, b) = pair
+                .split_once(':')
+                .ok_or_else(|| bad(format!("`{pair}` is not x:force")))?;
+            let parse = |v: &str| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(format!("`{v}` is not a number")))
+            };
+            points.push((parse(a)?, parse(b)?));
+        }
+        Characteristic::new(points).map(Some).map_err(bad)
     }
 
     /// The `<rail:suspension>` elements.
@@ -432,23 +502,18 @@ impl<'a, 'i> Ctx<'a, 'i> {
             }
             let xyz = self.vec3_attr(*node, "xyz", &ctx, None)?;
             let rpy = self.vec3_attr(*node, "rpy", &ctx, Some(Vector::ZERO))?;
-            let mut k = [0.0; 3];
-            let mut c = [0.0; 3];
-            let mut stops = [None; 3];
-            for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                k[i] = self.nonneg_attr(*node, &format!("k{axis}"), &ctx, None)?;
-                c[i] = self.nonneg_attr(*node, &format!("c{axis}"), &ctx, Some(0.0))?;
-                stops[i] = self.bump_stop(*node, axis, &ctx)?;
-            }
+            let axes = self.element_axes(*node, &ctx)?;
             suspensions.push(SpringDamper {
                 name,
                 parent: ends[0],
                 child: ends[1],
                 attachment_parent_m: link_pose.transform_point(xyz),
                 axes_parent: link_pose.rotation * rotation_from_rpy(rpy),
-                stiffness_n_per_m: Vector::from_array(k),
-                damping_n_s_per_m: Vector::from_array(c),
-                bump_stops: stops,
+                stiffness_n_per_m: Vector::from_array(axes.k),
+                damping_n_s_per_m: Vector::from_array(axes.c),
+                bump_stops: axes.stops,
+                stiffness_tables: axes.tables,
+                damping_tables: axes.dtables,
                 line: self.line(*node),
             });
         }

@@ -63,6 +63,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                     &[
                         "name", "parent", "child", "xyz", "rpy", "kx", "ky", "kz", "cx", "cy",
                         "cz", "stop_x", "stop_y", "stop_z", "kstop_x", "kstop_y", "kstop_z",
+                        "table_x", "table_y", "table_z", "dtable_x", "dtable_y", "dtable_z",
                     ],
                 )?;
                 index.suspensions.push(node);
