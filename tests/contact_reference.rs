@@ -4,26 +4,13 @@
 
 mod common;
 
-use std::path::PathBuf;
-
 use rapier_rail::contact::quasi_static::conicity::RadiusDifference;
 use rapier_rail::contact::quasi_static::WheelsetOnRails;
 use rapier_rail::contact::tangential::kalker;
 use rapier_rail::contact::ContactModel;
 use rapier_rail::profile::{self, FileKind, RailProfile, WheelProfile};
 
-fn shared(path: &str) -> Option<PathBuf> {
-    let p = common::repo("../shared/reference").join(path);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "SKIPPED: {} not found (../shared is absent on a fresh clone)",
-            p.display()
-        );
-        None
-    }
-}
+use common::shared;
 
 /// Distance from a point to a polyline.
 fn distance_to(points: &[(f64, f64)], q: (f64, f64)) -> f64 {

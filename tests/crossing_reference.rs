@@ -16,18 +16,7 @@ use rapier_rail::contact::{
 use rapier_rail::profile::curve::Curve;
 use rapier_rail::profile::{RailProfile, WheelProfile};
 
-fn shared(path: &str) -> Option<PathBuf> {
-    let p = common::repo("../shared/reference").join(path);
-    if p.exists() {
-        Some(p)
-    } else {
-        println!(
-            "SKIPPED: {} not found (../shared is absent on a fresh clone)",
-            p.display()
-        );
-        None
-    }
-}
+use common::shared;
 
 /// Rows of numbers of a text file (comment and header lines skipped).
 fn numbers(path: &PathBuf, sep: char) -> Vec<Vec<f64>> {

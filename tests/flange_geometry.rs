@@ -10,25 +10,12 @@
 
 mod common;
 
-use std::path::PathBuf;
-
 use rapier_rail::contact::geometry::{self, PlacedRail, SearchOptions, Side, Wheel, WheelsetPose};
 use rapier_rail::contact::quasi_static::{EquilibriumError, WheelsetOnRails};
 use rapier_rail::contact::{ContactModel, PatchModel};
 use rapier_rail::profile::{RailProfile, WheelProfile};
 
-fn shared(path: &str) -> Option<PathBuf> {
-    let p = common::repo("../shared/reference").join(path);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "SKIPPED: {} not found (../shared is absent on a fresh clone)",
-            p.display()
-        );
-        None
-    }
-}
+use common::shared;
 
 /// The benchmark pair, or `None` (skipped) without `../shared`.
 fn mbench(model: ContactModel) -> Option<WheelsetOnRails> {

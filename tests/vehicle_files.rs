@@ -224,9 +224,6 @@ fn bump_stops_are_read_from_the_suspension_element_and_checked() {
 
 #[test]
 fn a_loaded_carbody_settles_on_its_bump_stops_as_the_closed_form_says() {
-    use rapier3d_f64::math::Vector;
-    use rapier_rail::prelude::*;
-    use rapier_rail::sim::BodyLoad;
     // vertical stops on the four secondary springs: 30 mm of play, then 5 MN/m
     let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).expect("coach");
     let stops = text.replace(
@@ -235,14 +232,34 @@ fn a_loaded_carbody_settles_on_its_bump_stops_as_the_closed_form_says() {
     );
     assert_eq!(stops.matches("kstop_z").count(), 4);
     let coach = VehicleModel::from_urdf_str(&stops, "stops.urdf").expect("coach with stops");
+    let (extra, k, c, ks) = (2e5, 1.48e5, 0.03, 5e6);
+    // four springs in parallel: 4 k d = F up to the play, then 4 (k + ks) beyond it
+    let expected = c + (extra - 4.0 * k * c) / (4.0 * (k + ks));
+    let settled = settled_under(&coach, extra);
+    assert_eq!(settled.len(), 4);
+    for (name, d) in settled {
+        println!(
+            "{name}: deflection {:.3} mm against {:.3} mm (without stops {:.1} mm)",
+            d * 1e3,
+            expected * 1e3,
+            extra / (4.0 * k) * 1e3
+        );
+        assert!((d / expected - 1.0).abs() < 0.01);
+    }
+}
+
+/// The secondary springs' deflections [m] (compression positive) of `coach` settled for 5 s on
+/// level track under `extra_n` more on its carbody, ramped in over a second.
+fn settled_under(coach: &VehicleModel, extra_n: f64) -> Vec<(String, f64)> {
+    use rapier3d_f64::math::Vector;
+    use rapier_rail::prelude::*;
+    use rapier_rail::sim::BodyLoad;
     let mut world = RailWorld::new(Level, 2.5e-4).expect("world");
     let h = world
-        .add_vehicle(&coach, VehiclePlacement::at_m(50.0).without_colliders())
+        .add_vehicle(coach, VehiclePlacement::at_m(50.0).without_colliders())
         .expect("coach");
-    // 200 kN more on the carbody, ramped in over a second
-    let extra = 2e5;
     let load = BodyLoad {
-        force_n: Vector::new(0.0, 0.0, -extra),
+        force_n: Vector::new(0.0, 0.0, -extra_n),
         from_s: 0.0,
         ramp_s: 1.0,
         until_s: f64::INFINITY,
@@ -253,39 +270,22 @@ fn a_loaded_carbody_settles_on_its_bump_stops_as_the_closed_form_says() {
         .rail
         .suspension_readings(h, &world.physics.bodies)
         .expect("readings");
-    let (k, c, ks) = (1.48e5, 0.03, 5e6);
-    // four springs in parallel: 4 k d = F up to the play, then 4 (k + ks) beyond it
-    let expected = c + (extra - 4.0 * k * c) / (4.0 * (k + ks));
-    for (e, r) in world
-        .rail
-        .vehicle(h)
-        .unwrap()
-        .suspension()
+    let veh = world.rail.vehicle(h).expect("vehicle");
+    veh.suspension()
         .iter()
         .zip(&readings)
-        .filter(|(e, _)| {
-            coach.suspensions[e.model_index]
-                .name
-                .starts_with("secondary")
+        .map(|(e, r)| {
+            (
+                coach.suspensions[e.model_index].name.clone(),
+                -r.deflection_m.z,
+            )
         })
-    {
-        let d = -r.deflection_m.z;
-        println!(
-            "{}: deflection {:.3} mm against {:.3} mm (without stops {:.1} mm)",
-            coach.suspensions[e.model_index].name,
-            d * 1e3,
-            expected * 1e3,
-            extra / (4.0 * k) * 1e3
-        );
-        assert!((d / expected - 1.0).abs() < 0.01);
-    }
+        .filter(|(n, _)| n.starts_with("secondary"))
+        .collect()
 }
 
 #[test]
 fn a_progressive_spring_table_carries_the_load_like_the_same_stiffness_with_stops() {
-    use rapier3d_f64::math::Vector;
-    use rapier_rail::prelude::*;
-    use rapier_rail::sim::BodyLoad;
     // the secondary vertical spring as a table: 1.48e5 N/m over ±30 mm, then 5.148e6 N/m
     // (the bump-stop test's spring and stops in one characteristic)
     let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).expect("coach");
@@ -301,25 +301,9 @@ fn a_progressive_spring_table_carries_the_load_like_the_same_stiffness_with_stop
     // the linear model sees the slope at zero
     let s = &coach.suspensions[0];
     assert!(s.name.starts_with("secondary") && (s.stiffness_n_per_m.z - k).abs() < 1e-6);
-    let mut world = RailWorld::new(Level, 2.5e-4).expect("world");
-    let h = world
-        .add_vehicle(&coach, VehiclePlacement::at_m(50.0).without_colliders())
-        .expect("coach");
     let extra = 2e5;
-    let load = BodyLoad {
-        force_n: Vector::new(0.0, 0.0, -extra),
-        from_s: 0.0,
-        ramp_s: 1.0,
-        until_s: f64::INFINITY,
-    };
-    world.rail.add_load(h, "carbody", load).expect("load");
-    world.run_until(5.0, |_| {}).expect("stable");
-    let readings = world
-        .rail
-        .suspension_readings(h, &world.physics.bodies)
-        .expect("readings");
     let expected = c + (extra - 4.0 * k * c) / (4.0 * (k + ks));
-    let d = -readings[0].deflection_m.z;
+    let d = settled_under(&coach, extra)[0].1;
     println!(
         "table: deflection {:.3} mm against {:.3} mm",
         d * 1e3,

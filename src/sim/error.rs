@@ -84,8 +84,8 @@ pub enum SimError {
     },
 }
 
-/// Where and how a wheel derailed ([`SimError::Derailed`]).
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+/// Where and how a wheel derailed ([`SimError::Derailed`]; also `summary.json`'s `derailed`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error, serde::Serialize, serde::Deserialize)]
 #[error("derailment at t = {time_s:.4} s, station {station_m:.3} m: the {side} wheel of wheelset `{wheelset}` of vehicle `{vehicle}` {how} (wheel lift {wheel_lift_m:.4} m); its largest Y/Q {y_q_max:.3}, above Nadal's limit for {y_q_duration_s:.3} s at most")]
 pub struct Derailed {
     /// Simulated time \[s\].

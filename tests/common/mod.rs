@@ -10,6 +10,21 @@ pub fn repo(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
+/// A file of `../shared/reference`, or `None` after saying that the test skips (a fresh
+/// clone has no `../shared`).
+pub fn shared(path: &str) -> Option<PathBuf> {
+    let p = repo("../shared/reference").join(path);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!(
+            "SKIPPED: {} not found (../shared is absent on a fresh clone)",
+            p.display()
+        );
+        None
+    }
+}
+
 /// The seed's coach.
 pub fn coach() -> VehicleModel {
     VehicleModel::from_urdf_file(repo("urdf/coach.urdf")).expect("urdf/coach.urdf loads")

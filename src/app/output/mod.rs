@@ -23,7 +23,7 @@ mod wheels_csv;
 
 pub use crate::contact::geometry::RailKind;
 pub use sample::{PatchSample, WearModel, WheelSample};
-pub use stats::{Derailment, SignalStats, SlidingMean, Stats, Summary, WheelStats, WheelSummary};
+pub use stats::{SignalStats, SlidingMean, Stats, Summary, WheelStats, WheelSummary};
 pub use wheels_csv::{CsvWriter, CSV_PATCHES};
 
 use std::fs::File;

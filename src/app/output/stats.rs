@@ -2,7 +2,7 @@
 
 use super::{side_name, WheelSample};
 use crate::contact::geometry::Side;
-use crate::sim::SimError;
+use crate::sim::Derailed;
 
 /// Minimum, maximum, mean and the mean of the five largest peaks of a signal, accumulated one
 /// value at a time in constant memory.
@@ -330,47 +330,7 @@ pub struct Summary {
     /// Present when a wheel derailed: the run stopped there, and everything above covers the
     /// run up to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub derailed: Option<Derailment>,
-}
-
-/// `summary.json`'s `derailed` object: where and how a wheel derailed.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Derailment {
-    /// Simulated time \[s\].
-    pub time_s: f64,
-    /// Station of the wheelset's axle \[m\].
-    pub station_m: f64,
-    /// Wheelset link name.
-    pub wheelset: String,
-    /// `left` or `right`.
-    pub side: String,
-    /// What happened.
-    pub how: String,
-    /// Lift of the wheel \[m\].
-    pub wheel_lift_m: f64,
-    /// The wheel's largest Y/Q.
-    pub y_q_max: f64,
-    /// The longest time its Y/Q stayed above Nadal's limit \[s\].
-    pub y_q_duration_s: f64,
-}
-
-impl Derailment {
-    /// The summary of a [`SimError::Derailed`] (None for any other error).
-    pub fn of(e: &SimError) -> Option<Self> {
-        match e {
-            SimError::Derailed(d) => Some(Self {
-                time_s: d.time_s,
-                station_m: d.station_m,
-                wheelset: d.wheelset.clone(),
-                side: d.side.clone(),
-                how: d.how.clone(),
-                wheel_lift_m: d.wheel_lift_m,
-                y_q_max: d.y_q_max,
-                y_q_duration_s: d.y_q_duration_s,
-            }),
-            _ => None,
-        }
-    }
+    pub derailed: Option<Derailed>,
 }
 
 #[cfg(test)]

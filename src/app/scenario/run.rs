@@ -8,8 +8,7 @@ use std::time::Instant;
 use super::{Progress, RailsChoice, Scenario, ScenarioError, Tangential};
 use crate::app::output::plot::{line_chart, Series};
 use crate::app::output::{
-    write_atomic, CsvWriter, Derailment, OutputError, Summary, WearModel, WheelSample, WheelStats,
-    WheelSummary,
+    write_atomic, CsvWriter, OutputError, Summary, WearModel, WheelSample, WheelStats, WheelSummary,
 };
 use crate::contact::geometry::Side;
 use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
@@ -265,7 +264,10 @@ impl Scenario {
             steps: step,
             rails: rails.into(),
             wheels,
-            derailed: derailed.as_ref().and_then(Derailment::of),
+            derailed: match derailed {
+                Some(SimError::Derailed(d)) => Some((**d).clone()),
+                _ => None,
+            },
         };
         if s.output.plots {
             self.plots(out_dir, &names[plot_wheelset], &plot)?;
