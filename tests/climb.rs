@@ -88,12 +88,7 @@ fn at_large_yaw_the_climb_sits_on_nadal_at_the_contact_angle_reached() {
     // a yawed flange meets the rail below its profile's steepest angle (30 mrad: 1.148 rad in
     // rigid contact against 1.222): Nadal's formula holds at the contact angle reached
     let c = climb(0.3, 0.030);
-    let reached = c
-        .path
-        .iter()
-        .take_while(|s| s.shift_m <= c.peak.shift_m)
-        .map(|s| s.contact_angle_rad)
-        .fold(c.peak.contact_angle_rad, f64::max);
+    let reached = c.max_contact_angle_rad();
     assert!(reached < c.max_flange_angle_rad - 0.05, "{reached}");
     let at_contact = nadal_limit(reached, 0.3);
     assert!(

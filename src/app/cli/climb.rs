@@ -94,12 +94,7 @@ pub fn climb(args: &ClimbArgs, format: Format) -> CliResult {
         ..ClimbCase::new(args.load, args.yaw)
     };
     let c = ws.flange_climb(&case)?;
-    let upto = c
-        .path
-        .iter()
-        .take_while(|s| s.shift_m <= c.peak.shift_m)
-        .map(|s| s.contact_angle_rad)
-        .fold(c.peak.contact_angle_rad, f64::max);
+    let upto = c.max_contact_angle_rad();
     let out = ClimbOutput {
         climbed: c.climbed,
         y_q_at_climb: c.peak.y_q,

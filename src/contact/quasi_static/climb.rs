@@ -99,6 +99,18 @@ pub struct Climb {
     pub max_flange_angle_rad: f64,
 }
 
+impl Climb {
+    /// The left wheel's largest contact angle up to the climb point (the peak) \[rad\]: a
+    /// yawed flange may meet the rail below the profile's steepest angle.
+    pub fn max_contact_angle_rad(&self) -> f64 {
+        self.path
+            .iter()
+            .take_while(|s| s.shift_m <= self.peak.shift_m)
+            .map(|s| s.contact_angle_rad)
+            .fold(self.peak.contact_angle_rad, f64::max)
+    }
+}
+
 /// Nadal's limit Y/Q for a flange angle `angle_rad` and friction coefficient `mu`.
 pub fn nadal_limit(angle_rad: f64, mu: f64) -> f64 {
     let t = angle_rad.tan();
