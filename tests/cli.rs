@@ -476,3 +476,55 @@ fn statics_json_has_the_contract_fields_and_carries_the_weight() {
         assert_eq!(b["rpy_rad"].as_array().unwrap().len(), 3);
     }
 }
+
+#[test]
+fn modes_at_a_speed_name_the_hunting_mode_and_critical_speed_has_the_contract_fields() {
+    let urdf = common::repo("urdf/coach.urdf");
+    let urdf = urdf.to_str().unwrap();
+    let (ok, out, err) = run(&["modes", urdf, "--speed-kmh", "300", "--json"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let modes = json["modes"].as_array().unwrap();
+    let hunting: Vec<_> = modes
+        .iter()
+        .filter(|m| m["label"].as_str().unwrap().starts_with("hunting"))
+        .collect();
+    assert_eq!(hunting.len(), 1, "{out}");
+    // a given conicity changes the hunting mode
+    let (ok, out2, err) = run(&[
+        "modes",
+        urdf,
+        "--speed-kmh",
+        "300",
+        "--conicity",
+        "0.4",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    assert_ne!(out, out2);
+
+    let dir = std::env::temp_dir().join(format!("rr_cli_critical_{}", std::process::id()));
+    let (ok, out, err) = run(&[
+        "critical-speed",
+        urdf,
+        "--linear-only",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = json["linear_critical_speed_kmh"].as_f64().unwrap();
+    assert!(v > 100.0 && v < 600.0, "{v}");
+    assert!(json["hunting_frequency_hz"].as_f64().unwrap() > 0.0);
+    assert!(json["nonlinear_critical_speed_kmh"].is_null());
+    assert!(json["method"].as_str().unwrap().contains("eigenvalues"));
+    let csv = std::fs::read_to_string(dir.join("critical_speed.csv")).unwrap();
+    assert!(csv.starts_with("speed_kmh,zeta_1,frequency_hz_1,label_1"));
+    assert!(csv.lines().count() > 100);
+    assert!(dir.join("critical_speed.png").exists());
+    // bad values name the option
+    let (ok, _, err) = run(&["critical-speed", urdf, "--conicity", "-1", "--linear-only"]);
+    assert!(!ok && err.contains("--conicity"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

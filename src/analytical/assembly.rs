@@ -43,12 +43,14 @@ pub(super) struct Partition {
     pub input_index: Vec<Option<usize>>,
 }
 
-/// The coordinates: a wheelset is free only in bounce and roll on a contact spring, held
-/// axes are inputs, the rails always are.
+/// The coordinates: a wheelset is free only in bounce and roll on a contact spring and, when
+/// `running` (centred running at a speed), laterally and in yaw; held axes and held bodies are
+/// inputs, the rails always are.
 pub(super) fn partition(
     vehicle: &VehicleModel,
     options: &LinearModelOptions,
     n_rail: usize,
+    running: bool,
 ) -> Partition {
     let nb = vehicle.bodies.len();
     let n_full = 6 * nb + n_rail;
@@ -72,11 +74,13 @@ pub(super) fn partition(
     let is_free = |c: &Coordinate| match *c {
         Coordinate::Rail { .. } => false,
         Coordinate::Body { axis, .. } if options.held_axes.contains(&axis) => false,
+        Coordinate::Body { body, .. } if options.held_bodies.contains(&body) => false,
         Coordinate::Body { body, axis } => {
             if vehicle.bodies[body].role != BodyRole::Wheelset {
                 true
             } else {
-                with_contact && matches!(axis, Axis::Z | Axis::Roll)
+                (with_contact && matches!(axis, Axis::Z | Axis::Roll))
+                    || (running && matches!(axis, Axis::Y | Axis::Yaw))
             }
         }
     };
@@ -258,6 +262,30 @@ pub(super) fn add_geometric_stiffness(
             let kpc = outer(e.r_child, f0) - Matrix::IDENTITY * f0.dot(e.r_child);
             add_block(k_full, 6 * p + 3, 6 * c + 3, &kpc, 1.0);
             add_block(k_full, 6 * c + 3, 6 * p + 3, &kpc.transpose(), 1.0);
+        }
+    }
+}
+
+/// Adds the linearised wheel–rail forces of centred running (see [`super::running`]) to the
+/// full stiffness and damping matrices, at each wheelset's lateral and yaw coordinates.
+pub(super) fn add_running_terms(
+    k_full: &mut DMatrix<f64>,
+    c_full: &mut DMatrix<f64>,
+    vehicle: &VehicleModel,
+    running: &super::Running,
+) {
+    for (w, ws) in vehicle.wheelsets.iter().enumerate() {
+        let Some(lin) = running.of(w) else { continue };
+        let (k, c) = lin.terms(running.speed_m_s);
+        let idx = [
+            6 * ws.body + Axis::Y.offset(),
+            6 * ws.body + Axis::Yaw.offset(),
+        ];
+        for r in 0..2 {
+            for col in 0..2 {
+                k_full[(idx[r], idx[col])] += k[r][col];
+                c_full[(idx[r], idx[col])] += c[r][col];
+            }
         }
     }
 }

@@ -30,8 +30,11 @@ mod assembly;
 pub mod bounce_pitch;
 pub mod modes;
 pub mod prony;
+pub mod running;
+pub mod stability;
 
 pub use modes::Mode;
+pub use running::{LinearisationOptions, Running, WheelRailLinearisation};
 
 use nalgebra::{DMatrix, DVector};
 use rapier3d_f64::math::{Matrix, Vector};
@@ -120,6 +123,14 @@ pub struct LinearModelOptions {
     /// Axes held at zero for every body (prescribed, not free). `[X, Y, Roll, Yaw]` reduces
     /// the model to the seed's vertical bounce–pitch model.
     pub held_axes: Vec<Axis>,
+    /// Bodies held entirely (all six coordinates prescribed), by index in
+    /// [`VehicleModel::bodies`]: e.g. a frame moving at constant speed that a wheelset is
+    /// sprung to.
+    pub held_bodies: Vec<usize>,
+    /// Centred running on straight track at a speed: the wheelsets' lateral and yaw
+    /// coordinates become free, with the linearised wheel–rail forces of [`running`]. `None`:
+    /// the rails hold the wheelsets laterally and in yaw.
+    pub running: Option<Running>,
 }
 
 impl Default for LinearModelOptions {
@@ -130,6 +141,8 @@ impl Default for LinearModelOptions {
             geometric_stiffness: true,
             gravity_m_s2: crate::STANDARD_GRAVITY_M_S2,
             held_axes: Vec::new(),
+            held_bodies: Vec::new(),
+            running: None,
         }
     }
 }
@@ -200,6 +213,7 @@ pub struct LinearModel {
     pub static_wheel_loads_n: Vec<(f64, f64)>,
     elements: Vec<LinearElement>,
     n_suspensions: usize,
+    running: bool,
     free_index: Vec<Option<usize>>,
     input_index: Vec<Option<usize>>,
 }
@@ -241,13 +255,7 @@ impl LinearModel {
         };
         let n_full = 6 * nb + n_rail;
         let coms: Vec<Vector> = vehicle.bodies.iter().map(|b| b.com_vehicle_m()).collect();
-        let assembly::Partition {
-            free,
-            inputs,
-            free_index,
-            input_index,
-            ..
-        } = assembly::partition(vehicle, options, n_rail);
+        let part = assembly::partition(vehicle, options, n_rail, options.running.is_some());
         let mut elements = assembly::suspension_elements(vehicle, &coms, n_full);
         if let Some(kc) = options.contact_stiffness_n_per_m {
             let cc = options.contact_damping_n_s_per_m;
@@ -255,19 +263,36 @@ impl LinearModel {
         }
         let assembly::FullMatrices {
             k: mut k_full,
-            c: c_full,
+            c: mut c_full,
             m: m_full,
             g: g_full,
         } = assembly::full_matrices(vehicle, &elements, options.gravity_m_s2, n_full);
 
-        let fi: Vec<usize> = (0..n_full).filter(|&i| free_index[i].is_some()).collect();
-        let pi: Vec<usize> = (0..n_full).filter(|&i| input_index[i].is_some()).collect();
-
-        let preloads = static_preloads_of(vehicle, &free, &elements, &k_full, &g_full, &fi)?;
+        // the static equilibrium with the rails holding the wheelsets (as at rest)
+        let held = assembly::partition(vehicle, options, n_rail, false);
+        let free_of = |p: &assembly::Partition| -> Vec<usize> {
+            (0..n_full).filter(|&i| p.free_index[i].is_some()).collect()
+        };
+        let fs = free_of(&held);
+        let preloads = static_preloads_of(vehicle, &held.free, &elements, &k_full, &g_full, &fs)?;
 
         if options.geometric_stiffness {
             assembly::add_geometric_stiffness(&mut k_full, &elements, &preloads);
         }
+        if let Some(running) = &options.running {
+            check_running(running)?;
+            assembly::add_running_terms(&mut k_full, &mut c_full, vehicle, running);
+        }
+        let fi = free_of(&part);
+        let pi: Vec<usize> = (0..n_full)
+            .filter(|&i| part.input_index[i].is_some())
+            .collect();
+        let assembly::Partition {
+            free,
+            inputs,
+            free_index,
+            input_index,
+        } = part;
 
         let n_susp = vehicle.suspensions.len();
         let static_wheel_loads_n = static_wheel_loads(
@@ -291,6 +316,7 @@ impl LinearModel {
             static_wheel_loads_n,
             elements,
             n_suspensions: n_susp,
+            running: options.running.is_some(),
             free_index,
             input_index,
         })
@@ -308,6 +334,12 @@ impl LinearModel {
             ..Default::default()
         };
         Ok(LinearModel::new(vehicle, &opts)?.suspension_preloads_n)
+    }
+
+    /// Whether the model runs (wheelsets free laterally and in yaw on their linearised
+    /// contact, see [`running`]).
+    pub fn is_running(&self) -> bool {
+        self.running
     }
 
     /// Number of free coordinates.
@@ -417,6 +449,25 @@ impl LinearModel {
     pub fn modes(&self) -> Vec<Mode> {
         modes::compute(self)
     }
+}
+
+/// Checks the running speed and linearisations.
+fn check_running(running: &Running) -> Result<(), LinearModelError> {
+    let v = running.speed_m_s;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(LinearModelError::InvalidOption {
+            option: "running speed [m/s]".into(),
+            value: v,
+        });
+    }
+    for lin in &running.wheelsets {
+        lin.check()
+            .map_err(|(what, value)| LinearModelError::InvalidOption {
+                option: format!("wheel–rail linearisation: {what}"),
+                value,
+            })?;
+    }
+    Ok(())
 }
 
 /// Describes a coordinate for messages and labels.

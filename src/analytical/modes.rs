@@ -39,7 +39,13 @@ struct Root {
     lambda: Complex<f64>,
     label: String,
     share: f64,
+    /// Share of kinetic energy in the running gear's lateral plane (wheelsets' and bogies'
+    /// lateral and yaw motion).
+    gear: f64,
 }
+
+/// Prefix of the hunting mode's label (see [`compute`]).
+pub const HUNTING: &str = "hunting";
 
 /// Computes the modes of a linear model, sorted by natural frequency.
 pub fn compute(model: &LinearModel) -> Vec<Mode> {
@@ -66,15 +72,20 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
             continue; // the conjugate carries the mode
         }
         let x = eigenvector(&a, *lambda);
-        let (label, share) = label(model, &x.rows(0, n).into_owned());
+        let x = x.rows(0, n).into_owned();
+        let (label, share) = label(model, &x);
         roots.push(Root {
             lambda: *lambda,
             label,
             share,
+            gear: running_gear_share(model, &x),
         });
     }
 
     let is_real = |r: &Root| r.lambda.im.abs() <= 1e-9 * scale.max(r.lambda.norm());
+    if model.is_running() {
+        mark_hunting(&mut roots, &is_real);
+    }
     let mut modes = Vec::new();
     let mut reals: Vec<Root> = Vec::new();
     for r in roots {
@@ -150,6 +161,44 @@ fn overdamped(mut reals: Vec<Root>) -> Vec<Mode> {
         });
     }
     modes
+}
+
+/// Running (wheelsets free laterally and in yaw on their linearised contact): the least damped
+/// oscillating mode with at least half its kinetic energy in the running gear's lateral plane
+/// is the hunting (kinematic) mode; its label becomes `hunting: …`.
+fn mark_hunting(roots: &mut [Root], is_real: &impl Fn(&Root) -> bool) {
+    let zeta = |r: &Root| -r.lambda.re / r.lambda.norm();
+    let hunting = roots
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| !is_real(r) && r.gear >= 0.5)
+        .min_by(|a, b| zeta(a.1).total_cmp(&zeta(b.1)))
+        .map(|(i, _)| i);
+    if let Some(i) = hunting {
+        roots[i].label = format!("{HUNTING}: {}", roots[i].label);
+    }
+}
+
+/// Share of kinetic energy in the wheelsets' and bogies' lateral and yaw coordinates.
+fn running_gear_share(model: &LinearModel, x: &DVector<Complex<f64>>) -> f64 {
+    let mut total = 0.0;
+    let mut gear = 0.0;
+    for (i, c) in model.free.iter().enumerate() {
+        let e = model.m[(i, i)] * x[i].norm_sqr();
+        total += e;
+        if let Coordinate::Body { body, axis } = *c {
+            if matches!(model.roles[body], BodyRole::Wheelset | BodyRole::Bogie)
+                && matches!(axis, Axis::Y | Axis::Yaw)
+            {
+                gear += e;
+            }
+        }
+    }
+    if total > 0.0 {
+        gear / total
+    } else {
+        0.0
+    }
 }
 
 /// Eigenvector by inverse iteration on `A − μ I`, μ next to λ.

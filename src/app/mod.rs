@@ -4,8 +4,10 @@
 //! * [`scenario`]: scenario files (one run) and study files (many, in parallel, sharded).
 //! * [`output`]: results — `wheels.csv`, `summary.json`, statistics — written atomically, and
 //!   the PNG plots ([`output::plot`]).
+//! * [`stability`]: the nonlinear critical speed by simulation.
 //! * [`cli`]: the command line, one function per subcommand.
 
 pub mod cli;
 pub mod output;
 pub mod scenario;
+pub mod stability;

@@ -4,9 +4,15 @@
 //! Subcommands and their JSON output are a contract (scripts rely on them): fields may be
 //! added, never renamed.
 //!
-//! * `rapier-rail modes FILE.urdf [--contact-stiffness K] [--vertical] [--json]`: the linear
-//!   model's modes, `{"modes":[{"frequency_hz", "damping_ratio", "label", …}]}` sorted by
-//!   frequency (wheelsets on rigid rails unless a contact stiffness per wheel is given).
+//! * `rapier-rail modes FILE.urdf [--contact-stiffness K] [--vertical] [--speed-kmh V
+//!   [--conicity λ]] [--json]`: the linear model's modes, `{"modes":[{"frequency_hz",
+//!   "damping_ratio", "label", …}]}` sorted by frequency (wheelsets on rigid rails unless a
+//!   contact stiffness per wheel is given; with a speed, free laterally and in yaw on the
+//!   linearised wheel–rail forces, the least damped running-gear mode labelled `hunting: …`).
+//! * `rapier-rail critical-speed FILE.urdf [--conicity λ] [--linear-only] [--out DIR]
+//!   [--json]`: `{"linear_critical_speed_kmh", "hunting_frequency_hz",
+//!   "nonlinear_critical_speed_kmh", "method", …}` and the damping-ratio curve
+//!   (`critical_speed.csv`, `critical_speed.png`).
 //! * `rapier-rail statics FILE.urdf [--json]`: the static equilibrium a simulation starts from,
 //!   `{"wheel_loads_n":[[left, right], …], "elements":[{"name", "deflection_m":[x,y,z],
 //!   "force_n":[x,y,z]}], "bodies":[{"name", "position_m":[x,y,z], "rpy_rad":[r,p,y]}], …}`.
@@ -34,6 +40,7 @@ mod args;
 mod climb;
 mod contact;
 mod pressure;
+mod stability;
 mod statics;
 mod study;
 mod track;
@@ -43,6 +50,7 @@ pub use args::{ContactArgs, PairArgs, Patches};
 pub use climb::{ClimbArgs, ClimbOutput};
 pub use contact::{ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureOutput, PressurePatchOutput, PressureWheelOutput};
+pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
 pub use statics::{BodyOutput, ElementOutput, StaticsOutput};
 pub use vehicle::{Coordinates, ModesOutput};
 
@@ -110,7 +118,39 @@ pub enum Command {
         /// Only the vertical bounce–pitch coordinates (the model of eq. (2)–(11); others held).
         #[arg(long)]
         vertical: bool,
+        /// Running at this speed [km/h] on straight track: wheelsets free laterally and in yaw
+        /// on the wheel–rail forces linearised about centred running.
+        #[arg(long, value_name = "KMH")]
+        speed_kmh: Option<f64>,
+        /// Track and contact of the linearisation (with --speed-kmh).
+        #[command(flatten)]
+        running: RunningArgs,
         /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Hunting: the linear critical speed from the eigenvalues of the running linear model
+    /// (speed scanned, bisected), the nonlinear one by simulation on straight track, and the
+    /// damping ratio of the least damped modes against speed (CSV and PNG).
+    CriticalSpeed {
+        /// Vehicle URDF file.
+        urdf: PathBuf,
+        /// Track and contact of the linearisation.
+        #[command(flatten)]
+        running: RunningArgs,
+        /// First speed of the linear scan [km/h].
+        #[arg(long, value_name = "KMH", default_value_t = 10.0)]
+        from_kmh: f64,
+        /// Last speed of the scans [km/h].
+        #[arg(long, value_name = "KMH", default_value_t = 600.0)]
+        to_kmh: f64,
+        /// Only the linear critical speed (no simulations).
+        #[arg(long)]
+        linear_only: bool,
+        /// Directory of the curve and its plot.
+        #[arg(long, value_name = "DIR", default_value = "out/critical_speed")]
+        out: PathBuf,
+        /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -312,6 +352,8 @@ fn execute(cli: Cli) -> CliResult {
             contact_stiffness,
             contact_damping,
             vertical,
+            speed_kmh,
+            running,
             json,
         } => {
             let coordinates = if vertical {
@@ -319,13 +361,37 @@ fn execute(cli: Cli) -> CliResult {
             } else {
                 Coordinates::All
             };
-            vehicle::modes(
-                &urdf,
+            let request = vehicle::ModesRequest {
                 contact_stiffness,
                 contact_damping,
                 coordinates,
-                Format::from_flag(json),
-            )
+                speed_kmh,
+                running: &running,
+            };
+            vehicle::modes(&urdf, &request, Format::from_flag(json))
+        }
+        Command::CriticalSpeed {
+            urdf,
+            running,
+            from_kmh,
+            to_kmh,
+            linear_only,
+            out,
+            json,
+        } => {
+            let scan = crate::analytical::stability::SpeedScan {
+                from_m_s: stability::speed_m_s("--from-kmh", from_kmh)?,
+                to_m_s: stability::speed_m_s("--to-kmh", to_kmh)?,
+                ..Default::default()
+            };
+            let request = CriticalSpeedRequest {
+                urdf: &urdf,
+                running: &running,
+                scan,
+                nonlinear: !linear_only,
+                out,
+            };
+            stability::critical_speed(&request, Format::from_flag(json))
         }
     }
 }

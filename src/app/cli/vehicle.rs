@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{progress_bar, CliResult, Format};
-use crate::analytical::{Axis, LinearModel, LinearModelOptions, Mode};
+use crate::analytical::{Axis, LinearModel, LinearModelOptions, Mode, Running};
 use crate::vehicle::VehicleModel;
 
 /// Which coordinates `modes` keeps free.
@@ -23,23 +23,39 @@ pub struct ModesOutput {
     pub modes: Vec<Mode>,
 }
 
+/// What `modes` computes.
+pub struct ModesRequest<'a> {
+    /// Vertical contact stiffness per wheel [N/m] (None: rigid rails).
+    pub contact_stiffness: Option<f64>,
+    /// Its damping [N·s/m].
+    pub contact_damping: f64,
+    /// Which coordinates are free.
+    pub coordinates: Coordinates,
+    /// Running speed [km/h] (None: at rest, the rails holding the wheelsets laterally).
+    pub speed_kmh: Option<f64>,
+    /// Track and contact of the running linearisation.
+    pub running: &'a super::RunningArgs,
+}
+
 /// `rapier-rail modes`: natural frequencies, damping ratios and labels of the linear model.
-pub fn modes(
-    urdf: &Path,
-    contact_stiffness: Option<f64>,
-    contact_damping: f64,
-    coordinates: Coordinates,
-    format: Format,
-) -> CliResult {
+pub fn modes(urdf: &Path, req: &ModesRequest<'_>, format: Format) -> CliResult {
     let vehicle = VehicleModel::from_urdf_file(urdf)?;
+    let running = match req.speed_kmh {
+        Some(v) => Some(Running {
+            speed_m_s: super::stability::speed_m_s("--speed-kmh", v)?,
+            wheelsets: req.running.linearise(&vehicle)?,
+        }),
+        None => None,
+    };
     let options = LinearModelOptions {
-        contact_stiffness_n_per_m: contact_stiffness,
-        contact_damping_n_s_per_m: contact_damping,
-        held_axes: if coordinates == Coordinates::Vertical {
+        contact_stiffness_n_per_m: req.contact_stiffness,
+        contact_damping_n_s_per_m: req.contact_damping,
+        held_axes: if req.coordinates == Coordinates::Vertical {
             vec![Axis::X, Axis::Y, Axis::Roll, Axis::Yaw]
         } else {
             Vec::new()
         },
+        running,
         ..Default::default()
     };
     let model = LinearModel::new(&vehicle, &options)?;

@@ -1,0 +1,244 @@
+//! `rapier-rail critical-speed` and the running options of `modes`: the linear model with the
+//! wheel–rail forces linearised about centred running, its modes at a speed, and the vehicle's
+//! linear and nonlinear critical speeds.
+
+use std::path::{Path, PathBuf};
+
+use super::{CliResult, Format};
+use crate::analytical::running::{linearise_vehicle, LinearisationOptions};
+use crate::analytical::stability::{self, LinearCriticalSpeed, SpeedScan};
+use crate::analytical::{LinearModelOptions, WheelRailLinearisation};
+use crate::app::output::plot::{line_chart, Series};
+use crate::app::output::{create_dir, write_atomic};
+use crate::app::stability::{nonlinear_critical_speed, NonlinearCriticalSpeed, NonlinearOptions};
+use crate::contact::{ContactMaterial, ContactModel};
+use crate::profile::RailProfile;
+use crate::vehicle::VehicleModel;
+
+/// The track and contact the wheel–rail forces are linearised on.
+#[derive(Debug, clap::Args)]
+pub struct RunningArgs {
+    /// Rail profile, given uninclined: 60E1 (default), UIC60, or a file.
+    #[arg(long, value_name = "F", default_value = "60E1")]
+    pub rail: String,
+    /// Rail inclination, the n of 1:n (0: the profile as given).
+    #[arg(long, value_name = "N", default_value_t = 40.0)]
+    pub rail_inclination: f64,
+    /// Track gauge, 14 mm below the rail tops \[m\].
+    #[arg(long, value_name = "M", default_value_t = 1.435)]
+    pub gauge: f64,
+    /// Equivalent conicity to use instead of the profiles' (EN 15302 at the amplitude).
+    #[arg(long, value_name = "LAMBDA", allow_negative_numbers = true)]
+    pub conicity: Option<f64>,
+    /// Amplitude of the profiles' equivalent conicity and of the gravitational stiffness's
+    /// secant \[m\].
+    #[arg(long, value_name = "M", default_value_t = 0.003)]
+    pub conicity_amplitude: f64,
+}
+
+impl RunningArgs {
+    /// Checks the values and linearises every wheelset of `vehicle`.
+    pub fn linearise(
+        &self,
+        vehicle: &VehicleModel,
+    ) -> Result<Vec<WheelRailLinearisation>, Box<dyn std::error::Error>> {
+        if let Some(c) = self.conicity {
+            if !(c.is_finite() && c > 0.0 && c < 1.0) {
+                return Err(format!("invalid --conicity {c}: give tan γe, e.g. 0.15").into());
+            }
+        }
+        for (name, v) in [
+            ("--rail-inclination", self.rail_inclination),
+            ("--gauge", self.gauge),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("invalid {name} {v}").into());
+            }
+        }
+        let inc = if self.rail_inclination > 0.0 {
+            (1.0 / self.rail_inclination).atan()
+        } else {
+            0.0
+        };
+        let rail = RailProfile::load(&self.rail)?.inclined_by(inc);
+        let options = LinearisationOptions {
+            amplitude_m: self.conicity_amplitude,
+            conicity: self.conicity,
+        };
+        let model = ContactModel::new(ContactMaterial::default());
+        Ok(linearise_vehicle(
+            vehicle, &rail, self.gauge, &model, &options,
+        )?)
+    }
+}
+
+/// Checks a speed given in km/h and returns it in m/s.
+pub fn speed_m_s(name: &str, kmh: f64) -> Result<f64, String> {
+    if kmh.is_finite() && kmh > 0.0 && kmh <= 1000.0 {
+        Ok(kmh / 3.6)
+    } else {
+        Err(format!(
+            "invalid {name} {kmh}: give a speed in km/h, 0 … 1000"
+        ))
+    }
+}
+
+/// JSON output of `critical-speed` (contract).
+#[derive(Debug, serde::Serialize)]
+pub struct CriticalSpeedOutput {
+    /// Lowest speed at which a mode of the linear model loses its damping [km/h] (null: stable
+    /// over the scan).
+    pub linear_critical_speed_kmh: Option<f64>,
+    /// Damped frequency of that mode there \[Hz\].
+    pub hunting_frequency_hz: Option<f64>,
+    /// Critical speed of the nonlinear simulation [km/h] (null: not asked for, or no
+    /// instability found below the scan's top speed).
+    pub nonlinear_critical_speed_kmh: Option<f64>,
+    /// How the two were found.
+    pub method: String,
+    /// Label of the mode that crosses (linear).
+    pub linear_mode_label: Option<String>,
+    /// The wheel–rail linearisation of each wheelset.
+    pub linearisation: Vec<WheelRailLinearisation>,
+    /// The nonlinear runs (speed, lateral amplitudes, stable or not).
+    pub nonlinear: Option<NonlinearCriticalSpeed>,
+    /// The damping-ratio curve (CSV) and its plot (PNG).
+    pub files: Vec<String>,
+}
+
+/// What `critical-speed` computes.
+pub struct CriticalSpeedRequest<'a> {
+    /// Vehicle file.
+    pub urdf: &'a Path,
+    /// Track and contact of the linearisation.
+    pub running: &'a RunningArgs,
+    /// Speeds of the linear scan.
+    pub scan: SpeedScan,
+    /// Whether to run the nonlinear simulations too.
+    pub nonlinear: bool,
+    /// Directory of the curve and plot.
+    pub out: PathBuf,
+}
+
+/// `rapier-rail critical-speed`.
+pub fn critical_speed(req: &CriticalSpeedRequest<'_>, format: Format) -> CliResult {
+    let vehicle = VehicleModel::from_urdf_file(req.urdf)?;
+    let lin = req.running.linearise(&vehicle)?;
+    let linear = stability::linear_critical_speed(
+        &vehicle,
+        &LinearModelOptions::default(),
+        &lin,
+        &req.scan,
+    )?;
+    create_dir(&req.out)?;
+    let files = write_curve(&req.out, &linear)?;
+    let nonlinear = if req.nonlinear {
+        let opts = NonlinearOptions {
+            rail: req.running.rail.clone(),
+            rail_inclination: req.running.rail_inclination,
+            gauge_m: req.running.gauge,
+            max_speed_m_s: req.scan.to_m_s,
+            ..Default::default()
+        };
+        Some(nonlinear_critical_speed(req.urdf, &opts)?)
+    } else {
+        None
+    };
+    let out = CriticalSpeedOutput {
+        linear_critical_speed_kmh: linear.critical_speed_m_s.map(|v| v * 3.6),
+        hunting_frequency_hz: linear.frequency_hz,
+        nonlinear_critical_speed_kmh: nonlinear
+            .as_ref()
+            .and_then(|n| n.critical_speed_m_s)
+            .map(|v| v * 3.6),
+        method: method_text(req.nonlinear),
+        linear_mode_label: linear.label.clone(),
+        linearisation: lin,
+        nonlinear,
+        files: files.iter().map(|p| p.display().to_string()).collect(),
+    };
+    if format == Format::Json {
+        return Ok(serde_json::to_string_pretty(&out)?);
+    }
+    let show = |v: Option<f64>| v.map_or("none found".into(), |v| format!("{v:.1} km/h"));
+    Ok(format!(
+        "linear critical speed {} ({}, {:.2} Hz)\nnonlinear critical speed {}\n{}\ncurve: {}",
+        show(out.linear_critical_speed_kmh),
+        out.linear_mode_label.as_deref().unwrap_or("–"),
+        out.hunting_frequency_hz.unwrap_or(f64::NAN),
+        if req.nonlinear {
+            show(out.nonlinear_critical_speed_kmh)
+        } else {
+            "not computed (--linear-only)".into()
+        },
+        out.method,
+        out.files.join(", ")
+    ))
+}
+
+fn method_text(nonlinear: bool) -> String {
+    let mut m = String::from(
+        "linear: eigenvalues of the linear model with the wheel-rail forces linearised about \
+         centred running (Kalker f11, f22 at the centred contact, EN 15302 equivalent conicity, \
+         gravitational stiffness), speed scanned and bisected to 0.1 km/h",
+    );
+    if nonlinear {
+        m.push_str(&format!("; nonlinear: {}", crate::app::stability::METHOD));
+    }
+    m
+}
+
+/// Writes `critical_speed.csv` (speed, then the four least damped modes' damping ratio,
+/// frequency and label) and `critical_speed.png` into `dir`.
+fn write_curve(
+    dir: &Path,
+    c: &LinearCriticalSpeed,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    const N: usize = 4;
+    let mut csv = String::from("speed_kmh");
+    for k in 1..=N {
+        csv.push_str(&format!(",zeta_{k},frequency_hz_{k},label_{k}"));
+    }
+    csv.push_str(",hunting_zeta,hunting_frequency_hz\n");
+    let mut series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); N + 1];
+    for p in &c.curve {
+        let v = p.speed_m_s * 3.6;
+        csv.push_str(&format!("{v}"));
+        for k in 0..N {
+            match p.modes.get(k) {
+                Some(m) => {
+                    csv.push_str(&format!(
+                        ",{},{},\"{}\"",
+                        m.damping_ratio, m.damped_frequency_hz, m.label
+                    ));
+                    series[k + 1].push((v, m.damping_ratio));
+                }
+                None => csv.push_str(",,,"),
+            }
+        }
+        match p.modes.iter().find(|m| stability::is_hunting(&m.label)) {
+            Some(h) => {
+                csv.push_str(&format!(",{},{}\n", h.damping_ratio, h.damped_frequency_hz));
+                series[0].push((v, h.damping_ratio));
+            }
+            None => csv.push_str(",,\n"),
+        }
+    }
+    let csv_path = dir.join("critical_speed.csv");
+    write_atomic(&csv_path, csv.as_bytes())?;
+    let labels = ["hunting mode", "least damped", "2nd", "3rd", "4th"];
+    let lines: Vec<Series<'_>> = series
+        .iter()
+        .zip(labels)
+        .map(|(points, label)| Series { label, points })
+        .collect();
+    let png = dir.join("critical_speed.png");
+    line_chart(
+        &png,
+        "Linear model: damping ratio of the least damped modes",
+        "speed [km/h]",
+        "damping ratio [-]",
+        &lines,
+    )?;
+    Ok(vec![csv_path, png])
+}
