@@ -42,6 +42,7 @@
 //! and drops unknown elements.
 
 mod build;
+mod elements;
 mod scan;
 
 use std::collections::HashMap;

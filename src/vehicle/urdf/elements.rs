@@ -1,0 +1,166 @@
+//! The `<rail:suspension>` elements: each one's ends, attachment and axes, and along each axis
+//! its stiffness, damping, bump stop and characteristics.
+
+use std::collections::HashMap;
+
+use rapier3d_f64::math::{Pose, Vector};
+
+use super::{quoted, rotation_from_rpy, Ctx, Index};
+use crate::suspension::{BumpStop, Characteristic, SpringDamper};
+use crate::vehicle::{BodyModel, VehicleError};
+
+/// What a `<rail:suspension>` gives along its three axes.
+#[derive(Default)]
+struct ElementAxes {
+    k: [f64; 3],
+    c: [f64; 3],
+    stops: [Option<BumpStop>; 3],
+    tables: [Option<Characteristic>; 3],
+    dtables: [Option<Characteristic>; 3],
+}
+
+impl<'a, 'i> Ctx<'a, 'i> {
+    /// A `<rail:suspension>`'s bump stop along `axis`: `stop_<axis>` (free play either side
+    /// \[m\]) and `kstop_<axis>` (its stiffness [N/m]), both or neither.
+    fn bump_stop(
+        &self,
+        node: roxmltree::Node,
+        axis: &str,
+        ctx: &str,
+    ) -> Result<Option<BumpStop>, VehicleError> {
+        let (play, stiff) = (format!("stop_{axis}"), format!("kstop_{axis}"));
+        match (node.has_attribute(play.as_str()), node.has_attribute(stiff.as_str())) {
+            (false, false) => Ok(None),
+            (true, true) => Ok(Some(BumpStop {
+                clearance_m: self.nonneg_attr(node, &play, ctx, None)?,
+                stiffness_n_per_m: self.positive_attr(node, &stiff, ctx)?,
+            })),
+            _ => Err(self.invalid(
+                node,
+                ctx,
+                axis,
+                format!("a bump stop needs both `{play}` (its free play [m]) and `{stiff}` (its stiffness [N/m])"),
+            )),
+        }
+    }
+
+    /// A `<rail:suspension>`'s stiffness, damping, stops and characteristics along x, y, z.
+    fn element_axes(&self, node: roxmltree::Node, ctx: &str) -> Result<ElementAxes, VehicleError> {
+        let mut a = ElementAxes::default();
+        for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
+            a.tables[i] =
+                self.characteristic(node, &format!("table_{axis}"), &format!("k{axis}"), ctx)?;
+            a.dtables[i] =
+                self.characteristic(node, &format!("dtable_{axis}"), &format!("c{axis}"), ctx)?;
+            a.k[i] = match &a.tables[i] {
+                Some(t) => t.slope_at_zero(),
+                None => self.nonneg_attr(node, &format!("k{axis}"), ctx, None)?,
+            };
+            a.c[i] = match &a.dtables[i] {
+                Some(t) => t.slope_at_zero(),
+                None => self.nonneg_attr(node, &format!("c{axis}"), ctx, Some(0.0))?,
+            };
+            a.stops[i] = self.bump_stop(node, axis, ctx)?;
+        }
+        Ok(a)
+    }
+
+    /// A `<rail:suspension>`'s characteristic `attr` ("x:f x:f …", deflection [m] or rate [m/s]
+    /// against force [N]) replacing the linear coefficient `linear` (not both).
+    fn characteristic(
+        &self,
+        node: roxmltree::Node,
+        attr: &str,
+        linear: &str,
+        ctx: &str,
+    ) -> Result<Option<Characteristic>, VehicleError> {
+        let Some(text) = node.attribute(attr) else {
+            return Ok(None);
+        };
+        if node.has_attribute(linear) {
+            return Err(self.invalid(
+                node,
+                ctx,
+                text,
+                format!("give `{attr}` or `{linear}`, not both"),
+            ));
+        }
+        let bad = |why: String| self.invalid(node, ctx, text, format!("`{attr}`: {why}"));
+        let mut points = Vec::new();
+        for pair in text
+            .split([' ', ',', ';', '\n', '\t'])
+            .filter(|p| !p.is_empty())
+        {
+            let (a, b) = pair
+                .split_once(':')
+                .ok_or_else(|| bad(format!("`{pair}` is not x:force")))?;
+            let parse = |v: &str| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(format!("`{v}` is not a number")))
+            };
+            points.push((parse(a)?, parse(b)?));
+        }
+        Characteristic::new(points).map(Some).map_err(bad)
+    }
+
+    /// The `<rail:suspension>` elements.
+    pub(super) fn suspensions(
+        &self,
+        index: &Index<'a, 'i>,
+        bodies: &[BodyModel],
+        body_of_link: &HashMap<String, usize>,
+        poses: &HashMap<&str, Pose>,
+    ) -> Result<Vec<SpringDamper>, VehicleError> {
+        let mut suspensions: Vec<SpringDamper> = Vec::new();
+        for node in &index.suspensions {
+            let name = self.attr(*node, "name", "")?.to_string();
+            let ctx = quoted("suspension", &name);
+            if suspensions.iter().any(|s| s.name == name) {
+                return Err(self.invalid(*node, &ctx, &name, "duplicate suspension name"));
+            }
+            let mut ends = [0usize; 2];
+            let mut link_pose = Pose::IDENTITY;
+            for (k, end) in ["parent", "child"].into_iter().enumerate() {
+                let link = self.attr(*node, end, &ctx)?;
+                let Some(&b) = body_of_link.get(link) else {
+                    return Err(self.invalid(
+                        *node,
+                        &ctx,
+                        link,
+                        format!("unknown link as suspension {end}"),
+                    ));
+                };
+                ends[k] = b;
+                if k == 0 {
+                    link_pose = poses[bodies[b].name.as_str()].inverse() * poses[link];
+                }
+            }
+            if ends[0] == ends[1] {
+                return Err(self.invalid(
+                    *node,
+                    &ctx,
+                    &bodies[ends[0]].name,
+                    "parent and child are the same rigid body",
+                ));
+            }
+            let xyz = self.vec3_attr(*node, "xyz", &ctx, None)?;
+            let rpy = self.vec3_attr(*node, "rpy", &ctx, Some(Vector::ZERO))?;
+            let axes = self.element_axes(*node, &ctx)?;
+            suspensions.push(SpringDamper {
+                name,
+                parent: ends[0],
+                child: ends[1],
+                attachment_parent_m: link_pose.transform_point(xyz),
+                axes_parent: link_pose.rotation * rotation_from_rpy(rpy),
+                stiffness_n_per_m: Vector::from_array(axes.k),
+                damping_n_s_per_m: Vector::from_array(axes.c),
+                bump_stops: axes.stops,
+                stiffness_tables: axes.tables,
+                damping_tables: axes.dtables,
+                line: self.line(*node),
+            });
+        }
+        Ok(suspensions)
+    }
+}
