@@ -293,3 +293,70 @@ fn the_coachs_nonlinear_critical_speed_lies_below_its_linear_one() {
         assert!(r.stable, "{r:?}");
     }
 }
+
+/// The wheelset on its frame with a Maxwell damper laterally in each guide (c 5·10⁴ N·s/m
+/// behind k_s 3·10⁶ N/m), its running contact switched off (λ = f11 = f22 = k_g = 0): the
+/// lateral motion alone, m ÿ + k_y y + k_s (y − u) = 0 with c u̇ = k_s (y − u).
+#[test]
+fn a_series_damper_adds_its_stroke_to_the_linear_model_as_the_closed_form_cubic_says() {
+    let text = std::fs::read_to_string(repo("urdf/wheelset_on_frame.urdf")).unwrap();
+    let text = text.replace(
+        "ky=\"2.0e6\"",
+        "ky=\"2.0e6\" cy=\"5.0e4\" kseries_y=\"3.0e6\"",
+    );
+    let vehicle = VehicleModel::from_urdf_str(&text, "maxwell.urdf").expect("loads");
+    let frame = vehicle.body_index("frame").unwrap();
+    let off = WheelRailLinearisation {
+        conicity: 0.0,
+        f11_n: 0.0,
+        f22_n: 0.0,
+        gravitational_stiffness_n_per_m: 0.0,
+        ..given_contact()
+    };
+    let opts = LinearModelOptions {
+        held_bodies: vec![frame],
+        running: Some(Running {
+            speed_m_s: 30.0,
+            wheelsets: vec![off],
+        }),
+        ..Default::default()
+    };
+    let model = LinearModel::new(&vehicle, &opts).expect("model");
+    assert_eq!(model.series.len(), 2);
+    // the two guides act as one branch of 2 k_s behind 2 c
+    let (m, ky, ks, c) = (1850.0, 4.0e6, 6.0e6, 1.0e5);
+    // m c s³ + m k_s s² + (k_y + k_s) c s + k_y k_s = 0, by its companion matrix
+    let (a2, a1, a0) = (ks / c, (ky + ks) / m, ky * ks / (m * c));
+    let companion = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, -a0, -a1, -a2]);
+    let roots: Vec<Complex<f64>> = companion.complex_eigenvalues().iter().copied().collect();
+    let pair = roots
+        .iter()
+        .find(|r| r.im > 0.0)
+        .expect("an oscillating pair");
+    let modes = model.modes();
+    let lateral = modes
+        .iter()
+        .find(|md| md.label.contains("lateral") && md.damped_frequency_hz > 0.0)
+        .expect("lateral mode");
+    let ours = Complex::new(lateral.eigenvalue_re, lateral.eigenvalue_im);
+    assert!(
+        (ours - pair).norm() < 1e-8 * pair.norm(),
+        "{ours} vs {pair}"
+    );
+    // the real root: the damper's stroke relaxing
+    let real = roots.iter().find(|r| r.im.abs() < 1e-9).unwrap();
+    assert!(
+        modes
+            .iter()
+            .any(|md| (md.eigenvalue_re - real.re).abs() < 1e-8 * real.norm()),
+        "{real} not in {modes:?}"
+    );
+    // kseries needs its linear damper
+    let bad = text.replace("cy=\"5.0e4\" ", "");
+    let e = VehicleModel::from_urdf_str(&bad, "nodamper.urdf").unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("nodamper.urdf") && msg.contains("kseries_y"),
+        "{msg}"
+    );
+}

@@ -135,6 +135,7 @@ pub(super) fn suspension_elements(
             j,
             k: s.stiffness_n_per_m,
             c: s.damping_n_s_per_m,
+            series: s.series_dampers,
             axes,
             parent: Some(s.parent),
             child: s.child,
@@ -178,6 +179,7 @@ pub(super) fn contact_elements(
                 j,
                 k: Vector::new(0.0, 0.0, kc),
                 c: Vector::new(0.0, 0.0, cc),
+                series: [None; 3],
                 axes: Matrix::IDENTITY,
                 parent: None,
                 child: b,
@@ -288,4 +290,38 @@ pub(super) fn add_running_terms(
             }
         }
     }
+}
+
+/// One series damper's stroke as a first-order state: its element axis's Jacobian row (full
+/// space), series stiffness and damping.
+pub(super) struct SeriesAxis {
+    /// Row of the element's Jacobian (1 × n_full).
+    pub j: DMatrix<f64>,
+    /// Series stiffness [N/m].
+    pub k: f64,
+    /// Damping [N·s/m].
+    pub c: f64,
+}
+
+/// The series dampers of the elements, and their stiffness `k_s jᵀ j` added to `k_full`:
+/// with the stroke `u` as a state, the branch force is `k_s (j x − u)` and `c u̇` equals it.
+pub(super) fn series_axes(
+    k_full: &mut DMatrix<f64>,
+    elements: &[LinearElement],
+) -> Vec<SeriesAxis> {
+    let mut out = Vec::new();
+    for e in elements {
+        for (i, s) in e.series.iter().enumerate() {
+            if let Some(s) = s {
+                let j = e.j.rows(i, 1).into_owned();
+                *k_full += j.transpose() * &j * s.stiffness_n_per_m;
+                out.push(SeriesAxis {
+                    j,
+                    k: s.stiffness_n_per_m,
+                    c: s.damping_n_s_per_m,
+                });
+            }
+        }
+    }
+    out
 }

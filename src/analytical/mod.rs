@@ -28,6 +28,7 @@
 
 mod assembly;
 pub mod bounce_pitch;
+mod integrate;
 pub mod modes;
 pub mod prony;
 pub mod running;
@@ -175,12 +176,38 @@ struct LinearElement {
     j: DMatrix<f64>,
     k: Vector,
     c: Vector,
+    series: [Option<crate::suspension::SeriesDamper>; 3],
     /// Element axes in the world at rest (columns).
     axes: Matrix,
     parent: Option<usize>,
     child: usize,
     r_parent: Vector,
     r_child: Vector,
+}
+
+/// The series (Maxwell) dampers' strokes as first-order states of the linear model.
+#[derive(Clone, Debug, Default)]
+pub struct SeriesStates {
+    /// Force on the free coordinates per unit stroke, `k_s j_fᵀ` (free × nz).
+    pub g: DMatrix<f64>,
+    /// `(k_s / c) j_f` (nz × free).
+    pub a_zq: DMatrix<f64>,
+    /// `(k_s / c) j_u` (nz × inputs).
+    pub a_zu: DMatrix<f64>,
+    /// Relaxation rates `k_s / c` [1/s] (nz).
+    pub rate: DVector<f64>,
+}
+
+impl SeriesStates {
+    /// Number of states.
+    pub fn len(&self) -> usize {
+        self.rate.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.rate.is_empty()
+    }
 }
 
 /// The linear small-motion model of a vehicle (see the module documentation).
@@ -211,6 +238,10 @@ pub struct LinearModel {
     pub suspension_preloads_n: Vec<Vector>,
     /// Static force on each wheel (vertical, ≥ 0 in compression) \[N\], per wheelset: (left, right).
     pub static_wheel_loads_n: Vec<(f64, f64)>,
+    /// The series dampers' strokes `z` as first-order states: `M q̈ + C q̇ + K q = G z + …`
+    /// (`G` free × nz, the series stiffnesses' pull; `K` includes their `k_s jᵀ j`) and
+    /// `ż = A_zq q + A_zu u − diag(rate) z`, `rate = k_s / c`.
+    pub series: SeriesStates,
     elements: Vec<LinearElement>,
     n_suspensions: usize,
     running: bool,
@@ -283,10 +314,12 @@ impl LinearModel {
             check_running(running)?;
             assembly::add_running_terms(&mut k_full, &mut c_full, vehicle, running);
         }
+        let series_axes = assembly::series_axes(&mut k_full, &elements);
         let fi = free_of(&part);
         let pi: Vec<usize> = (0..n_full)
             .filter(|&i| part.input_index[i].is_some())
             .collect();
+        let series = series_states(&series_axes, &fi, &pi);
         let assembly::Partition {
             free,
             inputs,
@@ -314,6 +347,7 @@ impl LinearModel {
             inputs,
             suspension_preloads_n: preloads[..n_susp].to_vec(),
             static_wheel_loads_n,
+            series,
             elements,
             n_suspensions: n_susp,
             running: options.running.is_some(),
@@ -402,53 +436,33 @@ impl LinearModel {
             .collect()
     }
 
-    /// Integrates the response to prescribed inputs from rest with the classical fourth-order
-    /// Runge–Kutta scheme at step `dt_s`, for `steps` steps. `input(t)` returns (u, u̇);
-    /// `record(t, q, q̇, u, u̇)` is called at t = 0 and after every step.
-    pub fn simulate(
-        &self,
-        dt_s: f64,
-        steps: usize,
-        input: impl Fn(f64) -> (DVector<f64>, DVector<f64>),
-        mut record: impl FnMut(f64, &DVector<f64>, &DVector<f64>, &DVector<f64>, &DVector<f64>),
-    ) {
-        let n = self.n_free();
-        let m_inv = self
-            .m
-            .clone()
-            .try_inverse()
-            .unwrap_or_else(|| DMatrix::identity(n, n));
-        let accel = |t: f64, q: &DVector<f64>, v: &DVector<f64>| -> DVector<f64> {
-            let (u, ud) = input(t);
-            let f = -(&self.k * q) - &self.c * v - &self.k_u * &u - &self.c_u * &ud;
-            &m_inv * f
-        };
-        let mut q = DVector::zeros(n);
-        let mut v = DVector::zeros(n);
-        let (u0, ud0) = input(0.0);
-        record(0.0, &q, &v, &u0, &ud0);
-        for step in 0..steps {
-            let t = step as f64 * dt_s;
-            let h = dt_s;
-            let a1 = accel(t, &q, &v);
-            let (q2, v2) = (&q + &v * (h / 2.0), &v + &a1 * (h / 2.0));
-            let a2 = accel(t + h / 2.0, &q2, &v2);
-            let (q3, v3) = (&q + &v2 * (h / 2.0), &v + &a2 * (h / 2.0));
-            let a3 = accel(t + h / 2.0, &q3, &v3);
-            let (q4, v4) = (&q + &v3 * h, &v + &a3 * h);
-            let a4 = accel(t + h, &q4, &v4);
-            q += (&v + &v2 * 2.0 + &v3 * 2.0 + &v4) * (h / 6.0);
-            v += (&a1 + &a2 * 2.0 + &a3 * 2.0 + &a4) * (h / 6.0);
-            let t1 = t + h;
-            let (u, ud) = input(t1);
-            record(t1, &q, &v, &u, &ud);
-        }
-    }
-
     /// Eigenvalues, damping ratios and labels of the free vibration (see [`modes`]).
     pub fn modes(&self) -> Vec<Mode> {
         modes::compute(self)
     }
+}
+
+/// The series dampers' state matrices over the free (`fi`) and input (`pi`) coordinates.
+fn series_states(axes: &[assembly::SeriesAxis], fi: &[usize], pi: &[usize]) -> SeriesStates {
+    let nz = axes.len();
+    let mut s = SeriesStates {
+        g: DMatrix::zeros(fi.len(), nz),
+        a_zq: DMatrix::zeros(nz, fi.len()),
+        a_zu: DMatrix::zeros(nz, pi.len()),
+        rate: DVector::zeros(nz),
+    };
+    for (z, a) in axes.iter().enumerate() {
+        let rate = a.k / a.c;
+        s.rate[z] = rate;
+        for (r, &i) in fi.iter().enumerate() {
+            s.g[(r, z)] = a.k * a.j[(0, i)];
+            s.a_zq[(z, r)] = rate * a.j[(0, i)];
+        }
+        for (r, &i) in pi.iter().enumerate() {
+            s.a_zu[(z, r)] = rate * a.j[(0, i)];
+        }
+    }
+    s
 }
 
 /// Checks the running speed and linearisations.

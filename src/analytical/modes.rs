@@ -2,7 +2,8 @@
 //! label for each mode from its kinetic-energy distribution.
 //!
 //! The first-order form `ẏ = A y`, `y = (q, q̇)`, `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`, has eigenvalues
-//! `λ`. An underdamped mode is a complex pair `λ = −ζω ± iω√(1−ζ²)`: its natural frequency is
+//! `λ` (with series dampers, `y = (q, q̇, z)` and their rows, see
+//! [`LinearModel::series`](super::LinearModel::series)). An underdamped mode is a complex pair `λ = −ζω ± iω√(1−ζ²)`: its natural frequency is
 //! `|λ|/2π` and its damping ratio `−Re λ/|λ|`. An overdamped mode is a pair of real roots
 //! `−σ₁, −σ₂` (paired by label): natural frequency `√(σ₁σ₂)/2π`, damping ratio
 //! `(σ₁+σ₂)/(2√(σ₁σ₂)) > 1`.
@@ -56,13 +57,24 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
     let Some(m_inv) = model.m.clone().try_inverse() else {
         return Vec::new();
     };
-    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    let nz = model.series.len();
+    let mut a = DMatrix::zeros(2 * n + nz, 2 * n + nz);
     a.view_mut((0, n), (n, n))
         .copy_from(&DMatrix::<f64>::identity(n, n));
     a.view_mut((n, 0), (n, n))
         .copy_from(&(-(&m_inv * &model.k)));
     a.view_mut((n, n), (n, n))
         .copy_from(&(-(&m_inv * &model.c)));
+    if nz > 0 {
+        // the series dampers' strokes (see `LinearModel::series`)
+        a.view_mut((n, 2 * n), (n, nz))
+            .copy_from(&(&m_inv * &model.series.g));
+        a.view_mut((2 * n, 0), (nz, n))
+            .copy_from(&model.series.a_zq);
+        for z in 0..nz {
+            a[(2 * n + z, 2 * n + z)] = -model.series.rate[z];
+        }
+    }
     let eig = a.clone().complex_eigenvalues();
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1.0);
 

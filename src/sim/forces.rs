@@ -73,7 +73,7 @@ impl RailSystem {
             flex.follow(rear, front);
             flex.prepare(dt_s);
         }
-        self.apply_forces(bodies);
+        self.apply_forces(bodies, dt_s);
         self.apply_loads(bodies);
         if let Some(flex) = &mut self.flexible {
             flex.step(dt_s);
@@ -82,8 +82,9 @@ impl RailSystem {
         Ok(())
     }
 
-    /// Resets the vehicles' body forces and applies the suspension and the contact.
-    fn apply_forces(&mut self, bodies: &mut RigidBodySet) {
+    /// Resets the vehicles' body forces and applies the suspension (its series dampers
+    /// advanced over the `dt_s` of the step just taken) and the contact.
+    fn apply_forces(&mut self, bodies: &mut RigidBodySet, dt_s: f64) {
         for veh in &mut self.vehicles {
             for &h in &veh.bodies {
                 if let Some(rb) = bodies.get_mut(h) {
@@ -92,8 +93,8 @@ impl RailSystem {
                 }
             }
             veh.readings.clear();
-            for e in &veh.suspension {
-                if let Some(r) = e.apply(bodies) {
+            for e in &mut veh.suspension {
+                if let Some(r) = e.apply(bodies, dt_s) {
                     veh.readings.push(r);
                 }
             }

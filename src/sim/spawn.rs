@@ -345,6 +345,8 @@ fn bind_suspension(
                 bump_stops: s.bump_stops,
                 stiffness_tables: s.stiffness_tables.clone(),
                 damping_tables: s.damping_tables.clone(),
+                series_dampers: s.series_dampers,
+                series_states: Default::default(),
             }
         })
         .collect()

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use rapier3d_f64::math::{Pose, Vector};
 
 use super::{quoted, rotation_from_rpy, Ctx, Index};
-use crate::suspension::{BumpStop, Characteristic, SpringDamper};
+use crate::suspension::{BumpStop, Characteristic, SeriesDamper, SpringDamper};
 use crate::vehicle::{BodyModel, VehicleError};
 
 /// What a `<rail:suspension>` gives along its three axes.
@@ -17,6 +17,7 @@ struct ElementAxes {
     stops: [Option<BumpStop>; 3],
     tables: [Option<Characteristic>; 3],
     dtables: [Option<Characteristic>; 3],
+    series: [Option<SeriesDamper>; 3],
 }
 
 impl<'a, 'i> Ctx<'a, 'i> {
@@ -61,8 +62,41 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 None => self.nonneg_attr(node, &format!("c{axis}"), ctx, Some(0.0))?,
             };
             a.stops[i] = self.bump_stop(node, axis, ctx)?;
+            a.series[i] = self.series_damper(node, axis, &a, i, ctx)?;
+            if a.series[i].is_some() {
+                a.c[i] = 0.0; // the damping is the series damper's
+            }
         }
         Ok(a)
+    }
+
+    /// A `<rail:suspension>`'s series damper along `axis`: `kseries_<axis>` [N/m] puts the
+    /// axis's linear damper `c<axis>` behind that stiffness (a damper with its end bushes).
+    fn series_damper(
+        &self,
+        node: roxmltree::Node,
+        axis: &str,
+        a: &ElementAxes,
+        i: usize,
+        ctx: &str,
+    ) -> Result<Option<SeriesDamper>, VehicleError> {
+        let attr = format!("kseries_{axis}");
+        if !node.has_attribute(attr.as_str()) {
+            return Ok(None);
+        }
+        let k = self.positive_attr(node, &attr, ctx)?;
+        if a.dtables[i].is_some() || a.c[i] <= 0.0 {
+            return Err(self.invalid(
+                node,
+                ctx,
+                k,
+                format!("`{attr}` puts the linear damper `c{axis}` behind a stiffness: give `c{axis}` > 0 (not `dtable_{axis}`)"),
+            ));
+        }
+        Ok(Some(SeriesDamper {
+            stiffness_n_per_m: k,
+            damping_n_s_per_m: a.c[i],
+        }))
     }
 
     /// A `<rail:suspension>`'s characteristic `attr` ("x:f x:f …", deflection [m] or rate [m/s]
@@ -158,6 +192,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 bump_stops: axes.stops,
                 stiffness_tables: axes.tables,
                 damping_tables: axes.dtables,
+                series_dampers: axes.series,
                 line: self.line(*node),
             });
         }

@@ -27,123 +27,11 @@
 use rapier3d_f64::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
 use rapier3d_f64::math::{Rotation, Vector};
 
-/// A piecewise-linear characteristic along one axis of an element: force against deflection
-/// (a progressive spring) or against deflection rate (a damper with blow-off), linear between
-/// its points and along its end segments beyond them, through (0, 0): the force relative to
-/// the rest geometry, the preload added as for a linear element. The linear model takes its
-/// slope at zero (the mean of the two segments meeting there).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Characteristic {
-    points: Vec<(f64, f64)>,
-}
+mod characteristic;
+mod series;
 
-impl Characteristic {
-    /// A characteristic through `points` (x, force): at least two, finite, x strictly
-    /// increasing, one of them (0, 0). The error says which rule failed.
-    pub fn new(points: Vec<(f64, f64)>) -> Result<Self, String> {
-        if points.len() < 2 {
-            return Err("needs at least two points".into());
-        }
-        if let Some(p) = points
-            .iter()
-            .find(|p| !(p.0.is_finite() && p.1.is_finite()))
-        {
-            return Err(format!("point {}:{} is not finite", p.0, p.1));
-        }
-        if let Some(w) = points.windows(2).find(|w| w[1].0 <= w[0].0) {
-            return Err(format!("points must increase: {} after {}", w[1].0, w[0].0));
-        }
-        if !points.iter().any(|p| p.0 == 0.0 && p.1 == 0.0) {
-            return Err("must pass through 0:0 (the rest geometry; the preload is added)".into());
-        }
-        Ok(Self { points })
-    }
-
-    /// The segment index for `x`: the last segment whose start is at or below it, clamped.
-    #[inline]
-    fn segment(&self, x: f64) -> usize {
-        let n = self.points.len();
-        self.points[1..n - 1].partition_point(|p| p.0 <= x)
-    }
-
-    /// The force at `x` \[N\].
-    #[inline]
-    pub fn value(&self, x: f64) -> f64 {
-        let i = self.segment(x);
-        let ((x0, f0), (x1, f1)) = (self.points[i], self.points[i + 1]);
-        f0 + (f1 - f0) * (x - x0) / (x1 - x0)
-    }
-
-    /// The slope at zero, the mean of the segments meeting there [N per unit of x].
-    pub fn slope_at_zero(&self) -> f64 {
-        let slope = |i: usize| {
-            let ((x0, f0), (x1, f1)) = (self.points[i], self.points[i + 1]);
-            (f1 - f0) / (x1 - x0)
-        };
-        let n = self.points.len();
-        match self.points.iter().position(|p| p.0 == 0.0) {
-            Some(0) => slope(0),
-            Some(k) if k == n - 1 => slope(n - 2),
-            Some(k) => 0.5 * (slope(k - 1) + slope(k)),
-            None => slope(self.segment(0.0)),
-        }
-    }
-
-    /// ∫₀ˣ f, the potential energy of a force–deflection characteristic \[J\].
-    pub fn energy_j(&self, x: f64) -> f64 {
-        // the integral from 0 of a piecewise-linear function: trapezoids over the nodes
-        // between 0 and x, then the part segment
-        let (lo, hi, sign) = if x >= 0.0 {
-            (0.0, x, 1.0)
-        } else {
-            (x, 0.0, -1.0)
-        };
-        let mut nodes: Vec<f64> = vec![lo];
-        nodes.extend(
-            self.points
-                .iter()
-                .map(|p| p.0)
-                .filter(|&v| v > lo && v < hi),
-        );
-        nodes.push(hi);
-        let sum: f64 = nodes
-            .windows(2)
-            .map(|w| 0.5 * (self.value(w[0]) + self.value(w[1])) * (w[1] - w[0]))
-            .sum();
-        // ∫₀ˣ = −∫ₓ⁰ for x < 0
-        sign * sum
-    }
-}
-
-/// A bump stop along one axis of an element: free play either side, then a stiffness.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BumpStop {
-    /// Free play either side of the rest geometry \[m\].
-    pub clearance_m: f64,
-    /// Stiffness once the play is taken up [N/m].
-    pub stiffness_n_per_m: f64,
-}
-
-impl BumpStop {
-    /// The stop's force on the parent along its axis at deflection `d_m` \[N\] (zero within
-    /// the play).
-    #[inline]
-    pub fn force_n(&self, d_m: f64) -> f64 {
-        let over = d_m.abs() - self.clearance_m;
-        if over > 0.0 {
-            self.stiffness_n_per_m * over * d_m.signum()
-        } else {
-            0.0
-        }
-    }
-
-    /// The stop's potential energy at deflection `d_m` \[J\].
-    #[inline]
-    pub fn energy_j(&self, d_m: f64) -> f64 {
-        let over = (d_m.abs() - self.clearance_m).max(0.0);
-        0.5 * self.stiffness_n_per_m * over * over
-    }
-}
+pub use characteristic::{BumpStop, Characteristic};
+pub use series::{SeriesDamper, SeriesState};
 
 /// A suspension element as described in the vehicle file (plain data).
 #[derive(Clone, Debug, PartialEq)]
@@ -170,6 +58,9 @@ pub struct SpringDamper {
     /// Force–rate characteristics replacing the linear damping along x, y, z (None: linear;
     /// `damping_n_s_per_m` holds each one's slope at zero).
     pub damping_tables: [Option<Characteristic>; 3],
+    /// Series (Maxwell) dampers along x, y, z: the axis's damper behind a stiffness (its
+    /// `damping_n_s_per_m` entry is then 0: the damping is the series damper's).
+    pub series_dampers: [Option<SeriesDamper>; 3],
     /// 1-based line of the element in its source file (0 when built in code).
     pub line: u32,
 }
@@ -188,8 +79,12 @@ pub struct SuspensionReading {
     pub force_on_parent_world_n: Vector,
     /// Point of application (the child's attachment point) in the world \[m\].
     pub point_world_m: Vector,
-    /// Elastic potential energy `½ dᵀ K d − F₀ · d` \[J\].
+    /// Elastic potential energy `½ dᵀ K d − F₀ · d` \[J\] (plus the stops', the tables' and
+    /// the series stiffnesses').
     pub potential_energy_j: f64,
+    /// Force of each axis's series damper branch, on the parent, element axes \[N\] (zero
+    /// without one): the Maxwell element's internal state.
+    pub series_force_n: Vector,
 }
 
 /// A spring–damper bound to two rapier bodies.
@@ -223,6 +118,10 @@ pub struct SuspensionElement {
     pub stiffness_tables: [Option<Characteristic>; 3],
     /// Force–rate characteristics along element axes (None: linear).
     pub damping_tables: [Option<Characteristic>; 3],
+    /// Series dampers along element axes.
+    pub series_dampers: [Option<SeriesDamper>; 3],
+    /// Their internal states.
+    pub series_states: [SeriesState; 3],
 }
 
 impl SuspensionElement {
@@ -238,13 +137,27 @@ impl SuspensionElement {
         self.compute(parent, child).0
     }
 
+    /// Advances the series dampers' states to the bodies' current deflection after a step of
+    /// `dt_s` \[s\] (see [`series`]). Returns the change of force (element axes).
+    fn advance_series(&mut self, d: Vector, dt_s: f64) -> Vector {
+        let mut change = [0.0; 3];
+        for (i, s) in self.series_dampers.iter().enumerate() {
+            if let Some(s) = s {
+                let before = self.series_states[i].force_n;
+                s.update(&mut self.series_states[i], d[i], dt_s);
+                change[i] = self.series_states[i].force_n - before;
+            }
+        }
+        Vector::from_array(change)
+    }
+
     /// The reading and the two bodies' centres of mass in the world.
     #[inline]
     fn compute(
         &self,
         parent: &RigidBody,
         child: &RigidBody,
-    ) -> (SuspensionReading, Vector, Vector) {
+    ) -> (SuspensionReading, Vector, Vector, Rotation) {
         let pp = parent.position();
         let pc = child.position();
         let p_parent = pp.transform_point(self.attachment_parent_m);
@@ -260,16 +173,32 @@ impl SuspensionElement {
         let d_dot = inv * v_rel;
         let (k_d, table_energy) = self.spring(d);
         let (stop, stop_energy) = self.stops(d);
-        let f = k_d + stop + self.damper(d_dot) - self.preload_n;
+        let (series, series_energy) = self.series();
+        let f = k_d + stop + self.damper(d_dot) + series - self.preload_n;
         let reading = SuspensionReading {
             deflection_m: d,
             deflection_rate_m_s: d_dot,
             force_on_parent_n: f,
             force_on_parent_world_n: axes * f,
             point_world_m: p_child,
-            potential_energy_j: table_energy - self.preload_n.dot(d) + stop_energy,
+            potential_energy_j: table_energy - self.preload_n.dot(d) + stop_energy + series_energy,
+            series_force_n: series,
         };
-        (reading, com_p, com_c)
+        (reading, com_p, com_c, axes)
+    }
+
+    /// The series dampers' branch forces (element axes) and stored energy.
+    #[inline]
+    fn series(&self) -> (Vector, f64) {
+        let mut f = [0.0; 3];
+        let mut e = 0.0;
+        for (i, s) in self.series_dampers.iter().enumerate() {
+            if let Some(s) = s {
+                f[i] = self.series_states[i].force_n;
+                e += s.energy_j(f[i]);
+            }
+        }
+        (Vector::from_array(f), e)
     }
 
     /// The spring force (element axes, without the preload) and its energy at deflection `d`:
@@ -325,10 +254,21 @@ impl SuspensionElement {
         (Vector::from_array(f), e)
     }
 
-    /// Adds the element's forces to both bodies (dynamic bodies only). Returns the reading.
-    pub fn apply(&self, bodies: &mut RigidBodySet) -> Option<SuspensionReading> {
-        let (reading, com_p, com_c) =
+    /// Adds the element's forces to both bodies (dynamic bodies only), its series dampers
+    /// first advanced over the `dt_s` \[s\] since the last call to the current deflection.
+    /// Returns the reading.
+    pub fn apply(&mut self, bodies: &mut RigidBodySet, dt_s: f64) -> Option<SuspensionReading> {
+        let (mut reading, com_p, com_c, axes) =
             self.compute(bodies.get(self.parent)?, bodies.get(self.child)?);
+        if self.series_dampers.iter().any(Option::is_some) {
+            let (_, stored_before) = self.series();
+            let change = self.advance_series(reading.deflection_m, dt_s);
+            let (_, stored) = self.series();
+            reading.force_on_parent_n += change;
+            reading.force_on_parent_world_n += axes * change;
+            reading.series_force_n += change;
+            reading.potential_energy_j += stored - stored_before;
+        }
         let f = reading.force_on_parent_world_n;
         let p = reading.point_world_m;
         for (handle, com, sign) in [(self.parent, com_p, 1.0), (self.child, com_c, -1.0)] {
@@ -346,44 +286,6 @@ impl SuspensionElement {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn characteristic_interpolates_extrapolates_and_derives_from_its_energy() {
-        // progressive: 1e5 N/m to ±20 mm, then 4e5 N/m
-        let t = Characteristic::new(vec![
-            (-0.02, -2000.0),
-            (0.0, 0.0),
-            (0.02, 2000.0),
-            (0.04, 10000.0),
-        ])
-        .expect("valid");
-        assert!((t.value(0.01) - 1000.0).abs() < 1e-9);
-        assert!((t.value(0.03) - 6000.0).abs() < 1e-9);
-        // beyond the ends along the end segments
-        assert!((t.value(0.05) - 14000.0).abs() < 1e-9);
-        assert!((t.value(-0.03) + 3000.0).abs() < 1e-9);
-        assert!((t.slope_at_zero() - 1e5).abs() < 1e-6);
-        // ½ k x² up to 20 mm, then plus the trapezoid
-        assert!((t.energy_j(0.02) - 0.5 * 1e5 * 0.02 * 0.02).abs() < 1e-9);
-        assert!((t.energy_j(0.03) - (20.0 + 0.5 * (2000.0 + 6000.0) * 0.01)).abs() < 1e-9);
-        for x in [-0.03, -0.01, 0.015, 0.025, 0.045] {
-            let h = 1e-7;
-            let dv = (t.energy_j(x + h) - t.energy_j(x - h)) / (2.0 * h);
-            assert!(
-                (dv - t.value(x)).abs() < 1e-3,
-                "{x}: {dv} vs {}",
-                t.value(x)
-            );
-        }
-        for bad in [
-            vec![(0.0, 0.0)],
-            vec![(0.0, 0.0), (0.0, 1.0)],
-            vec![(0.0, 1.0), (1.0, 2.0)],
-            vec![(0.0, 0.0), (f64::NAN, 2.0)],
-        ] {
-            assert!(Characteristic::new(bad).is_err());
-        }
-    }
 
     #[test]
     fn a_damper_with_blow_off_follows_its_table() {
@@ -410,6 +312,8 @@ mod tests {
             bump_stops: [None; 3],
             stiffness_tables: Default::default(),
             damping_tables: [None, None, Some(t)],
+            series_dampers: [None; 3],
+            series_states: Default::default(),
         };
         let f = e.damper(Vector::new(0.2, 0.0, 0.2));
         // x linear, z on the table: 1000 + 1e3 · 0.1
@@ -420,28 +324,5 @@ mod tests {
         // beyond the table's end, and in rebound, along the end segments
         assert!((e.damper(Vector::new(0.0, 0.0, 0.5)).z - 1400.0).abs() < 1e-9);
         assert!((e.damper(Vector::new(0.0, 0.0, -0.2)).z + 2000.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn bump_stop_is_free_then_stiff_either_side_and_derives_from_its_energy() {
-        let s = BumpStop {
-            clearance_m: 0.01,
-            stiffness_n_per_m: 2e6,
-        };
-        assert_eq!(s.force_n(0.0), 0.0);
-        assert_eq!(s.force_n(0.009), 0.0);
-        assert_eq!(s.force_n(-0.0099), 0.0);
-        assert!((s.force_n(0.015) - 2e6 * 0.005).abs() < 1e-9);
-        assert!((s.force_n(-0.013) + 2e6 * 0.003).abs() < 1e-9);
-        // f = dV/dd by central differences, across the play's edge too
-        for d in [-0.02, -0.0101, 0.005, 0.0102, 0.03] {
-            let h = 1e-7;
-            let dv = (s.energy_j(d + h) - s.energy_j(d - h)) / (2.0 * h);
-            assert!(
-                (dv - s.force_n(d)).abs() < 1e-3,
-                "{d}: {dv} vs {}",
-                s.force_n(d)
-            );
-        }
     }
 }
