@@ -142,20 +142,8 @@ impl PairArgs {
         &self,
         material: ContactMaterial,
     ) -> Result<WheelsetOnRails, Box<dyn std::error::Error>> {
-        if !(self.rail_inclination.is_finite() && self.rail_inclination >= 0.0) {
-            return Err(format!(
-                "invalid --rail-inclination {}: give the n of 1:n, or 0",
-                self.rail_inclination
-            )
-            .into());
-        }
         let wheel = WheelProfile::load(&self.wheel)?;
-        let inc = if self.rail_inclination > 0.0 {
-            (1.0 / self.rail_inclination).atan()
-        } else {
-            0.0
-        };
-        let rail = RailProfile::load(&self.rail)?.inclined_by(inc);
+        let rail = laid_rail(&self.rail, self.rail_inclination)?;
         let left = match self.blade_width {
             None => rail.clone(),
             Some(w) if w.is_finite() && w > 0.002 && w < 0.08 => rail.blade_section(w),
@@ -175,4 +163,20 @@ impl PairArgs {
             ContactModel::new(material),
         )?)
     }
+}
+
+/// The rail profile `spec` (built-in name or file, given uninclined) laid at `1:inclination`
+/// (0: as given); a bad inclination names `--rail-inclination`.
+pub fn laid_rail(spec: &str, inclination: f64) -> Result<RailProfile, Box<dyn std::error::Error>> {
+    if !(inclination.is_finite() && inclination >= 0.0) {
+        return Err(
+            format!("invalid --rail-inclination {inclination}: give the n of 1:n, or 0").into(),
+        );
+    }
+    let angle = if inclination > 0.0 {
+        (1.0 / inclination).atan()
+    } else {
+        0.0
+    };
+    Ok(RailProfile::load(spec)?.inclined_by(angle))
 }

@@ -12,7 +12,6 @@ use crate::app::output::plot::{line_chart, Series};
 use crate::app::output::{create_dir, write_atomic};
 use crate::app::stability::{nonlinear_critical_speed, NonlinearCriticalSpeed, NonlinearOptions};
 use crate::contact::{ContactMaterial, ContactModel};
-use crate::profile::RailProfile;
 use crate::vehicle::VehicleModel;
 
 /// The track and contact the wheel–rail forces are linearised on.
@@ -47,20 +46,10 @@ impl RunningArgs {
                 return Err(format!("invalid --conicity {c}: give tan γe, e.g. 0.15").into());
             }
         }
-        for (name, v) in [
-            ("--rail-inclination", self.rail_inclination),
-            ("--gauge", self.gauge),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("invalid {name} {v}").into());
-            }
+        if !(self.gauge.is_finite() && self.gauge > 0.0) {
+            return Err(format!("invalid --gauge {}", self.gauge).into());
         }
-        let inc = if self.rail_inclination > 0.0 {
-            (1.0 / self.rail_inclination).atan()
-        } else {
-            0.0
-        };
-        let rail = RailProfile::load(&self.rail)?.inclined_by(inc);
+        let rail = super::args::laid_rail(&self.rail, self.rail_inclination)?;
         let options = LinearisationOptions {
             amplitude_m: self.conicity_amplitude,
             conicity: self.conicity,
