@@ -113,6 +113,62 @@ fn static_wheel_loads_are_the_weight_shares() {
     }
 }
 
+/// The coach with an anti-roll bar on each bogie (2.5 MN·m/rad, links at ±0.9 m), carbody
+/// and bogies rolled: the bar's stiffness in rapier equals the linear model's, and the
+/// carbody's roll frequency rises as its roll stiffness.
+#[test]
+fn anti_roll_bars_stiffen_the_roll_as_the_linear_model_says() {
+    let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).unwrap();
+    let bars = "<rail:anti_roll_bar name=\"arb_front\" parent=\"bogie_front\" child=\"carbody\" \
+                xyz=\"0 0 0.1\" half_span=\"0.9\" roll_stiffness=\"2.5e6\"/>\n  \
+                <rail:anti_roll_bar name=\"arb_rear\" parent=\"bogie_rear\" child=\"carbody\" \
+                xyz=\"0 0 0.1\" half_span=\"0.9\" roll_stiffness=\"2.5e6\"/>\n</robot>";
+    let with = text.replace("</robot>", bars);
+    let model = VehicleModel::from_urdf_str(&with, "arb.urdf").expect("loads");
+    assert_eq!(model.anti_roll_bars.len(), 2);
+    let (k_fd, _, lin) = finite_differences(&model);
+    let err = (&k_fd - &lin.k).abs().max();
+    assert!(err < 1e-6 * lin.k.abs().max(), "K differs by {err:e}");
+    // the bars' share of the carbody's roll stiffness: 2 × 2.5 MN·m/rad
+    let plain = LinearModel::new(&coach(), &LinearModelOptions::default()).unwrap();
+    let roll = |m: &LinearModel| {
+        let i = m
+            .free_position(Coordinate::Body {
+                body: model.body_index("carbody").unwrap(),
+                axis: Axis::Roll,
+            })
+            .unwrap();
+        m.k[(i, i)]
+    };
+    let added = roll(&lin) - roll(&plain);
+    assert!((added / 5.0e6 - 1.0).abs() < 1e-9, "{added}");
+    let f = |m: &LinearModel| {
+        m.modes()
+            .into_iter()
+            .find(|md| md.label == "carbody roll")
+            .map(|md| md.frequency_hz)
+            .unwrap()
+    };
+    println!(
+        "carbody roll {:.3} Hz → {:.3} Hz with the bars",
+        f(&plain),
+        f(&lin)
+    );
+    assert!(f(&lin) > 2.0 * f(&plain));
+    // a bad value names the file, the element and the attribute
+    let bad = with.replace(
+        "roll_stiffness=\"2.5e6\"/>\n  ",
+        "roll_stiffness=\"-1\"/>\n  ",
+    );
+    let msg = VehicleModel::from_urdf_str(&bad, "badarb.urdf")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("badarb.urdf") && msg.contains("arb_front"),
+        "{msg}"
+    );
+}
+
 /// Generalised forces (force and torque about the centre of mass of each body) from all
 /// elements and gravity, for the current state of the bodies.
 fn generalised_forces(
@@ -139,16 +195,16 @@ fn generalised_forces(
     q
 }
 
-#[test]
-fn stiffness_and_damping_match_finite_differences_of_the_force_elements() {
-    let model = coach();
-    let lin = LinearModel::new(&model, &LinearModelOptions::default()).unwrap();
+/// The stiffness and damping matrices of `model`'s force elements in rapier by central
+/// differences over the linear model's free coordinates, and the linear model.
+fn finite_differences(model: &VehicleModel) -> (DMatrix<f64>, DMatrix<f64>, LinearModel) {
+    let lin = LinearModel::new(model, &LinearModelOptions::default()).unwrap();
     let mut bodies = RigidBodySet::new();
     let mut colliders = ColliderSet::new();
     let mut rail = RailSystem::new(Level);
     let h = rail
         .insert_vehicle(
-            &model,
+            model,
             VehiclePlacement::default().prescribed(),
             &mut bodies,
             &mut colliders,
@@ -158,7 +214,7 @@ fn stiffness_and_damping_match_finite_differences_of_the_force_elements() {
     let n = lin.n_free();
     let mut k_fd = DMatrix::zeros(n, n);
     let mut c_fd = DMatrix::zeros(n, n);
-    let q0 = generalised_forces(&mut rail, &mut bodies, h, &model);
+    let q0 = generalised_forces(&mut rail, &mut bodies, h, model);
     let free_rows: Vec<usize> = lin
         .free
         .iter()
@@ -195,7 +251,7 @@ fn stiffness_and_damping_match_finite_differences_of_the_force_elements() {
                 let r = Rotation::from_scaled_axis(e) * rest.rotation;
                 rb.set_position(Pose::from_parts(com - r * b.com_local_m, r), false);
             }
-            let q = generalised_forces(&mut rail, &mut bodies, h, &model);
+            let q = generalised_forces(&mut rail, &mut bodies, h, model);
             let rb = &mut bodies[handles[body]];
             rb.set_position(rest, false);
             rb.set_linvel(Vector::ZERO, false);
@@ -210,6 +266,13 @@ fn stiffness_and_damping_match_finite_differences_of_the_force_elements() {
             c_fd[(i, j)] = -(vp[r] - vm[r]) / 2e-3;
         }
     }
+    (k_fd, c_fd, lin)
+}
+
+#[test]
+fn stiffness_and_damping_match_finite_differences_of_the_force_elements() {
+    let model = coach();
+    let (k_fd, c_fd, lin) = finite_differences(&model);
     for (name, fd, an) in [("K", &k_fd, &lin.k), ("C", &c_fd, &lin.c)] {
         let scale = an.abs().max();
         let err = (fd - an).abs().max();

@@ -116,21 +116,8 @@ pub(super) fn suspension_elements(
         let pb = &vehicle.bodies[s.parent];
         let a = pb.pose.transform_point(s.attachment_parent_m);
         let axes = Matrix::from_quat(pb.pose.rotation * s.axes_parent);
-        let r_p = a - coms[s.parent];
-        let r_c = a - coms[s.child];
-        let mut j = DMatrix::zeros(3, n_full);
-        // d = Eᵀ (δX_c + θ_c × r_c − δX_p − θ_p × r_p);  θ × r = −[r]× θ
-        let et = axes.transpose();
-        let (jc_t, jc_r) = (et, et * skew(r_c) * -1.0);
-        let (jp_t, jp_r) = (et * -1.0, et * skew(r_p));
-        for (b, bt, br) in [(s.child, jc_t, jc_r), (s.parent, jp_t, jp_r)] {
-            for r in 0..3 {
-                for c in 0..3 {
-                    j[(r, 6 * b + c)] += bt.col(c)[r];
-                    j[(r, 6 * b + 3 + c)] += br.col(c)[r];
-                }
-            }
-        }
+        let (r_p, r_c) = (a - coms[s.parent], a - coms[s.child]);
+        let j = point_jacobian(axes, r_p, r_c, (s.parent, s.child), n_full);
         elements.push(LinearElement {
             j,
             k: s.stiffness_n_per_m,
@@ -144,6 +131,53 @@ pub(super) fn suspension_elements(
         });
     }
     elements
+}
+
+/// Jacobian (3 × n_full) of an element's deflection `d = Eᵀ (δX_c + θ_c × r_c − δX_p −
+/// θ_p × r_p)` (axes `E` in the world at rest, `r_p`, `r_c` the attachment point from the
+/// parent's and the child's centres of mass) over the bodies' coordinates.
+fn point_jacobian(
+    axes: Matrix,
+    r_p: Vector,
+    r_c: Vector,
+    (parent, child): (usize, usize),
+    n_full: usize,
+) -> DMatrix<f64> {
+    let mut j = DMatrix::zeros(3, n_full);
+    // θ × r = −[r]× θ
+    let et = axes.transpose();
+    let (jc_t, jc_r) = (et, et * skew(r_c) * -1.0);
+    let (jp_t, jp_r) = (et * -1.0, et * skew(r_p));
+    for (b, bt, br) in [(child, jc_t, jc_r), (parent, jp_t, jp_r)] {
+        for r in 0..3 {
+            for c in 0..3 {
+                j[(r, 6 * b + c)] += bt.col(c)[r];
+                j[(r, 6 * b + 3 + c)] += br.col(c)[r];
+            }
+        }
+    }
+    j
+}
+
+/// Adds the anti-roll bars' stiffness `k_φ θᵀθ`, `θ = (d_l,z − d_r,z) / (2b)`, to `k_full`
+/// (no preload: a bar is mounted free of torsion at the static equilibrium).
+pub(super) fn add_anti_roll_stiffness(
+    k_full: &mut DMatrix<f64>,
+    vehicle: &VehicleModel,
+    coms: &[Vector],
+) {
+    let n_full = k_full.nrows();
+    for bar in &vehicle.anti_roll_bars {
+        let pb = &vehicle.bodies[bar.parent];
+        let axes = Matrix::from_quat(pb.pose.rotation * bar.axes_parent);
+        let [l, r] = bar.link_points_parent_m().map(|p| {
+            let a = pb.pose.transform_point(p);
+            let (r_p, r_c) = (a - coms[bar.parent], a - coms[bar.child]);
+            point_jacobian(axes, r_p, r_c, (bar.parent, bar.child), n_full)
+        });
+        let theta = (l.rows(2, 1) - r.rows(2, 1)) / (2.0 * bar.half_span_m);
+        *k_full += theta.transpose() * &theta * bar.roll_stiffness_nm_per_rad;
+    }
 }
 
 /// Vertical contact springs `kc` \[N/m\] (damping `cc` [N·s/m]) under each wheel's tread datum,

@@ -315,6 +315,7 @@ impl LinearModel {
             assembly::add_running_terms(&mut k_full, &mut c_full, vehicle, running);
         }
         let series_axes = assembly::series_axes(&mut k_full, &elements);
+        assembly::add_anti_roll_stiffness(&mut k_full, vehicle, &coms);
         let fi = free_of(&part);
         let pi: Vec<usize> = (0..n_full)
             .filter(|&i| part.input_index[i].is_some())

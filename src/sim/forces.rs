@@ -98,6 +98,9 @@ impl RailSystem {
                     veh.readings.push(r);
                 }
             }
+            for bar in &veh.anti_roll {
+                bar.apply(bodies);
+            }
             for w in &mut veh.contact_wheelsets {
                 w.apply(
                     &self.track,

@@ -19,7 +19,7 @@ use super::{
 use crate::analytical::{LinearModel, LinearModelOptions};
 use crate::contact::quasi_static::WheelsetOnRails;
 use crate::profile::WheelProfile;
-use crate::suspension::SuspensionElement;
+use crate::suspension::{AntiRollElement, SuspensionElement};
 use crate::track::TrackFrame;
 use crate::vehicle::{BodyModel, BodyRole, VehicleModel};
 
@@ -174,6 +174,7 @@ impl RailSystem {
             model: model.clone(),
             bodies: Vec::with_capacity(model.bodies.len()),
             suspension: Vec::new(),
+            anti_roll: Vec::new(),
             wheelsets: Vec::new(),
             contact_wheelsets: Vec::new(),
             station_m: x0,
@@ -191,6 +192,7 @@ impl RailSystem {
             instance.bodies.push(h);
         }
         instance.suspension = bind_suspension(model, &instance.bodies, &preloads);
+        instance.anti_roll = bind_anti_roll(model, &instance.bodies);
         self.vehicles.push(instance);
         let h = VehicleHandle(self.vehicles.len() - 1);
         self.place_wheelsets(bodies, self.time_s, super::forces::Placing::Teleport);
@@ -348,6 +350,25 @@ fn bind_suspension(
                 series_dampers: s.series_dampers,
                 series_states: Default::default(),
             }
+        })
+        .collect()
+}
+
+/// The model's anti-roll bars bound to the rapier bodies.
+fn bind_anti_roll(model: &VehicleModel, handles: &[RigidBodyHandle]) -> Vec<AntiRollElement> {
+    model
+        .anti_roll_bars
+        .iter()
+        .enumerate()
+        .map(|(i, bar)| {
+            let (pp, pc) = (&model.bodies[bar.parent], &model.bodies[bar.child]);
+            AntiRollElement::bind(
+                bar,
+                i,
+                (handles[bar.parent], handles[bar.child]),
+                (pp.com_local_m, pc.com_local_m),
+                |a| pc.pose.inverse_transform_point(pp.pose.transform_point(a)),
+            )
         })
         .collect()
 }

@@ -189,6 +189,11 @@ impl RailSystem {
                 e.elastic_j += r.potential_energy_j;
             }
         }
+        for bar in &veh.anti_roll {
+            if let Some(r) = bar.evaluate(bodies) {
+                e.elastic_j += r.potential_energy_j;
+            }
+        }
         Ok(e)
     }
 }

@@ -4,7 +4,7 @@
 use rapier3d_f64::dynamics::RigidBodyHandle;
 
 use super::{ContactWheelset, PrescribedWheelset, VehiclePlacement};
-use crate::suspension::{SuspensionElement, SuspensionReading};
+use crate::suspension::{AntiRollElement, SuspensionElement, SuspensionReading};
 use crate::vehicle::VehicleModel;
 
 /// Handle of a vehicle in a [`RailSystem`](super::RailSystem), returned by
@@ -25,6 +25,7 @@ pub struct VehicleInstance {
     pub(crate) model: VehicleModel,
     pub(crate) bodies: Vec<RigidBodyHandle>,
     pub(crate) suspension: Vec<SuspensionElement>,
+    pub(crate) anti_roll: Vec<AntiRollElement>,
     pub(crate) wheelsets: Vec<PrescribedWheelset>,
     pub(crate) contact_wheelsets: Vec<ContactWheelset>,
     pub(crate) station_m: f64,
@@ -51,6 +52,11 @@ impl VehicleInstance {
     /// Suspension elements, same order as [`VehicleModel::suspensions`].
     pub fn suspension(&self) -> &[SuspensionElement] {
         &self.suspension
+    }
+
+    /// Anti-roll bars, same order as [`VehicleModel::anti_roll_bars`].
+    pub fn anti_roll_bars(&self) -> &[AntiRollElement] {
+        &self.anti_roll
     }
 
     /// Readings of the suspension elements at the last

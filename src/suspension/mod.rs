@@ -27,9 +27,11 @@
 use rapier3d_f64::dynamics::{RigidBody, RigidBodyHandle, RigidBodySet};
 use rapier3d_f64::math::{Rotation, Vector};
 
+mod anti_roll;
 mod characteristic;
 mod series;
 
+pub use anti_roll::{AntiRollBar, AntiRollElement, AntiRollReading};
 pub use characteristic::{BumpStop, Characteristic};
 pub use series::{SeriesDamper, SeriesState};
 
@@ -254,6 +256,26 @@ impl SuspensionElement {
         (Vector::from_array(f), e)
     }
 
+    /// Adds the force `f` (world) at the world point `p` to the parent and its opposite to the
+    /// child (dynamic bodies only), with their moments about the centres of mass.
+    fn push_force(
+        &self,
+        bodies: &mut RigidBodySet,
+        f: Vector,
+        p: Vector,
+        com_p: Vector,
+        com_c: Vector,
+    ) {
+        for (handle, com, sign) in [(self.parent, com_p, 1.0), (self.child, com_c, -1.0)] {
+            if let Some(body) = bodies.get_mut(handle) {
+                if body.is_dynamic() {
+                    body.add_force(sign * f, false);
+                    body.add_torque((p - com).cross(sign * f), false);
+                }
+            }
+        }
+    }
+
     /// Adds the element's forces to both bodies (dynamic bodies only), its series dampers
     /// first advanced over the `dt_s` \[s\] since the last call to the current deflection.
     /// Returns the reading.
@@ -269,16 +291,13 @@ impl SuspensionElement {
             reading.series_force_n += change;
             reading.potential_energy_j += stored - stored_before;
         }
-        let f = reading.force_on_parent_world_n;
-        let p = reading.point_world_m;
-        for (handle, com, sign) in [(self.parent, com_p, 1.0), (self.child, com_c, -1.0)] {
-            if let Some(body) = bodies.get_mut(handle) {
-                if body.is_dynamic() {
-                    body.add_force(sign * f, false);
-                    body.add_torque((p - com).cross(sign * f), false);
-                }
-            }
-        }
+        self.push_force(
+            bodies,
+            reading.force_on_parent_world_n,
+            reading.point_world_m,
+            com_p,
+            com_c,
+        );
         Some(reading)
     }
 }

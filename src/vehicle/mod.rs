@@ -152,6 +152,8 @@ pub struct VehicleModel {
     pub bodies: Vec<BodyModel>,
     /// Suspension force elements between bodies.
     pub suspensions: Vec<SpringDamper>,
+    /// Anti-roll bars between bodies.
+    pub anti_roll_bars: Vec<crate::suspension::AntiRollBar>,
     /// Wheelsets, each naming one body.
     pub wheelsets: Vec<WheelsetModel>,
 }

@@ -57,12 +57,15 @@ impl<'a, 'i> Ctx<'a, 'i> {
         let (mut bodies, body_of_link) = self.bodies(index, robot, &tree)?;
         let wheelsets = self.wheelsets(index, robot, &bodies, &body_of_link)?;
         let suspensions = self.suspensions(index, &bodies, &body_of_link, &tree.poses)?;
+        let anti_roll_bars =
+            self.anti_roll_bars(index, &bodies, &body_of_link, &tree.poses, &suspensions)?;
         assign_roles(&mut bodies, &wheelsets, &suspensions, &tree, &body_of_link);
         Ok(VehicleModel {
             name: robot.name.clone(),
             source: None,
             bodies,
             suspensions,
+            anti_roll_bars,
             wheelsets,
         })
     }

@@ -3,10 +3,10 @@
 
 use std::collections::HashMap;
 
-use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
 
 use super::{quoted, rotation_from_rpy, Ctx, Index};
-use crate::suspension::{BumpStop, Characteristic, SeriesDamper, SpringDamper};
+use crate::suspension::{AntiRollBar, BumpStop, Characteristic, SeriesDamper, SpringDamper};
 use crate::vehicle::{BodyModel, VehicleError};
 
 /// What a `<rail:suspension>` gives along its three axes.
@@ -138,6 +138,77 @@ impl<'a, 'i> Ctx<'a, 'i> {
         Characteristic::new(points).map(Some).map_err(bad)
     }
 
+    /// An element's parent and child bodies, and its `xyz` and `rpy` (in the parent link's
+    /// frame) as the attachment point and axes in the parent body's frame.
+    fn element_frame(
+        &self,
+        node: roxmltree::Node,
+        ctx: &str,
+        bodies: &[BodyModel],
+        body_of_link: &HashMap<String, usize>,
+        poses: &HashMap<&str, Pose>,
+    ) -> Result<([usize; 2], Vector, Rotation), VehicleError> {
+        let mut ends = [0usize; 2];
+        let mut link_pose = Pose::IDENTITY;
+        for (k, end) in ["parent", "child"].into_iter().enumerate() {
+            let link = self.attr(node, end, ctx)?;
+            let Some(&b) = body_of_link.get(link) else {
+                return Err(self.invalid(node, ctx, link, format!("unknown link as {end}")));
+            };
+            ends[k] = b;
+            if k == 0 {
+                link_pose = poses[bodies[b].name.as_str()].inverse() * poses[link];
+            }
+        }
+        if ends[0] == ends[1] {
+            return Err(self.invalid(
+                node,
+                ctx,
+                &bodies[ends[0]].name,
+                "parent and child are the same rigid body",
+            ));
+        }
+        let xyz = self.vec3_attr(node, "xyz", ctx, None)?;
+        let rpy = self.vec3_attr(node, "rpy", ctx, Some(Vector::ZERO))?;
+        Ok((
+            ends,
+            link_pose.transform_point(xyz),
+            link_pose.rotation * rotation_from_rpy(rpy),
+        ))
+    }
+
+    /// The `<rail:anti_roll_bar>` elements (names unique among them and the suspensions).
+    pub(super) fn anti_roll_bars(
+        &self,
+        index: &Index<'a, 'i>,
+        bodies: &[BodyModel],
+        body_of_link: &HashMap<String, usize>,
+        poses: &HashMap<&str, Pose>,
+        suspensions: &[SpringDamper],
+    ) -> Result<Vec<AntiRollBar>, VehicleError> {
+        let mut bars: Vec<AntiRollBar> = Vec::new();
+        for node in &index.anti_roll_bars {
+            let name = self.attr(*node, "name", "")?.to_string();
+            let ctx = quoted("anti_roll_bar", &name);
+            if bars.iter().any(|b| b.name == name) || suspensions.iter().any(|s| s.name == name) {
+                return Err(self.invalid(*node, &ctx, &name, "duplicate element name"));
+            }
+            let (ends, centre, axes) =
+                self.element_frame(*node, &ctx, bodies, body_of_link, poses)?;
+            bars.push(AntiRollBar {
+                name,
+                parent: ends[0],
+                child: ends[1],
+                centre_parent_m: centre,
+                axes_parent: axes,
+                half_span_m: self.positive_attr(*node, "half_span", &ctx)?,
+                roll_stiffness_nm_per_rad: self.positive_attr(*node, "roll_stiffness", &ctx)?,
+                line: self.line(*node),
+            });
+        }
+        Ok(bars)
+    }
+
     /// The `<rail:suspension>` elements.
     pub(super) fn suspensions(
         &self,
@@ -153,40 +224,15 @@ impl<'a, 'i> Ctx<'a, 'i> {
             if suspensions.iter().any(|s| s.name == name) {
                 return Err(self.invalid(*node, &ctx, &name, "duplicate suspension name"));
             }
-            let mut ends = [0usize; 2];
-            let mut link_pose = Pose::IDENTITY;
-            for (k, end) in ["parent", "child"].into_iter().enumerate() {
-                let link = self.attr(*node, end, &ctx)?;
-                let Some(&b) = body_of_link.get(link) else {
-                    return Err(self.invalid(
-                        *node,
-                        &ctx,
-                        link,
-                        format!("unknown link as suspension {end}"),
-                    ));
-                };
-                ends[k] = b;
-                if k == 0 {
-                    link_pose = poses[bodies[b].name.as_str()].inverse() * poses[link];
-                }
-            }
-            if ends[0] == ends[1] {
-                return Err(self.invalid(
-                    *node,
-                    &ctx,
-                    &bodies[ends[0]].name,
-                    "parent and child are the same rigid body",
-                ));
-            }
-            let xyz = self.vec3_attr(*node, "xyz", &ctx, None)?;
-            let rpy = self.vec3_attr(*node, "rpy", &ctx, Some(Vector::ZERO))?;
+            let (ends, attachment, rotation) =
+                self.element_frame(*node, &ctx, bodies, body_of_link, poses)?;
             let axes = self.element_axes(*node, &ctx)?;
             suspensions.push(SpringDamper {
                 name,
                 parent: ends[0],
                 child: ends[1],
-                attachment_parent_m: link_pose.transform_point(xyz),
-                axes_parent: link_pose.rotation * rotation_from_rpy(rpy),
+                attachment_parent_m: attachment,
+                axes_parent: rotation,
                 stiffness_n_per_m: Vector::from_array(axes.k),
                 damping_n_s_per_m: Vector::from_array(axes.c),
                 bump_stops: axes.stops,

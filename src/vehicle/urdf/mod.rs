@@ -94,6 +94,7 @@ struct Index<'a, 'i> {
     joints: Vec<Node<'a, 'i>>,
     wheelsets: Vec<Node<'a, 'i>>,
     suspensions: Vec<Node<'a, 'i>>,
+    anti_roll_bars: Vec<Node<'a, 'i>>,
     robot: Node<'a, 'i>,
 }
 

@@ -20,6 +20,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
             joints: Vec::new(),
             wheelsets: Vec::new(),
             suspensions: Vec::new(),
+            anti_roll_bars: Vec::new(),
             robot,
         };
         let mut joint_names: HashMap<String, u32> = HashMap::new();
@@ -56,6 +57,21 @@ impl<'a, 'i> Ctx<'a, 'i> {
                     ],
                 )?;
                 index.wheelsets.push(node);
+            }
+            "anti_roll_bar" => {
+                self.check_attrs(
+                    node,
+                    &[
+                        "name",
+                        "parent",
+                        "child",
+                        "xyz",
+                        "rpy",
+                        "half_span",
+                        "roll_stiffness",
+                    ],
+                )?;
+                index.anti_roll_bars.push(node);
             }
             "suspension" => {
                 self.check_attrs(
