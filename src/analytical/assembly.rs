@@ -123,6 +123,7 @@ pub(super) fn suspension_elements(
             k: s.stiffness_n_per_m,
             c: s.damping_n_s_per_m,
             series: s.series_dampers,
+            friction: s.friction,
             axes,
             parent: Some(s.parent),
             child: s.child,
@@ -214,6 +215,7 @@ pub(super) fn contact_elements(
                 k: Vector::new(0.0, 0.0, kc),
                 c: Vector::new(0.0, 0.0, cc),
                 series: [None; 3],
+                friction: [None; 3],
                 axes: Matrix::IDENTITY,
                 parent: None,
                 child: b,
@@ -358,4 +360,24 @@ pub(super) fn series_axes(
         }
     }
     out
+}
+
+/// Adds the friction elements' stick stiffness `k_t jᵀ j` to `k_full`: the linear model takes
+/// them stuck (their small-amplitude limit), their forces resolved from the static `preloads`.
+pub(super) fn add_friction_stiffness(
+    k_full: &mut DMatrix<f64>,
+    elements: &[LinearElement],
+    preloads: &[Vector],
+) {
+    for e in elements {
+        for (i, spec) in e.friction.iter().enumerate() {
+            if let Some(spec) = spec {
+                let k = spec
+                    .resolve(|el, axis| preloads[el][axis])
+                    .stick_stiffness_n_per_m;
+                let j = e.j.rows(i, 1);
+                *k_full += j.transpose() * j * k;
+            }
+        }
+    }
 }

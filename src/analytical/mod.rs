@@ -177,6 +177,7 @@ struct LinearElement {
     k: Vector,
     c: Vector,
     series: [Option<crate::suspension::SeriesDamper>; 3],
+    friction: [Option<crate::suspension::FrictionSpec>; 3],
     /// Element axes in the world at rest (columns).
     axes: Matrix,
     parent: Option<usize>,
@@ -316,6 +317,7 @@ impl LinearModel {
         }
         let series_axes = assembly::series_axes(&mut k_full, &elements);
         assembly::add_anti_roll_stiffness(&mut k_full, vehicle, &coms);
+        assembly::add_friction_stiffness(&mut k_full, &elements, &preloads);
         let fi = free_of(&part);
         let pi: Vec<usize> = (0..n_full)
             .filter(|&i| part.input_index[i].is_some())

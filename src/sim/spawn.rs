@@ -349,6 +349,10 @@ fn bind_suspension(
                 damping_tables: s.damping_tables.clone(),
                 series_dampers: s.series_dampers,
                 series_states: Default::default(),
+                friction: s
+                    .friction
+                    .map(|f| f.map(|f| f.resolve(|e, axis| preloads[e][axis]))),
+                friction_slip_m: [0.0; 3],
             }
         })
         .collect()

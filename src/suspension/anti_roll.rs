@@ -99,6 +99,8 @@ impl AntiRollElement {
             damping_tables: Default::default(),
             series_dampers: [None; 3],
             series_states: Default::default(),
+            friction: [None; 3],
+            friction_slip_m: [0.0; 3],
         };
         let [l, r] = bar.link_points_parent_m();
         Self {

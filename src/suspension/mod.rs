@@ -29,10 +29,12 @@ use rapier3d_f64::math::{Rotation, Vector};
 
 mod anti_roll;
 mod characteristic;
+mod friction;
 mod series;
 
 pub use anti_roll::{AntiRollBar, AntiRollElement, AntiRollReading};
 pub use characteristic::{BumpStop, Characteristic};
+pub use friction::{Friction, FrictionForce, FrictionSpec, DEFAULT_STICK_LIMIT_M};
 pub use series::{SeriesDamper, SeriesState};
 
 /// A suspension element as described in the vehicle file (plain data).
@@ -63,6 +65,8 @@ pub struct SpringDamper {
     /// Series (Maxwell) dampers along x, y, z: the axis's damper behind a stiffness (its
     /// `damping_n_s_per_m` entry is then 0: the damping is the series damper's).
     pub series_dampers: [Option<SeriesDamper>; 3],
+    /// Friction elements along x, y, z, in parallel with the rest (see [`Friction`]).
+    pub friction: [Option<FrictionSpec>; 3],
     /// 1-based line of the element in its source file (0 when built in code).
     pub line: u32,
 }
@@ -87,6 +91,10 @@ pub struct SuspensionReading {
     /// Force of each axis's series damper branch, on the parent, element axes \[N\] (zero
     /// without one): the Maxwell element's internal state.
     pub series_force_n: Vector,
+    /// Force of each axis's friction element on the parent, element axes \[N\] (zero without).
+    pub friction_force_n: Vector,
+    /// Slip point of each axis's friction element \[m\]: its internal state.
+    pub friction_slip_m: Vector,
 }
 
 /// A spring–damper bound to two rapier bodies.
@@ -124,6 +132,10 @@ pub struct SuspensionElement {
     pub series_dampers: [Option<SeriesDamper>; 3],
     /// Their internal states.
     pub series_states: [SeriesState; 3],
+    /// Friction elements along element axes, their forces resolved.
+    pub friction: [Option<Friction>; 3],
+    /// Their slip points \[m\].
+    pub friction_slip_m: [f64; 3],
 }
 
 impl SuspensionElement {
@@ -176,17 +188,38 @@ impl SuspensionElement {
         let (k_d, table_energy) = self.spring(d);
         let (stop, stop_energy) = self.stops(d);
         let (series, series_energy) = self.series();
-        let f = k_d + stop + self.damper(d_dot) + series - self.preload_n;
+        let (friction, friction_energy) = self.friction(d);
+        let f = k_d + stop + self.damper(d_dot) + series + friction - self.preload_n;
         let reading = SuspensionReading {
             deflection_m: d,
             deflection_rate_m_s: d_dot,
             force_on_parent_n: f,
             force_on_parent_world_n: axes * f,
             point_world_m: p_child,
-            potential_energy_j: table_energy - self.preload_n.dot(d) + stop_energy + series_energy,
+            potential_energy_j: table_energy - self.preload_n.dot(d)
+                + stop_energy
+                + series_energy
+                + friction_energy,
             series_force_n: series,
+            friction_force_n: friction,
+            friction_slip_m: Vector::from_array(self.friction_slip_m),
         };
         (reading, com_p, com_c, axes)
+    }
+
+    /// The friction elements' forces (element axes) at deflection `d`, and their stick
+    /// springs' energy.
+    #[inline]
+    fn friction(&self, d: Vector) -> (Vector, f64) {
+        let mut f = [0.0; 3];
+        let mut e = 0.0;
+        for (i, fr) in self.friction.iter().enumerate() {
+            if let Some(fr) = fr {
+                f[i] = fr.force(d[i], self.friction_slip_m[i]);
+                e += fr.energy_j(f[i]);
+            }
+        }
+        (Vector::from_array(f), e)
     }
 
     /// The series dampers' branch forces (element axes) and stored energy.
@@ -291,6 +324,12 @@ impl SuspensionElement {
             reading.series_force_n += change;
             reading.potential_energy_j += stored - stored_before;
         }
+        for (i, fr) in self.friction.iter().enumerate() {
+            if let Some(fr) = fr {
+                self.friction_slip_m[i] =
+                    fr.slip_after(reading.deflection_m[i], self.friction_slip_m[i]);
+            }
+        }
         self.push_force(
             bodies,
             reading.force_on_parent_world_n,
@@ -333,6 +372,8 @@ mod tests {
             damping_tables: [None, None, Some(t)],
             series_dampers: [None; 3],
             series_states: Default::default(),
+            friction: [None; 3],
+            friction_slip_m: [0.0; 3],
         };
         let f = e.damper(Vector::new(0.2, 0.0, 0.2));
         // x linear, z on the table: 1000 + 1e3 · 0.1

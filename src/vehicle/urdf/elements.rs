@@ -6,7 +6,9 @@ use std::collections::HashMap;
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 
 use super::{quoted, rotation_from_rpy, Ctx, Index};
-use crate::suspension::{AntiRollBar, BumpStop, Characteristic, SeriesDamper, SpringDamper};
+use crate::suspension::{
+    AntiRollBar, BumpStop, Characteristic, FrictionForce, FrictionSpec, SeriesDamper, SpringDamper,
+};
 use crate::vehicle::{BodyModel, VehicleError};
 
 /// What a `<rail:suspension>` gives along its three axes.
@@ -18,6 +20,7 @@ struct ElementAxes {
     tables: [Option<Characteristic>; 3],
     dtables: [Option<Characteristic>; 3],
     series: [Option<SeriesDamper>; 3],
+    friction: [Option<FrictionSpec>; 3],
 }
 
 impl<'a, 'i> Ctx<'a, 'i> {
@@ -46,7 +49,12 @@ impl<'a, 'i> Ctx<'a, 'i> {
     }
 
     /// A `<rail:suspension>`'s stiffness, damping, stops and characteristics along x, y, z.
-    fn element_axes(&self, node: roxmltree::Node, ctx: &str) -> Result<ElementAxes, VehicleError> {
+    fn element_axes(
+        &self,
+        node: roxmltree::Node,
+        ctx: &str,
+        names: &[&str],
+    ) -> Result<ElementAxes, VehicleError> {
         let mut a = ElementAxes::default();
         for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
             a.tables[i] =
@@ -66,6 +74,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
             if a.series[i].is_some() {
                 a.c[i] = 0.0; // the damping is the series damper's
             }
+            a.friction[i] = self.friction_spec(node, axis, names, ctx)?;
         }
         Ok(a)
     }
@@ -96,6 +105,68 @@ impl<'a, 'i> Ctx<'a, 'i> {
         Ok(Some(SeriesDamper {
             stiffness_n_per_m: k,
             damping_n_s_per_m: a.c[i],
+        }))
+    }
+
+    /// A `<rail:suspension>`'s friction element along `axis`: `friction_<axis>` [N], or
+    /// `mu_<axis>` with `normal_<axis>="element:axis"` (μ times that element's static preload
+    /// along that axis), and optionally `kstick_<axis>` [N/m].
+    fn friction_spec(
+        &self,
+        node: roxmltree::Node,
+        axis: &str,
+        names: &[&str],
+        ctx: &str,
+    ) -> Result<Option<FrictionSpec>, VehicleError> {
+        let (given, mu, normal, stick) = (
+            format!("friction_{axis}"),
+            format!("mu_{axis}"),
+            format!("normal_{axis}"),
+            format!("kstick_{axis}"),
+        );
+        let has = |a: &str| node.has_attribute(a);
+        let force = match (has(&given), has(&mu), has(&normal)) {
+            (false, false, false) => {
+                if has(&stick) {
+                    return Err(self.invalid(node, ctx, axis, format!("`{stick}` without a friction force: give `{given}` or `{mu}` and `{normal}`")));
+                }
+                return Ok(None);
+            }
+            (true, false, false) => {
+                FrictionForce::Given(self.nonneg_attr(node, &given, ctx, None)?)
+            }
+            (false, true, true) => {
+                let text = self.attr(node, &normal, ctx)?;
+                let bad = |why: &str| self.invalid(node, ctx, text, format!("`{normal}`: {why}"));
+                let (name, ax) = text
+                    .split_once(':')
+                    .ok_or_else(|| bad("give element:axis, e.g. primary_1_left:z"))?;
+                let element = names
+                    .iter()
+                    .position(|n| *n == name)
+                    .ok_or_else(|| bad("no rail:suspension of that name"))?;
+                let axis = ["x", "y", "z"]
+                    .iter()
+                    .position(|a| *a == ax)
+                    .ok_or_else(|| bad("the axis must be x, y or z"))?;
+                FrictionForce::FromPreload {
+                    mu: self.nonneg_attr(node, &mu, ctx, None)?,
+                    element,
+                    axis,
+                }
+            }
+            _ => {
+                return Err(self.invalid(node, ctx, axis, format!("a friction element needs `{given}` [N], or `{mu}` and `{normal}` (element:axis), not both")));
+            }
+        };
+        let stick_stiffness_n_per_m = if has(&stick) {
+            Some(self.positive_attr(node, &stick, ctx)?)
+        } else {
+            None
+        };
+        Ok(Some(FrictionSpec {
+            force,
+            stick_stiffness_n_per_m,
         }))
     }
 
@@ -218,6 +289,11 @@ impl<'a, 'i> Ctx<'a, 'i> {
         poses: &HashMap<&str, Pose>,
     ) -> Result<Vec<SpringDamper>, VehicleError> {
         let mut suspensions: Vec<SpringDamper> = Vec::new();
+        let names: Vec<&str> = index
+            .suspensions
+            .iter()
+            .map(|n| n.attribute("name").unwrap_or(""))
+            .collect();
         for node in &index.suspensions {
             let name = self.attr(*node, "name", "")?.to_string();
             let ctx = quoted("suspension", &name);
@@ -226,7 +302,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
             }
             let (ends, attachment, rotation) =
                 self.element_frame(*node, &ctx, bodies, body_of_link, poses)?;
-            let axes = self.element_axes(*node, &ctx)?;
+            let axes = self.element_axes(*node, &ctx, &names)?;
             suspensions.push(SpringDamper {
                 name,
                 parent: ends[0],
@@ -239,6 +315,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 stiffness_tables: axes.tables,
                 damping_tables: axes.dtables,
                 series_dampers: axes.series,
+                friction: axes.friction,
                 line: self.line(*node),
             });
         }

@@ -103,6 +103,18 @@ impl<'a, 'i> Ctx<'a, 'i> {
                         "kseries_x",
                         "kseries_y",
                         "kseries_z",
+                        "friction_x",
+                        "friction_y",
+                        "friction_z",
+                        "mu_x",
+                        "mu_y",
+                        "mu_z",
+                        "normal_x",
+                        "normal_y",
+                        "normal_z",
+                        "kstick_x",
+                        "kstick_y",
+                        "kstick_z",
                     ],
                 )?;
                 index.suspensions.push(node);
