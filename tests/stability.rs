@@ -360,3 +360,71 @@ fn a_series_damper_adds_its_stroke_to_the_linear_model_as_the_closed_form_cubic_
         "{msg}"
     );
 }
+
+/// Linear critical speed of a vehicle on 60E1 1:40 (each wheelset linearised at its static
+/// load).
+fn linear_critical_kmh(vehicle: &VehicleModel) -> f64 {
+    let pair = WheelsetOnRails::standard(0.46, ContactModel::new(ContactMaterial::default()))
+        .expect("pair");
+    let lin = rapier_rail::analytical::running::linearise_vehicle(
+        vehicle,
+        &pair.rails[0],
+        rapier_rail::STANDARD_GAUGE_M,
+        &pair.model,
+        &Default::default(),
+    )
+    .expect("linearises");
+    stability::linear_critical_speed(
+        vehicle,
+        &LinearModelOptions::default(),
+        &lin,
+        &SpeedScan::default(),
+    )
+    .expect("scan")
+    .critical_speed_m_s
+    .expect("a critical speed")
+        * 3.6
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn the_benchmark_coachs_yaw_dampers_raise_its_critical_speed_and_it_hunts_below_it_nonlinearly() {
+    use rapier_rail::app::stability::{nonlinear_critical_speed, NonlinearOptions};
+    let path = repo("urdf/mbench_coach.urdf");
+    let vehicle = VehicleModel::from_urdf_file(&path).expect("loads");
+    assert_eq!(vehicle.anti_roll_bars.len(), 2);
+    let yaw: Vec<usize> = (0..vehicle.suspensions.len())
+        .filter(|&i| vehicle.suspensions[i].name.starts_with("yaw_damper"))
+        .collect();
+    assert_eq!(yaw.len(), 4);
+    assert!(yaw
+        .iter()
+        .all(|&i| vehicle.suspensions[i].series_dampers[0].is_some()));
+    // statics: the weight shared equally by the eight wheels
+    let model = LinearModel::new(&vehicle, &LinearModelOptions::default()).expect("model");
+    let weight = vehicle.total_mass_kg() * rapier_rail::STANDARD_GRAVITY_M_S2;
+    for (l, r) in &model.static_wheel_loads_n {
+        assert!((l / (weight / 8.0) - 1.0).abs() < 1e-9 && (r - l).abs() < 1e-6);
+    }
+    let with = linear_critical_kmh(&vehicle);
+    let mut without = vehicle.clone();
+    let mut k = 0;
+    without.suspensions.retain(|_| {
+        k += 1;
+        !yaw.contains(&(k - 1))
+    });
+    let bare = linear_critical_kmh(&without);
+    let nonlinear = nonlinear_critical_speed(&path, &NonlinearOptions::default())
+        .expect("runs")
+        .critical_speed_m_s
+        .expect("hunts below 600 km/h")
+        * 3.6;
+    eprintln!(
+        "benchmark coach: linear {with:.1} km/h ({bare:.1} without yaw dampers), nonlinear {nonlinear:.1} km/h"
+    );
+    assert!(with > 1.5 * bare, "{with} vs {bare}");
+    assert!(
+        nonlinear < with && nonlinear > 0.4 * with,
+        "{nonlinear} vs {with}"
+    );
+}

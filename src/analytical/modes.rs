@@ -43,7 +43,12 @@ struct Root {
     /// Share of kinetic energy in the running gear's lateral plane (wheelsets' and bogies'
     /// lateral and yaw motion).
     gear: f64,
+    /// Share of the series dampers' strokes in the eigenvector's displacement part.
+    stroke_share: f64,
 }
+
+/// Label of a first-order root that is mostly the series dampers' strokes relaxing.
+pub const STROKE: &str = "series damper stroke (first order)";
 
 /// Prefix of the hunting mode's label (see [`compute`]).
 pub const HUNTING: &str = "hunting";
@@ -83,13 +88,17 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
         if lambda.im < -1e-9 * scale {
             continue; // the conjugate carries the mode
         }
-        let x = eigenvector(&a, *lambda);
-        let x = x.rows(0, n).into_owned();
+        let full = eigenvector(&a, *lambda);
+        let x = full.rows(0, n).into_owned();
         let (label, share) = label(model, &x);
+        // the series dampers' strokes' share of the displacement part (all in m or rad)
+        let stroke = full.rows(2 * n, nz).norm_squared();
+        let stroke_share = stroke / (stroke + x.norm_squared()).max(f64::MIN_POSITIVE);
         roots.push(Root {
             lambda: *lambda,
             label,
             share,
+            stroke_share,
             gear: running_gear_share(model, &x),
         });
     }
@@ -101,7 +110,19 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
     let mut modes = Vec::new();
     let mut reals: Vec<Root> = Vec::new();
     for r in roots {
-        if is_real(&r) {
+        if is_real(&r) && r.stroke_share > 0.5 {
+            // a damper's stroke relaxing behind its bushes: first order, not paired
+            let rate = -r.lambda.re;
+            modes.push(Mode {
+                frequency_hz: rate.abs() / (2.0 * std::f64::consts::PI),
+                damping_ratio: 1.0,
+                damped_frequency_hz: 0.0,
+                label: STROKE.to_string(),
+                energy_share: r.stroke_share,
+                eigenvalue_re: r.lambda.re,
+                eigenvalue_im: 0.0,
+            });
+        } else if is_real(&r) {
             reals.push(r);
         } else {
             let w = r.lambda.norm();
