@@ -528,3 +528,48 @@ fn modes_at_a_speed_name_the_hunting_mode_and_critical_speed_has_the_contract_fi
     assert!(!ok && err.contains("--conicity"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn statics_under_a_payload_closes_the_bump_stops_as_the_closed_form_says() {
+    // vertical stops on the four secondary springs: 30 mm of play, then 5 MN/m; 200 kN more
+    // on the carbody
+    let text = std::fs::read_to_string(common::repo("urdf/coach.urdf")).unwrap();
+    let stops = text.replace(
+        "kz=\"1.48e5\" cx=\"3.43e5\"",
+        "kz=\"1.48e5\" stop_z=\"0.03\" kstop_z=\"5e6\" cx=\"3.43e5\"",
+    );
+    let path = std::env::temp_dir().join(format!("rr_statics_stops_{}.urdf", std::process::id()));
+    std::fs::write(&path, stops).unwrap();
+    let p = path.to_str().unwrap();
+    let (ok, out, err) = run(&["statics", p, "--load", "carbody:0,0,-2e5", "--json"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (extra, k, c, ks) = (2e5, 1.48e5, 0.03, 5e6);
+    // four springs in parallel: 4 k d = F up to the play, then 4 (k + ks) beyond it
+    let expected = c + (extra - 4.0 * k * c) / (4.0 * (k + ks));
+    for e in json["elements"].as_array().unwrap() {
+        if e["name"].as_str().unwrap().starts_with("secondary") {
+            let d = -e["deflection_m"][2].as_f64().unwrap();
+            assert!((d / expected - 1.0).abs() < 1e-6, "{d} vs {expected}");
+            // the stop carries its share: k_s (d − c)
+            let stop = e["stop_force_n"][2].as_f64().unwrap().abs();
+            assert!((stop / (ks * (expected - c)) - 1.0).abs() < 1e-5, "{stop}");
+        }
+    }
+    let loads: f64 = json["wheel_loads_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|w| w.as_array().unwrap().iter().map(|q| q.as_f64().unwrap()))
+        .sum();
+    let weight = json["weight_n"].as_f64().unwrap();
+    assert!(((loads - weight) / extra - 1.0).abs() < 1e-6, "{loads}");
+    assert!(json["iterations"].as_u64().unwrap() > 0);
+    assert!(json["residual_n"].as_f64().unwrap() < 1e-3);
+    // a bad load names the option, an unknown body the body
+    let (ok, _, err) = run(&["statics", p, "--load", "carbody:1,2"]);
+    assert!(!ok && err.contains("--load"), "{err}");
+    let (ok, _, err) = run(&["statics", p, "--load", "roof:0,0,-1"]);
+    assert!(!ok && err.contains("roof"), "{err}");
+    let _ = std::fs::remove_file(&path);
+}

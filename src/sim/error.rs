@@ -38,6 +38,16 @@ pub enum SimError {
     /// run stops here; what was recorded up to now is valid.
     #[error("{0}")]
     Derailed(Box<Derailed>),
+    /// The nonlinear static solve did not converge.
+    #[error("vehicle `{vehicle}`: no static equilibrium found: the residual is still {residual_n:.3e} N after {iterations} Newton iterations (a load beyond what the suspension can carry, or a body held by nothing?)")]
+    NoStaticEquilibrium {
+        /// Vehicle name.
+        vehicle: String,
+        /// Largest residual force or moment [N, N·m].
+        residual_n: f64,
+        /// Iterations made.
+        iterations: usize,
+    },
     /// A handle that is not in this system.
     #[error("no vehicle with handle {0:?}")]
     NoSuchVehicle(VehicleHandle),

@@ -95,6 +95,8 @@ pub struct SuspensionReading {
     pub friction_force_n: Vector,
     /// Slip point of each axis's friction element \[m\]: its internal state.
     pub friction_slip_m: Vector,
+    /// Force of the bump stops on the parent, element axes \[N\] (zero while they are open).
+    pub stop_force_n: Vector,
 }
 
 /// A spring–damper bound to two rapier bodies.
@@ -203,6 +205,7 @@ impl SuspensionElement {
             series_force_n: series,
             friction_force_n: friction,
             friction_slip_m: Vector::from_array(self.friction_slip_m),
+            stop_force_n: stop,
         };
         (reading, com_p, com_c, axes)
     }

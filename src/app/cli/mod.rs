@@ -159,6 +159,10 @@ pub enum Command {
     Statics {
         /// Vehicle URDF file.
         urdf: PathBuf,
+        /// An extra static force on a body's centre of mass, `BODY:FX,FY,FZ` [N] in the
+        /// track frame (z up: a payload is negative), repeatable.
+        #[arg(long, value_name = "BODY:FX,FY,FZ", allow_hyphen_values = true)]
+        load: Vec<String>,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -296,7 +300,13 @@ fn execute(cli: Cli) -> CliResult {
     match command {
         Command::Contact { args, json } => contact::contact(&args, Format::from_flag(json)),
         Command::Climb { args, json } => climb::climb(&args, Format::from_flag(json)),
-        Command::Statics { urdf, json } => statics::statics(&urdf, Format::from_flag(json)),
+        Command::Statics { urdf, load, json } => {
+            let loads = load
+                .iter()
+                .map(|l| statics::parse_load(l))
+                .collect::<Result<Vec<_>, _>>()?;
+            statics::statics(&urdf, &loads, Format::from_flag(json))
+        }
         Command::Pressure {
             args,
             grid,

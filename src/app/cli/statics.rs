@@ -1,13 +1,14 @@
 //! `rapier-rail statics`: the static equilibrium a simulation starts from — every wheel's
-//! load, every suspension element's deflection and force, every body's pose.
+//! load, every suspension element's deflection and force, every body's pose — optionally under
+//! extra static loads (a payload), every nonlinear element at its operating point.
 
 use std::path::Path;
 
 use rapier3d_f64::math::glamx::EulerRot;
+use rapier3d_f64::math::Vector;
 
 use super::{CliResult, Format};
-use crate::sim::{RailWorld, VehiclePlacement};
-use crate::track::Level;
+use crate::sim::{static_equilibrium, StaticLoad};
 use crate::vehicle::VehicleModel;
 
 /// One suspension element at the static equilibrium.
@@ -18,9 +19,23 @@ pub struct ElementOutput {
     /// Deflection in element axes \[m\] (zero when the vehicle starts preloaded: the springs
     /// carry their preloads at the rest geometry).
     pub deflection_m: [f64; 3],
-    /// Force on the parent body in element axes \[N\] (a vertical spring carrying the body
-    /// above it reads positive z).
+    /// Force on the parent body in element axes \[N\] (positive z pushes the parent up: a
+    /// primary spring under its bogie reads positive, a secondary spring on its bogie
+    /// negative).
     pub force_n: [f64; 3],
+    /// The part of it the bump stops carry \[N\] (zero while they are open).
+    pub stop_force_n: [f64; 3],
+}
+
+/// One anti-roll bar at the static equilibrium.
+#[derive(Debug, serde::Serialize)]
+pub struct AntiRollOutput {
+    /// Element name.
+    pub name: String,
+    /// Twist \[rad\].
+    pub torsion_rad: f64,
+    /// Torque \[N·m\].
+    pub torque_nm: f64,
 }
 
 /// One body at the static equilibrium.
@@ -46,54 +61,79 @@ pub struct StaticsOutput {
     pub bodies: Vec<BodyOutput>,
     /// The vehicle's weight \[N\].
     pub weight_n: f64,
+    /// Every anti-roll bar, in the vehicle file's order.
+    pub anti_roll_bars: Vec<AntiRollOutput>,
+    /// Newton iterations of the nonlinear solve (0: the preloaded rest geometry).
+    pub iterations: usize,
+    /// Largest residual force or moment at the end [N, N·m].
+    pub residual_n: f64,
 }
 
-/// `rapier-rail statics`: the vehicle placed on level rigid track in the preloaded static
-/// equilibrium the simulation starts from, its contact and suspension evaluated once.
-pub fn statics(urdf: &Path, format: Format) -> CliResult {
+/// Parses `--load BODY:FX,FY,FZ` (track frame, N).
+pub fn parse_load(text: &str) -> Result<StaticLoad, String> {
+    let bad =
+        || format!("invalid --load `{text}`: give BODY:FX,FY,FZ in newtons, e.g. carbody:0,0,-2e5");
+    let (body, f) = text.split_once(':').ok_or_else(bad)?;
+    let v: Vec<f64> = f
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok(StaticLoad {
+            body: body.to_string(),
+            force_n: Vector::new(*x, *y, *z),
+        }),
+        _ => Err(bad()),
+    }
+}
+
+/// `rapier-rail statics`: the vehicle on level rigid track in its static equilibrium under
+/// gravity and `loads` (see [`crate::sim::statics`]).
+pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
     let vehicle = VehicleModel::from_urdf_file(urdf)?;
-    let mut world = RailWorld::new(Level, 1e-4)?;
-    let h = world.add_vehicle(&vehicle, VehiclePlacement::at_m(0.0).without_colliders())?;
-    // one force pass: the contact and the suspension evaluated at the starting pose
-    let params = world.physics.integration_parameters;
-    world.rail.before_step(&mut world.physics.bodies, &params)?;
-    let wheel_loads_n = world.rail.wheel_loads_n(h)?;
-    let veh = world
-        .rail
-        .vehicle(h)
-        .ok_or("the vehicle was not inserted")?;
-    let bodies = &world.physics.bodies;
-    let elements = veh
-        .suspension()
+    let eq = static_equilibrium(&vehicle, loads)?;
+    let elements = vehicle
+        .suspensions
         .iter()
-        .filter_map(|e| {
-            let r = e.evaluate(bodies)?;
-            Some(ElementOutput {
-                name: vehicle.suspensions[e.model_index].name.clone(),
-                deflection_m: r.deflection_m.to_array(),
-                force_n: r.force_on_parent_n.to_array(),
-            })
+        .zip(&eq.elements)
+        .map(|(s, r)| ElementOutput {
+            name: s.name.clone(),
+            deflection_m: r.deflection_m.to_array(),
+            force_n: r.force_on_parent_n.to_array(),
+            stop_force_n: r.stop_force_n.to_array(),
+        })
+        .collect();
+    let anti_roll_bars = vehicle
+        .anti_roll_bars
+        .iter()
+        .zip(&eq.anti_roll_bars)
+        .map(|(b, r)| AntiRollOutput {
+            name: b.name.clone(),
+            torsion_rad: r.torsion_rad,
+            torque_nm: r.torque_nm,
         })
         .collect();
     let bodies = vehicle
         .bodies
         .iter()
-        .zip(veh.bodies())
-        .filter_map(|(b, &hb)| {
-            let p = bodies.get(hb)?.position();
+        .zip(&eq.poses)
+        .map(|(b, p)| {
             let (yaw, pitch, roll) = p.rotation.to_euler(EulerRot::ZYX);
-            Some(BodyOutput {
+            BodyOutput {
                 name: b.name.clone(),
                 position_m: p.translation.to_array(),
                 rpy_rad: [roll, pitch, yaw],
-            })
+            }
         })
         .collect();
     let out = StaticsOutput {
-        wheel_loads_n,
+        wheel_loads_n: eq.wheel_loads_n,
         elements,
         bodies,
         weight_n: vehicle.total_mass_kg() * crate::STANDARD_GRAVITY_M_S2,
+        anti_roll_bars,
+        iterations: eq.iterations,
+        residual_n: eq.residual_n,
     };
     if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&out)?);
@@ -118,6 +158,14 @@ pub fn statics(urdf: &Path, format: Format) -> CliResult {
             e.force_n[0],
             e.force_n[1],
             e.force_n[2]
+        ));
+    }
+    for b in &out.anti_roll_bars {
+        t.push_str(&format!(
+            "  {:<24} torsion {:.3} mrad, torque {:.0} N·m\n",
+            b.name,
+            b.torsion_rad * 1e3,
+            b.torque_nm
         ));
     }
     Ok(t.trim_end().to_string())
