@@ -435,3 +435,56 @@ fn flange_climb_scenario_derails_and_writes_a_flagged_summary() {
         assert!((q / n - 1.0).abs() < 0.1, "Y/Q {q} against Nadal {n}");
     }
 }
+
+#[test]
+fn the_benchmark_coach_writes_its_elements_through_a_curve() {
+    let dir = scratch("elements");
+    let out = dir.join("out");
+    let text = format!(
+        "name = \"elements\"\nvehicle = {:?}\ntrack = {:?}\nrails = \"rigid\"\nspeed_kmh = 100.0\n\
+         start_m = 20.0\ndistance_m = 160.0\ndt_s = 2.5e-4\n[output]\nsample_interval_s = 5e-3\n\
+         plots = false\nelements = true\n",
+        common::repo("urdf/mbench_coach.urdf").display().to_string(),
+        common::repo("tracks/curve_r400.toml").display().to_string(),
+    );
+    let file = dir.join("elements.toml");
+    std::fs::write(&file, text).unwrap();
+    let (ok, err) = simulate(&file, &out, &[]);
+    assert!(ok, "{err}");
+    let summary = read_json(&out.join("summary.json"));
+    let elements = summary["elements"].as_array().unwrap();
+    assert_eq!(elements.len(), 16);
+    let bars = summary["anti_roll_bars"].as_array().unwrap();
+    assert_eq!(bars.len(), 2);
+    let csv = std::fs::read_to_string(out.join("elements.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    let (fx, series) = (
+        col("yaw_damper_front_left_fx_n"),
+        col("yaw_damper_front_left_series_fx_n"),
+    );
+    let torsion = col("anti_roll_front_torsion_rad");
+    let mut max_torsion = 0.0f64;
+    let mut rows = 0;
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(v.iter().all(|x| x.is_finite()));
+        // the yaw damper has no spring of its own: its force is its branch's
+        assert!((v[fx] - v[series]).abs() <= 1e-9 * v[fx].abs().max(1.0));
+        max_torsion = max_torsion.max(v[torsion].abs());
+        rows += 1;
+    }
+    assert!(rows > 100, "{rows}");
+    // the bar twists in the curve (cant deficiency rolls the carbody) and the summary's maximum
+    // over every step covers the samples' one
+    let summary_torsion = bars[0]["max_abs_torsion_rad"].as_f64().unwrap();
+    assert!(max_torsion > 1e-4, "{max_torsion}");
+    assert!(summary_torsion >= max_torsion && summary_torsion < 1.2 * max_torsion);
+    let _ = std::fs::remove_dir_all(&dir);
+}

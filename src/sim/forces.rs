@@ -98,8 +98,11 @@ impl RailSystem {
                     veh.readings.push(r);
                 }
             }
+            veh.anti_roll_readings.clear();
             for bar in &veh.anti_roll {
-                bar.apply(bodies);
+                if let Some(r) = bar.apply(bodies) {
+                    veh.anti_roll_readings.push(r);
+                }
             }
             for w in &mut veh.contact_wheelsets {
                 w.apply(

@@ -180,6 +180,7 @@ impl RailSystem {
             station_m: x0,
             placement,
             readings: Vec::new(),
+            anti_roll_readings: Vec::new(),
         };
         for (i, b) in model.bodies.iter().enumerate() {
             let frame = self.track.frame(x0 + b.pose.translation.x);

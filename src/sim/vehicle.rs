@@ -4,7 +4,7 @@
 use rapier3d_f64::dynamics::RigidBodyHandle;
 
 use super::{ContactWheelset, PrescribedWheelset, VehiclePlacement};
-use crate::suspension::{AntiRollElement, SuspensionElement, SuspensionReading};
+use crate::suspension::{AntiRollElement, AntiRollReading, SuspensionElement, SuspensionReading};
 use crate::vehicle::VehicleModel;
 
 /// Handle of a vehicle in a [`RailSystem`](super::RailSystem), returned by
@@ -31,6 +31,7 @@ pub struct VehicleInstance {
     pub(crate) station_m: f64,
     pub(crate) placement: VehiclePlacement,
     pub(crate) readings: Vec<SuspensionReading>,
+    pub(crate) anti_roll_readings: Vec<AntiRollReading>,
 }
 
 impl VehicleInstance {
@@ -63,6 +64,12 @@ impl VehicleInstance {
     /// [`RailSystem::before_step`](super::RailSystem::before_step), same order.
     pub fn readings(&self) -> &[SuspensionReading] {
         &self.readings
+    }
+
+    /// Readings of the anti-roll bars at the last
+    /// [`RailSystem::before_step`](super::RailSystem::before_step), same order.
+    pub fn anti_roll_readings(&self) -> &[AntiRollReading] {
+        &self.anti_roll_readings
     }
 
     /// Wheelsets on the contact ([`Guidance::Contact`](super::Guidance::Contact)).

@@ -16,12 +16,14 @@
 //!   Nadal's limit `(tan γ − μ) / (1 + μ tan γ)` at the largest contact angle γ of the wheel's
 //!   patches; wheel unloading `ΔQ/Q = (Q₀ − Q)/Q₀` against the static wheel load Q₀.
 
+mod elements;
 pub mod plot;
 mod sample;
 mod stats;
 mod wheels_csv;
 
 pub use crate::contact::geometry::RailKind;
+pub use elements::{AntiRollSummary, ElementRecorder, ElementSummary};
 pub use sample::{PatchSample, WearModel, WheelSample};
 pub use stats::{SignalStats, SlidingMean, Stats, Summary, WheelStats, WheelSummary};
 pub use wheels_csv::{CsvWriter, CSV_PATCHES};

@@ -331,6 +331,12 @@ pub struct Summary {
     /// run up to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub derailed: Option<Derailed>,
+    /// Every suspension element: its largest deflection and force over the run.
+    #[serde(default)]
+    pub elements: Vec<super::ElementSummary>,
+    /// Every anti-roll bar: its largest twist and torque over the run.
+    #[serde(default)]
+    pub anti_roll_bars: Vec<super::AntiRollSummary>,
 }
 
 #[cfg(test)]

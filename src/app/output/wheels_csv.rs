@@ -165,20 +165,28 @@ impl CsvWriter {
 
     /// Flushes and renames the file into place.
     pub fn finish(self) -> Result<(), OutputError> {
-        let tmp = self.tmp.clone();
-        let inner = self
-            .writer
-            .into_inner()
-            .map_err(|e| csv_err(&tmp, e.into_error().into()))?;
-        let f = inner
-            .into_inner()
-            .map_err(|e| io_err(&tmp)(e.into_error()))?;
-        f.sync_all().map_err(io_err(&tmp))?;
-        std::fs::rename(&tmp, &self.path).map_err(io_err(&self.path))
+        close_csv(self.writer, &self.tmp, &self.path)
     }
 }
 
-fn csv_err(path: &Path, e: csv::Error) -> OutputError {
+/// Flushes and syncs a CSV written to `tmp` and renames it to `path`.
+pub(super) fn close_csv(
+    writer: csv::Writer<BufWriter<File>>,
+    tmp: &Path,
+    path: &Path,
+) -> Result<(), OutputError> {
+    let inner = writer
+        .into_inner()
+        .map_err(|e| csv_err(tmp, e.into_error().into()))?;
+    let f = inner
+        .into_inner()
+        .map_err(|e| io_err(tmp)(e.into_error()))?;
+    f.sync_all().map_err(io_err(tmp))?;
+    std::fs::rename(tmp, path).map_err(io_err(path))
+}
+
+/// A CSV error as an output error naming the file.
+pub(super) fn csv_err(path: &Path, e: csv::Error) -> OutputError {
     OutputError::Io {
         file: path.display().to_string(),
         source: std::io::Error::other(e.to_string()),

@@ -8,7 +8,8 @@ use std::time::Instant;
 use super::{Progress, RailsChoice, Scenario, ScenarioError, Tangential};
 use crate::app::output::plot::{line_chart, Series};
 use crate::app::output::{
-    write_atomic, CsvWriter, OutputError, Summary, WearModel, WheelSample, WheelStats, WheelSummary,
+    write_atomic, CsvWriter, ElementRecorder, OutputError, Summary, WearModel, WheelSample,
+    WheelStats, WheelSummary,
 };
 use crate::contact::geometry::Side;
 use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
@@ -29,6 +30,8 @@ struct Recorder {
     names: Vec<String>,
     stats: Vec<[WheelStats; 2]>,
     csv: CsvWriter,
+    /// The force elements' maxima and `elements.csv`.
+    elements: ElementRecorder,
     /// Steps between two samples.
     every: u64,
     plot_wheelset: usize,
@@ -75,6 +78,13 @@ impl Recorder {
             return;
         }
         let sample = self.step % self.every == 0;
+        if let Err(e) = self.elements.observe(
+            v.readings(),
+            v.anti_roll_readings(),
+            sample.then(|| (w.time_s(), dist)),
+        ) {
+            self.result = Err(e.into());
+        }
         for (j, &i) in self.order.iter().enumerate() {
             let ws = &v.contact_wheelsets()[i];
             for (k, side) in Side::BOTH.into_iter().enumerate() {
@@ -244,6 +254,7 @@ impl Scenario {
         let wheels = rec.wheel_summaries();
         let Recorder {
             csv,
+            elements,
             plot,
             step,
             names,
@@ -253,6 +264,7 @@ impl Scenario {
             ..
         } = rec;
         csv.finish()?;
+        let (element_maxima, bar_maxima) = elements.finish()?;
         let summary = Summary {
             scenario: self.name.clone(),
             realtime_factor: simulated_s / wall_s.max(1e-9),
@@ -268,6 +280,8 @@ impl Scenario {
                 Some(SimError::Derailed(d)) => Some((**d).clone()),
                 _ => None,
             },
+            elements: element_maxima,
+            anti_roll_bars: bar_maxima,
         };
         if s.output.plots {
             self.plots(out_dir, &names[plot_wheelset], &plot)?;
@@ -346,6 +360,13 @@ impl Scenario {
             stats: vec![Default::default(); names.len()],
             names,
             csv: CsvWriter::create(&out_dir.join("wheels.csv"))?,
+            elements: ElementRecorder::new(
+                &self.vehicle,
+                s.output
+                    .elements
+                    .then(|| out_dir.join("elements.csv"))
+                    .as_deref(),
+            )?,
             every: ((s.output.sample_interval_s / s.dt_s).round() as u64).max(1),
             plot_wheelset: s.output.plot_wheelset - 1,
             plot: [Vec::new(), Vec::new()],

@@ -47,6 +47,10 @@ pub struct OutputSpec {
     /// Distance run before the statistics and the records start \[m\] (default 0).
     #[serde(default)]
     pub record_from_m: f64,
+    /// Write `elements.csv`: every force element's deflection, force and internal state at
+    /// every sample (default false; their maxima are always in `summary.json`).
+    #[serde(default)]
+    pub elements: bool,
 }
 
 fn default_sample() -> f64 {
@@ -66,6 +70,7 @@ impl Default for OutputSpec {
             plots: true,
             plot_wheelset: 1,
             record_from_m: 0.0,
+            elements: false,
         }
     }
 }
