@@ -523,6 +523,25 @@ fn modes_at_a_speed_name_the_hunting_mode_and_critical_speed_has_the_contract_fi
     assert!(csv.starts_with("speed_kmh,zeta_1,frequency_hz_1,label_1"));
     assert!(csv.lines().count() > 100);
     assert!(dir.join("critical_speed.png").exists());
+    // with the simulations, below the coach's critical speeds: stable, both null, the runs
+    // written
+    let (ok, out, err) = run(&[
+        "critical-speed",
+        urdf,
+        "--to-kmh",
+        "150",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(json["linear_critical_speed_kmh"].is_null());
+    assert!(json["nonlinear_critical_speed_kmh"].is_null());
+    assert_eq!(json["nonlinear"]["runs"].as_array().unwrap().len(), 2);
+    let runs = std::fs::read_to_string(dir.join("nonlinear_runs.csv")).unwrap();
+    assert!(runs.starts_with("speed_kmh,peak_m,final_amplitude_m,stable"));
+    assert!(dir.join("nonlinear_runs.png").exists());
     // bad values name the option
     let (ok, _, err) = run(&["critical-speed", urdf, "--conicity", "-1", "--linear-only"]);
     assert!(!ok && err.contains("--conicity"), "{err}");

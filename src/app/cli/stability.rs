@@ -133,6 +133,10 @@ pub fn critical_speed(req: &CriticalSpeedRequest<'_>, format: Format) -> CliResu
     } else {
         None
     };
+    let mut files = files;
+    if let Some(n) = &nonlinear {
+        files.extend(write_nonlinear(&req.out, n)?);
+    }
     let out = CriticalSpeedOutput {
         linear_critical_speed_kmh: linear.critical_speed_m_s.map(|v| v * 3.6),
         hunting_frequency_hz: linear.frequency_hz,
@@ -175,6 +179,45 @@ fn method_text(nonlinear: bool) -> String {
         m.push_str(&format!("; nonlinear: {}", crate::app::stability::METHOD));
     }
     m
+}
+
+/// Writes `nonlinear_runs.csv` (speed, the leading wheelset's peak lateral displacement after
+/// the pulse, its amplitude in the last second, stable or not) and `nonlinear_runs.png` (the
+/// last second's amplitude against speed: where the limit cycle appears) into `dir`.
+fn write_nonlinear(
+    dir: &Path,
+    n: &NonlinearCriticalSpeed,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let mut runs: Vec<_> = n.runs.iter().collect();
+    runs.sort_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
+    let mut csv = String::from("speed_kmh,peak_m,final_amplitude_m,stable\n");
+    for r in &runs {
+        csv.push_str(&format!(
+            "{},{},{},{}\n",
+            r.speed_m_s * 3.6,
+            r.peak_m,
+            r.final_amplitude_m,
+            r.stable
+        ));
+    }
+    let csv_path = dir.join("nonlinear_runs.csv");
+    write_atomic(&csv_path, csv.as_bytes())?;
+    let points: Vec<(f64, f64)> = runs
+        .iter()
+        .map(|r| (r.speed_m_s * 3.6, r.final_amplitude_m * 1e3))
+        .collect();
+    let png = dir.join("nonlinear_runs.png");
+    line_chart(
+        &png,
+        "Simulation after a lateral pulse: lateral amplitude of the leading wheelset in the last second",
+        "speed [km/h]",
+        "amplitude [mm]",
+        &[Series {
+            label: "final amplitude",
+            points: &points,
+        }],
+    )?;
+    Ok(vec![csv_path, png])
 }
 
 /// Writes `critical_speed.csv` (speed, then the four least damped modes' damping ratio,
