@@ -32,10 +32,12 @@ mod integrate;
 pub mod modes;
 pub mod prony;
 pub mod running;
+mod series;
 pub mod stability;
 
 pub use modes::Mode;
 pub use running::{LinearisationOptions, Running, WheelRailLinearisation};
+pub use series::SeriesStates;
 
 use nalgebra::{DMatrix, DVector};
 use rapier3d_f64::math::{Matrix, Vector};
@@ -186,31 +188,6 @@ struct LinearElement {
     r_child: Vector,
 }
 
-/// The series (Maxwell) dampers' strokes as first-order states of the linear model.
-#[derive(Clone, Debug, Default)]
-pub struct SeriesStates {
-    /// Force on the free coordinates per unit stroke, `k_s j_fᵀ` (free × nz).
-    pub g: DMatrix<f64>,
-    /// `(k_s / c) j_f` (nz × free).
-    pub a_zq: DMatrix<f64>,
-    /// `(k_s / c) j_u` (nz × inputs).
-    pub a_zu: DMatrix<f64>,
-    /// Relaxation rates `k_s / c` [1/s] (nz).
-    pub rate: DVector<f64>,
-}
-
-impl SeriesStates {
-    /// Number of states.
-    pub fn len(&self) -> usize {
-        self.rate.len()
-    }
-
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.rate.is_empty()
-    }
-}
-
 /// The linear small-motion model of a vehicle (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct LinearModel {
@@ -308,21 +285,19 @@ impl LinearModel {
         let fs = free_of(&held);
         let preloads = static_preloads_of(vehicle, &held.free, &elements, &k_full, &g_full, &fs)?;
 
-        if options.geometric_stiffness {
-            assembly::add_geometric_stiffness(&mut k_full, &elements, &preloads);
-        }
-        if let Some(running) = &options.running {
-            check_running(running)?;
-            assembly::add_running_terms(&mut k_full, &mut c_full, vehicle, running);
-        }
-        let series_axes = assembly::series_axes(&mut k_full, &elements);
-        assembly::add_anti_roll_stiffness(&mut k_full, vehicle, &coms);
-        assembly::add_friction_stiffness(&mut k_full, &elements, &preloads);
+        let series_axes = add_dynamic_terms(
+            (&mut k_full, &mut c_full),
+            vehicle,
+            options,
+            &elements,
+            &preloads,
+            &coms,
+        )?;
         let fi = free_of(&part);
         let pi: Vec<usize> = (0..n_full)
             .filter(|&i| part.input_index[i].is_some())
             .collect();
-        let series = series_states(&series_axes, &fi, &pi);
+        let series = series::states(&series_axes, &fi, &pi);
         let assembly::Partition {
             free,
             inputs,
@@ -445,27 +420,29 @@ impl LinearModel {
     }
 }
 
-/// The series dampers' state matrices over the free (`fi`) and input (`pi`) coordinates.
-fn series_states(axes: &[assembly::SeriesAxis], fi: &[usize], pi: &[usize]) -> SeriesStates {
-    let nz = axes.len();
-    let mut s = SeriesStates {
-        g: DMatrix::zeros(fi.len(), nz),
-        a_zq: DMatrix::zeros(nz, fi.len()),
-        a_zu: DMatrix::zeros(nz, pi.len()),
-        rate: DVector::zeros(nz),
-    };
-    for (z, a) in axes.iter().enumerate() {
-        let rate = a.k / a.c;
-        s.rate[z] = rate;
-        for (r, &i) in fi.iter().enumerate() {
-            s.g[(r, z)] = a.k * a.j[(0, i)];
-            s.a_zq[(z, r)] = rate * a.j[(0, i)];
-        }
-        for (r, &i) in pi.iter().enumerate() {
-            s.a_zu[(z, r)] = rate * a.j[(0, i)];
-        }
+/// What the static solve leaves out, added to the full matrices after it: the preloads'
+/// geometric stiffness, the running wheel–rail terms, the series dampers' stiffness (returning
+/// their axes), the anti-roll bars and the friction elements (stuck), none of which carries
+/// static load.
+fn add_dynamic_terms(
+    (k_full, c_full): (&mut DMatrix<f64>, &mut DMatrix<f64>),
+    vehicle: &VehicleModel,
+    options: &LinearModelOptions,
+    elements: &[LinearElement],
+    preloads: &[Vector],
+    coms: &[Vector],
+) -> Result<Vec<assembly::SeriesAxis>, LinearModelError> {
+    if options.geometric_stiffness {
+        assembly::add_geometric_stiffness(k_full, elements, preloads);
     }
-    s
+    if let Some(running) = &options.running {
+        check_running(running)?;
+        assembly::add_running_terms(k_full, c_full, vehicle, running);
+    }
+    let series_axes = assembly::series_axes(k_full, elements);
+    assembly::add_anti_roll_stiffness(k_full, vehicle, coms);
+    assembly::add_friction_stiffness(k_full, elements, preloads);
+    Ok(series_axes)
 }
 
 /// Checks the running speed and linearisations.

@@ -63,23 +63,7 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
         return Vec::new();
     };
     let nz = model.series.len();
-    let mut a = DMatrix::zeros(2 * n + nz, 2 * n + nz);
-    a.view_mut((0, n), (n, n))
-        .copy_from(&DMatrix::<f64>::identity(n, n));
-    a.view_mut((n, 0), (n, n))
-        .copy_from(&(-(&m_inv * &model.k)));
-    a.view_mut((n, n), (n, n))
-        .copy_from(&(-(&m_inv * &model.c)));
-    if nz > 0 {
-        // the series dampers' strokes (see `LinearModel::series`)
-        a.view_mut((n, 2 * n), (n, nz))
-            .copy_from(&(&m_inv * &model.series.g));
-        a.view_mut((2 * n, 0), (nz, n))
-            .copy_from(&model.series.a_zq);
-        for z in 0..nz {
-            a[(2 * n + z, 2 * n + z)] = -model.series.rate[z];
-        }
-    }
+    let a = state_matrix(model, &m_inv);
     let eig = a.clone().complex_eigenvalues();
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1.0);
 
@@ -194,6 +178,28 @@ fn overdamped(mut reals: Vec<Root>) -> Vec<Mode> {
         });
     }
     modes
+}
+
+/// The first-order state matrix `A` of `y = (q, q̇, z)` (see the module doc).
+fn state_matrix(model: &LinearModel, m_inv: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = model.n_free();
+    let nz = model.series.len();
+    let mut a = DMatrix::zeros(2 * n + nz, 2 * n + nz);
+    a.view_mut((0, n), (n, n))
+        .copy_from(&DMatrix::<f64>::identity(n, n));
+    a.view_mut((n, 0), (n, n)).copy_from(&(-(m_inv * &model.k)));
+    a.view_mut((n, n), (n, n)).copy_from(&(-(m_inv * &model.c)));
+    if nz > 0 {
+        // the series dampers' strokes (see `LinearModel::series`)
+        a.view_mut((n, 2 * n), (n, nz))
+            .copy_from(&(m_inv * &model.series.g));
+        a.view_mut((2 * n, 0), (nz, n))
+            .copy_from(&model.series.a_zq);
+        for z in 0..nz {
+            a[(2 * n + z, 2 * n + z)] = -model.series.rate[z];
+        }
+    }
+    a
 }
 
 /// Running (wheelsets free laterally and in yaw on their linearised contact): the least damped

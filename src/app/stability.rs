@@ -163,6 +163,18 @@ pub fn run_at(
             }
         }
     })?;
+    Ok(judge(speed_m_s, &trace, t0, end, o))
+}
+
+/// Judges a run from its trace of (time, lateral displacement) after the pulse at `t0` up to
+/// `end` \[s\].
+fn judge(
+    speed_m_s: f64,
+    trace: &[(f64, f64)],
+    t0: f64,
+    end: f64,
+    o: &NonlinearOptions,
+) -> NonlinearRun {
     let peak = trace
         .iter()
         .filter(|p| p.0 > t0)
@@ -182,13 +194,13 @@ pub fn run_at(
         .nth(1)
         .copied()
         .unwrap_or(f64::INFINITY);
-    Ok(NonlinearRun {
+    NonlinearRun {
         speed_m_s,
         peak_m: peak,
         final_amplitude_m: amp,
         amplitudes_m,
         stable: amp < o.threshold_m || amp < DECAYING * before,
-    })
+    }
 }
 
 /// Largest excursion of the samples' y from their mean \[m\].

@@ -300,13 +300,6 @@ fn execute(cli: Cli) -> CliResult {
     match command {
         Command::Contact { args, json } => contact::contact(&args, Format::from_flag(json)),
         Command::Climb { args, json } => climb::climb(&args, Format::from_flag(json)),
-        Command::Statics { urdf, load, json } => {
-            let loads = load
-                .iter()
-                .map(|l| statics::parse_load(l))
-                .collect::<Result<Vec<_>, _>>()?;
-            statics::statics(&urdf, &loads, Format::from_flag(json))
-        }
         Command::Pressure {
             args,
             grid,
@@ -357,6 +350,22 @@ fn execute(cli: Cli) -> CliResult {
             };
             study::study(study.as_deref(), &out, shard.as_deref(), action)
         }
+        command @ (Command::Modes { .. }
+        | Command::CriticalSpeed { .. }
+        | Command::Statics { .. }) => vehicle_command(command),
+    }
+}
+
+/// The commands on a vehicle file: `modes`, `critical-speed`, `statics`.
+fn vehicle_command(command: Command) -> CliResult {
+    match command {
+        Command::Statics { urdf, load, json } => {
+            let loads = load
+                .iter()
+                .map(|l| statics::parse_load(l))
+                .collect::<Result<Vec<_>, _>>()?;
+            statics::statics(&urdf, &loads, Format::from_flag(json))
+        }
         Command::Modes {
             urdf,
             contact_stiffness,
@@ -403,6 +412,7 @@ fn execute(cli: Cli) -> CliResult {
             };
             stability::critical_speed(&request, Format::from_flag(json))
         }
+        _ => Err("not a vehicle command".into()),
     }
 }
 

@@ -138,6 +138,11 @@ pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
     if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&out)?);
     }
+    Ok(text(&out))
+}
+
+/// The table `statics` prints without `--json`.
+fn text(out: &StaticsOutput) -> String {
     let mut t = format!("weight {:.0} N\nwheel loads [N]:\n", out.weight_n);
     for (i, w) in out.wheel_loads_n.iter().enumerate() {
         t.push_str(&format!(
@@ -168,5 +173,5 @@ pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
             b.torque_nm
         ));
     }
-    Ok(t.trim_end().to_string())
+    t.trim_end().to_string()
 }

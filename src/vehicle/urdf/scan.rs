@@ -8,6 +8,59 @@ use roxmltree::Node;
 use super::{child_elem, is_rail, quoted, tag, Ctx, Index, LinkInfo};
 use crate::vehicle::VehicleError;
 
+/// The attributes a `<rail:suspension>` may have.
+const SUSPENSION_ATTRS: &[&str] = &[
+    "name",
+    "parent",
+    "child",
+    "xyz",
+    "rpy",
+    "kx",
+    "ky",
+    "kz",
+    "cx",
+    "cy",
+    "cz",
+    "stop_x",
+    "stop_y",
+    "stop_z",
+    "kstop_x",
+    "kstop_y",
+    "kstop_z",
+    "table_x",
+    "table_y",
+    "table_z",
+    "dtable_x",
+    "dtable_y",
+    "dtable_z",
+    "kseries_x",
+    "kseries_y",
+    "kseries_z",
+    "friction_x",
+    "friction_y",
+    "friction_z",
+    "mu_x",
+    "mu_y",
+    "mu_z",
+    "normal_x",
+    "normal_y",
+    "normal_z",
+    "kstick_x",
+    "kstick_y",
+    "kstick_z",
+];
+
+/// The attributes a `<rail:anti_roll_bar>` may have.
+const ANTI_ROLL_ATTRS: &[&str] = &[
+    "name",
+    "parent",
+    "child",
+    "xyz",
+    "rpy",
+    "half_span",
+    "roll_stiffness",
+];
+
 impl<'a, 'i> Ctx<'a, 'i> {
     /// First pass: structure, names, every number parses and is finite, extension elements.
     pub(super) fn scan(&self) -> Result<Index<'a, 'i>, VehicleError> {
@@ -59,64 +112,11 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 index.wheelsets.push(node);
             }
             "anti_roll_bar" => {
-                self.check_attrs(
-                    node,
-                    &[
-                        "name",
-                        "parent",
-                        "child",
-                        "xyz",
-                        "rpy",
-                        "half_span",
-                        "roll_stiffness",
-                    ],
-                )?;
+                self.check_attrs(node, ANTI_ROLL_ATTRS)?;
                 index.anti_roll_bars.push(node);
             }
             "suspension" => {
-                self.check_attrs(
-                    node,
-                    &[
-                        "name",
-                        "parent",
-                        "child",
-                        "xyz",
-                        "rpy",
-                        "kx",
-                        "ky",
-                        "kz",
-                        "cx",
-                        "cy",
-                        "cz",
-                        "stop_x",
-                        "stop_y",
-                        "stop_z",
-                        "kstop_x",
-                        "kstop_y",
-                        "kstop_z",
-                        "table_x",
-                        "table_y",
-                        "table_z",
-                        "dtable_x",
-                        "dtable_y",
-                        "dtable_z",
-                        "kseries_x",
-                        "kseries_y",
-                        "kseries_z",
-                        "friction_x",
-                        "friction_y",
-                        "friction_z",
-                        "mu_x",
-                        "mu_y",
-                        "mu_z",
-                        "normal_x",
-                        "normal_y",
-                        "normal_z",
-                        "kstick_x",
-                        "kstick_y",
-                        "kstick_z",
-                    ],
-                )?;
+                self.check_attrs(node, SUSPENSION_ATTRS)?;
                 index.suspensions.push(node);
             }
             other => {
