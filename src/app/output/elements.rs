@@ -6,7 +6,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use super::wheels_csv::{close_csv, csv_err};
+use super::wheels_csv::{close_csv, csv_err, Fields};
 use super::{io_err, temporary_path, OutputError};
 use crate::suspension::{AntiRollReading, SuspensionReading};
 use crate::vehicle::VehicleModel;
@@ -117,7 +117,8 @@ struct ElementsCsv {
     /// Axes with a series damper and with a friction element, per element.
     series: Vec<Vec<usize>>,
     friction: Vec<Vec<usize>>,
-    row: Vec<String>,
+    num: zmij::Buffer,
+    buf: String,
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -152,7 +153,8 @@ impl ElementsCsv {
             writer,
             series,
             friction,
-            row: Vec::with_capacity(header.len()),
+            num: zmij::Buffer::new(),
+            buf: String::new(),
         })
     }
 
@@ -163,27 +165,38 @@ impl ElementsCsv {
         readings: &[SuspensionReading],
         bars: &[AntiRollReading],
     ) -> Result<(), OutputError> {
-        self.row.clear();
-        self.row.push(time_s.to_string());
-        self.row.push(distance_m.to_string());
+        let tmp = self.tmp.clone();
+        let e = |err| csv_err(&tmp, err);
+        let mut out = Fields {
+            writer: &mut self.writer,
+            num: &mut self.num,
+            buf: &mut self.buf,
+        };
+        out.value(time_s).map_err(e)?;
+        out.value(distance_m).map_err(e)?;
         for (k, r) in readings.iter().enumerate() {
-            let d = r.deflection_m.to_array();
-            let f = r.force_on_parent_n.to_array();
-            self.row.extend(d.iter().chain(&f).map(f64::to_string));
+            for v in r
+                .deflection_m
+                .to_array()
+                .into_iter()
+                .chain(r.force_on_parent_n.to_array())
+            {
+                out.value(v).map_err(e)?;
+            }
             for &i in &self.series[k] {
-                self.row.push(r.series_force_n[i].to_string());
+                out.value(r.series_force_n[i]).map_err(e)?;
             }
             for &i in &self.friction[k] {
-                self.row.push(r.friction_slip_m[i].to_string());
+                out.value(r.friction_slip_m[i]).map_err(e)?;
             }
         }
         for b in bars {
-            self.row.push(b.torsion_rad.to_string());
-            self.row.push(b.torque_nm.to_string());
+            out.value(b.torsion_rad).map_err(e)?;
+            out.value(b.torque_nm).map_err(e)?;
         }
         self.writer
-            .write_record(&self.row)
-            .map_err(|e| csv_err(&self.tmp, e))
+            .write_record(None::<&[u8]>)
+            .map_err(|err| csv_err(&self.tmp, err))
     }
 
     fn finish(self) -> Result<(), OutputError> {

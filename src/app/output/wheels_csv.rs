@@ -23,12 +23,47 @@ pub const CSV_PATCHES: usize = 4;
 /// (rail profile coordinate), `y_track_m` (lateral position in the track frame),
 /// `creepage_x, creepage_y, spin_1pm, wear_number_n, archard_m3_per_m, x_track_m` (the point's
 /// place along the track from the axle, positive ahead). `distance_m` is
-/// the distance run by the vehicle; `station_m` that of the wheel's axle.
+/// the distance run by the vehicle; `station_m` that of the wheel's axle. Numbers are written in
+/// their shortest decimal form that reads back to the same `f64` (full precision).
 pub struct CsvWriter {
     path: PathBuf,
     tmp: PathBuf,
     writer: csv::Writer<BufWriter<File>>,
     buf: String,
+    num: zmij::Buffer,
+}
+
+/// One row's fields going into a CSV writer.
+pub(super) struct Fields<'a> {
+    /// The writer.
+    pub writer: &'a mut csv::Writer<BufWriter<File>>,
+    /// The number formatter.
+    pub num: &'a mut zmij::Buffer,
+    /// A scratch buffer for integers.
+    pub buf: &'a mut String,
+}
+
+impl Fields<'_> {
+    /// A number in its shortest round-trip form (`NaN`, `inf` for non-finite values).
+    #[inline]
+    pub fn value(&mut self, v: f64) -> Result<(), csv::Error> {
+        self.writer.write_field(self.num.format(v).as_bytes())
+    }
+
+    /// A text field.
+    #[inline]
+    pub fn text(&mut self, t: &str) -> Result<(), csv::Error> {
+        self.writer.write_field(t.as_bytes())
+    }
+
+    /// A count.
+    #[inline]
+    pub fn count(&mut self, n: usize) -> Result<(), csv::Error> {
+        use std::fmt::Write as _;
+        self.buf.clear();
+        let _ = write!(self.buf, "{n}");
+        self.writer.write_field(self.buf.as_bytes())
+    }
 }
 
 const PATCH_COLUMNS: [&str; 19] = [
@@ -91,6 +126,7 @@ impl CsvWriter {
             tmp,
             writer,
             buf: String::with_capacity(32),
+            num: zmij::Buffer::new(),
         })
     }
 
@@ -104,34 +140,34 @@ impl CsvWriter {
         side: Side,
         s: &WheelSample,
     ) -> Result<(), OutputError> {
-        use std::fmt::Write as _;
-        // one reused buffer, fields written straight to the CSV writer (no allocation a field)
+        // fields written straight to the CSV writer, numbers in their shortest round-trip
+        // form (zmij: full precision without exact-digit formatting, no allocation a field)
         let tmp = self.tmp.clone();
-        let (w, buf) = (&mut self.writer, &mut self.buf);
-        let mut field = |text: std::fmt::Arguments<'_>| -> Result<(), OutputError> {
-            buf.clear();
-            let _ = buf.write_fmt(text);
-            w.write_field(buf.as_bytes()).map_err(|e| csv_err(&tmp, e))
+        let mut out = Fields {
+            writer: &mut self.writer,
+            num: &mut self.num,
+            buf: &mut self.buf,
         };
-        field(format_args!("{time_s:.6}"))?;
-        field(format_args!("{distance_m:.6}"))?;
-        field(format_args!("{id}"))?;
-        field(format_args!("{wheelset}"))?;
-        field(format_args!("{}", side_name(side)))?;
-        field(format_args!("{:.6}", s.station_m))?;
-        field(format_args!("{}", s.patches.len()))?;
+        let e = |err| csv_err(&tmp, err);
+        out.value(time_s).map_err(e)?;
+        out.value(distance_m).map_err(e)?;
+        out.text(id).map_err(e)?;
+        out.text(wheelset).map_err(e)?;
+        out.text(side_name(side)).map_err(e)?;
+        out.value(s.station_m).map_err(e)?;
+        out.count(s.patches.len()).map_err(e)?;
         for v in [
             s.normal_force_n,
             s.vertical_force_n,
             s.lateral_force_n,
             s.y_q,
         ] {
-            field(format_args!("{v:.6e}"))?;
+            out.value(v).map_err(e)?;
         }
         if s.nadal_limit.is_finite() {
-            field(format_args!("{:.6e}", s.nadal_limit))?;
+            out.value(s.nadal_limit).map_err(e)?;
         } else {
-            field(format_args!(""))?;
+            out.text("").map_err(e)?;
         }
         for v in [
             s.delta_q_q,
@@ -141,19 +177,19 @@ impl CsvWriter {
             s.angle_of_attack_mrad,
             s.track_shift_force_n,
         ] {
-            field(format_args!("{v:.6e}"))?;
+            out.value(v).map_err(e)?;
         }
         for i in 0..CSV_PATCHES {
             match s.patches.get(i) {
                 Some(p) => {
-                    field(format_args!("{}", p.rail.name()))?;
+                    out.text(p.rail.name()).map_err(e)?;
                     for v in patch_values(p) {
-                        field(format_args!("{v:.6e}"))?;
+                        out.value(v).map_err(e)?;
                     }
                 }
                 None => {
                     for _ in 0..PATCH_COLUMNS.len() {
-                        field(format_args!(""))?;
+                        out.text("").map_err(e)?;
                     }
                 }
             }
