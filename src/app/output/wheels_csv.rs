@@ -4,6 +4,7 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 
 use super::{io_err, side_name, temporary_path, OutputError, WheelSample};
 use crate::contact::geometry::Side;
@@ -27,10 +28,36 @@ pub const CSV_PATCHES: usize = 4;
 /// their shortest decimal form that reads back to the same `f64` (full precision).
 pub struct CsvWriter {
     path: PathBuf,
-    tmp: PathBuf,
-    writer: csv::Writer<BufWriter<File>>,
-    buf: String,
-    num: zmij::Buffer,
+    /// Rows not yet handed to the writer thread.
+    batch: Vec<Row>,
+    /// The wheel ids and wheelset names seen so far (a row refers to them by index).
+    names: Vec<(String, String)>,
+    tx: Option<mpsc::SyncSender<Message>>,
+    thread: Option<std::thread::JoinHandle<Result<(), OutputError>>>,
+}
+
+/// Rows a batch holds before it goes to the writer thread.
+const BATCH_ROWS: usize = 512;
+
+/// What the writer thread receives.
+enum Message {
+    /// A new wheel: its id and wheelset name.
+    Name(String, String),
+    /// Rows to write.
+    Rows(Vec<Row>),
+}
+
+/// One wheel's row as numbers, formatted on the writer thread.
+struct Row {
+    time_s: f64,
+    distance_m: f64,
+    name: usize,
+    side: Side,
+    station_m: f64,
+    n_patches: usize,
+    /// From `normal_force_n` to `track_shift_force_n` (`nadal_limit` NaN: an empty cell).
+    values: [f64; 11],
+    patches: [Option<(&'static str, [f64; 18])>; CSV_PATCHES],
 }
 
 /// One row's fields going into a CSV writer.
@@ -121,16 +148,22 @@ impl CsvWriter {
             header.extend(PATCH_COLUMNS.iter().map(|c| format!("p{i}_{c}")));
         }
         writer.write_record(&header).map_err(|e| csv_err(&tmp, e))?;
+        let (tx, rx) = mpsc::sync_channel::<Message>(4);
+        let (thread_tmp, thread_path) = (tmp.clone(), path.to_path_buf());
+        let thread = std::thread::Builder::new()
+            .name("wheels.csv".into())
+            .spawn(move || write_rows(writer, rx, &thread_tmp, &thread_path))
+            .map_err(io_err(&tmp))?;
         Ok(Self {
             path: path.to_path_buf(),
-            tmp,
-            writer,
-            buf: String::with_capacity(32),
-            num: zmij::Buffer::new(),
+            batch: Vec::with_capacity(BATCH_ROWS),
+            names: Vec::new(),
+            tx: Some(tx),
+            thread: Some(thread),
         })
     }
 
-    /// Writes one wheel's row.
+    /// Queues one wheel's row (formatted and written on the writer thread).
     pub fn row(
         &mut self,
         time_s: f64,
@@ -140,69 +173,157 @@ impl CsvWriter {
         side: Side,
         s: &WheelSample,
     ) -> Result<(), OutputError> {
-        // fields written straight to the CSV writer, numbers in their shortest round-trip
-        // form (zmij: full precision without exact-digit formatting, no allocation a field)
-        let tmp = self.tmp.clone();
-        let mut out = Fields {
-            writer: &mut self.writer,
-            num: &mut self.num,
-            buf: &mut self.buf,
+        let name = match self
+            .names
+            .iter()
+            .position(|(i, w)| i == id && w == wheelset)
+        {
+            Some(k) => k,
+            None => {
+                // the rows so far first, so that the thread knows every name before its rows
+                self.send_batch()?;
+                self.names.push((id.to_string(), wheelset.to_string()));
+                self.send(Message::Name(id.to_string(), wheelset.to_string()))?;
+                self.names.len() - 1
+            }
         };
-        let e = |err| csv_err(&tmp, err);
-        out.value(time_s).map_err(e)?;
-        out.value(distance_m).map_err(e)?;
-        out.text(id).map_err(e)?;
-        out.text(wheelset).map_err(e)?;
-        out.text(side_name(side)).map_err(e)?;
-        out.value(s.station_m).map_err(e)?;
-        out.count(s.patches.len()).map_err(e)?;
-        for v in [
-            s.normal_force_n,
-            s.vertical_force_n,
-            s.lateral_force_n,
-            s.y_q,
-        ] {
-            out.value(v).map_err(e)?;
+        let mut patches = [None; CSV_PATCHES];
+        for (slot, p) in patches.iter_mut().zip(&s.patches) {
+            *slot = Some((p.rail.name(), patch_values(p)));
         }
-        if s.nadal_limit.is_finite() {
-            out.value(s.nadal_limit).map_err(e)?;
+        self.batch.push(Row {
+            time_s,
+            distance_m,
+            name,
+            side,
+            station_m: s.station_m,
+            n_patches: s.patches.len(),
+            values: [
+                s.normal_force_n,
+                s.vertical_force_n,
+                s.lateral_force_n,
+                s.y_q,
+                if s.nadal_limit.is_finite() {
+                    s.nadal_limit
+                } else {
+                    f64::NAN
+                },
+                s.delta_q_q,
+                s.rail_deflection_m,
+                s.rail_lateral_deflection_m,
+                s.wheel_lift_m,
+                s.angle_of_attack_mrad,
+                s.track_shift_force_n,
+            ],
+            patches,
+        });
+        if self.batch.len() >= BATCH_ROWS {
+            self.send_batch()?;
+        }
+        Ok(())
+    }
+
+    fn send_batch(&mut self) -> Result<(), OutputError> {
+        if self.batch.is_empty() {
+            return Ok(());
+        }
+        let rows = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH_ROWS));
+        self.send(Message::Rows(rows))
+    }
+
+    /// Sends to the writer thread; if it has stopped, its error.
+    fn send(&mut self, m: Message) -> Result<(), OutputError> {
+        let sent = self.tx.as_ref().is_some_and(|tx| tx.send(m).is_ok());
+        if sent {
+            Ok(())
         } else {
-            out.text("").map_err(e)?;
+            self.tx = None;
+            self.join()
         }
-        for v in [
-            s.delta_q_q,
-            s.rail_deflection_m,
-            s.rail_lateral_deflection_m,
-            s.wheel_lift_m,
-            s.angle_of_attack_mrad,
-            s.track_shift_force_n,
-        ] {
-            out.value(v).map_err(e)?;
+    }
+
+    /// Waits for the writer thread and returns its result.
+    fn join(&mut self) -> Result<(), OutputError> {
+        match self.thread.take().map(|t| t.join()) {
+            Some(Ok(result)) => result,
+            Some(Err(_)) => Err(OutputError::Io {
+                file: self.path.display().to_string(),
+                source: std::io::Error::other("the writer thread panicked"),
+            }),
+            None => Ok(()),
         }
-        for i in 0..CSV_PATCHES {
-            match s.patches.get(i) {
-                Some(p) => {
-                    out.text(p.rail.name()).map_err(e)?;
-                    for v in patch_values(p) {
-                        out.value(v).map_err(e)?;
-                    }
-                }
-                None => {
-                    for _ in 0..PATCH_COLUMNS.len() {
-                        out.text("").map_err(e)?;
-                    }
+    }
+
+    /// Writes what is queued, flushes and renames the file into place.
+    pub fn finish(mut self) -> Result<(), OutputError> {
+        self.send_batch()?;
+        self.tx = None; // closes the channel: the thread finishes the file
+        self.join()
+    }
+}
+
+/// The writer thread: formats and writes the rows it receives, then closes the file.
+fn write_rows(
+    mut writer: csv::Writer<BufWriter<File>>,
+    rx: mpsc::Receiver<Message>,
+    tmp: &Path,
+    path: &Path,
+) -> Result<(), OutputError> {
+    let mut names: Vec<(String, String)> = Vec::new();
+    let (mut num, mut buf) = (zmij::Buffer::new(), String::with_capacity(32));
+    for message in rx {
+        match message {
+            Message::Name(id, ws) => names.push((id, ws)),
+            Message::Rows(rows) => {
+                for r in &rows {
+                    let mut out = Fields {
+                        writer: &mut writer,
+                        num: &mut num,
+                        buf: &mut buf,
+                    };
+                    write_row(&mut out, r, &names).map_err(|e| csv_err(tmp, e))?;
                 }
             }
         }
-        self.writer
-            .write_record(None::<&[u8]>)
-            .map_err(|e| csv_err(&self.tmp, e))
     }
+    close_csv(writer, tmp, path)
+}
 
-    /// Flushes and renames the file into place.
-    pub fn finish(self) -> Result<(), OutputError> {
-        close_csv(self.writer, &self.tmp, &self.path)
+/// One row's fields (see [`CsvWriter`] for the columns).
+fn write_row(out: &mut Fields<'_>, r: &Row, names: &[(String, String)]) -> Result<(), csv::Error> {
+    let (id, wheelset) = names
+        .get(r.name)
+        .map_or(("", ""), |(i, w)| (i.as_str(), w.as_str()));
+    out.value(r.time_s)?;
+    out.value(r.distance_m)?;
+    out.text(id)?;
+    out.text(wheelset)?;
+    out.text(side_name(r.side))?;
+    out.value(r.station_m)?;
+    out.count(r.n_patches)?;
+    for (k, v) in r.values.iter().enumerate() {
+        if k == 4 && v.is_nan() {
+            out.text("")?; // no Nadal limit (no flange contact angle)
+        } else {
+            out.value(*v)?;
+        }
     }
+    for p in &r.patches {
+        match p {
+            Some((rail, values)) => {
+                out.text(rail)?;
+                for v in values {
+                    out.value(*v)?;
+                }
+            }
+            None => {
+                for _ in 0..PATCH_COLUMNS.len() {
+                    out.text("")?;
+                }
+            }
+        }
+    }
+    out.writer.write_record(None::<&[u8]>)
 }
 
 /// Flushes and syncs a CSV written to `tmp` and renames it to `path`.
