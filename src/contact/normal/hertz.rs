@@ -83,8 +83,43 @@ struct Factors {
     ln_k: f64,
 }
 
+/// The parameter m of curvature ratio `rho` by safeguarded Newton from `guess` (a neighbour's
+/// m): the table's nodes follow each other closely, so a few steps replace the bisection's 64.
+/// Falls back to the bisection if it does not settle.
+fn eccentricity_parameter_near(rho: f64, guess: f64) -> f64 {
+    if rho <= 1.0 {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0 - 1e-15);
+    let mut m = guess.clamp(1e-12, hi);
+    for _ in 0..40 {
+        let f = ratio_of(m) - rho;
+        if f < 0.0 {
+            lo = m;
+        } else {
+            hi = m;
+        }
+        let h = 1e-7 * (1.0 - m).max(1e-9);
+        let slope = (ratio_of((m + h).min(1.0 - 1e-15)) - ratio_of(m)) / h;
+        let mut next = m - f / slope;
+        if !(next > lo && next < hi && next.is_finite()) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - m).abs() <= 2e-16 || hi - lo < 1e-16 {
+            return next;
+        }
+        m = next;
+    }
+    eccentricity_parameter(rho)
+}
+
 fn factors_exact(rho: f64) -> Factors {
-    let m = eccentricity_parameter(rho).max(1e-14);
+    factors_at(rho, eccentricity_parameter(rho))
+}
+
+/// The factors of curvature ratio `rho` at its parameter `m`.
+fn factors_at(_rho: f64, m: f64) -> Factors {
+    let m = m.max(1e-14);
     let (big_k, _, s) = elliptic_ke(m);
     Factors {
         f_major: (big_k * s / m).cbrt(),
@@ -100,8 +135,15 @@ const TABLE_N: usize = 4096;
 fn table() -> &'static Vec<Factors> {
     static T: OnceLock<Vec<Factors>> = OnceLock::new();
     T.get_or_init(|| {
+        // each node's m from its neighbour's by Newton (the exact relation, solved to the last
+        // bits: the table is the bisection's to its own precision, a unit test checks)
+        let mut m = 0.0;
         (0..=TABLE_N)
-            .map(|i| factors_exact((TABLE_MAX_LN * i as f64 / TABLE_N as f64).exp()))
+            .map(|i| {
+                let rho = (TABLE_MAX_LN * i as f64 / TABLE_N as f64).exp();
+                m = eccentricity_parameter_near(rho, m);
+                factors_at(rho, m)
+            })
             .collect()
     })
 }
@@ -286,6 +328,23 @@ pub fn exact(geom: &HertzGeometry, n: f64) -> HertzContact {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_newton_table_is_the_bisections() {
+        // every node of the tabulated factors against the bisection on the same relation
+        let t = table();
+        let mut worst = 0.0f64;
+        for (i, f) in t.iter().enumerate() {
+            let rho = (TABLE_MAX_LN * i as f64 / TABLE_N as f64).exp();
+            let e = factors_exact(rho);
+            for (a, b) in [(f.f_major, e.f_major), (f.k, e.k), (f.big_k, e.big_k)] {
+                worst = worst.max((a / b - 1.0).abs());
+            }
+            worst = worst.max((f.ln_k - e.ln_k).abs());
+        }
+        // the bisection stops at 1e-16 in m: at ρ = 1e4 (1 − m ≈ 5e-6) that is ~1e-11 in k
+        assert!(worst < 2e-11, "{worst:e}");
+    }
 
     #[test]
     fn elliptic_integrals_known_values() {
