@@ -44,11 +44,11 @@ impl WearModel {
 
 /// One patch of a wheel at one instant.
 #[derive(Clone, Copy, Debug)]
-pub struct PatchSample {
+pub struct PatchSample<'a> {
     /// The rail it is on.
     pub rail: RailKind,
-    /// The patch.
-    pub patch: Patch,
+    /// The patch (borrowed from the wheelset: the sample is read every step).
+    pub patch: &'a Patch,
     /// Wear number Tγ \[N\].
     pub wear_number_n: f64,
     /// Archard wear rate [m³/m].
@@ -57,7 +57,7 @@ pub struct PatchSample {
 
 /// One wheel at one instant.
 #[derive(Clone, Debug)]
-pub struct WheelSample {
+pub struct WheelSample<'a> {
     /// Station of the axle \[m\].
     pub station_m: f64,
     /// Sum of the patches' normal forces \[N\].
@@ -87,21 +87,21 @@ pub struct WheelSample {
     /// Prud'homme's limit of ΣY, 10 kN + P/3 with P the static axle load \[N\].
     pub prud_homme_limit_n: f64,
     /// Patches, stock rail first, each rail's in the order found (tread before flange).
-    pub patches: smallvec::SmallVec<[PatchSample; 4]>,
+    pub patches: smallvec::SmallVec<[PatchSample<'a>; 4]>,
 }
 
-impl WheelSample {
+impl<'a> WheelSample<'a> {
     /// Reads wheel `k` (0 left, 1 right) of a wheelset after a step.
-    pub fn of(ws: &ContactWheelset, k: usize, friction: f64, wear: &WearModel) -> Self {
+    pub fn of(ws: &'a ContactWheelset, k: usize, friction: f64, wear: &WearModel) -> Self {
         let side = Side::BOTH[k];
-        let patches: smallvec::SmallVec<[PatchSample; 4]> = ws
+        let patches: smallvec::SmallVec<[PatchSample<'a>; 4]> = ws
             .patches(k)
             .iter()
             .map(|p| (RailKind::Stock, p))
             .chain(ws.switch_patches(k).iter().map(|p| (RailKind::Blade, p)))
             .map(|(rail, p)| PatchSample {
                 rail,
-                patch: *p,
+                patch: p,
                 wear_number_n: p.wear_number_n(),
                 archard_m3_per_m: wear.archard_m3_per_m(p),
             })

@@ -193,7 +193,7 @@ impl SlidingMean {
 
 impl WheelStats {
     /// Adds one sample.
-    pub fn push(&mut self, s: &WheelSample) {
+    pub fn push(&mut self, s: &WheelSample<'_>) {
         self.normal_force.push(s.normal_force_n);
         self.vertical_force.push(s.vertical_force_n);
         self.lateral_force.push(s.lateral_force_n);

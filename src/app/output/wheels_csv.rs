@@ -171,7 +171,7 @@ impl CsvWriter {
         id: &str,
         wheelset: &str,
         side: Side,
-        s: &WheelSample,
+        s: &WheelSample<'_>,
     ) -> Result<(), OutputError> {
         let name = match self
             .names
@@ -351,8 +351,8 @@ pub(super) fn csv_err(path: &Path, e: csv::Error) -> OutputError {
 }
 
 /// The numeric columns of one patch, in [`PATCH_COLUMNS`]' order after `rail`.
-fn patch_values(p: &super::PatchSample) -> [f64; 18] {
-    let q = &p.patch;
+fn patch_values(p: &super::PatchSample<'_>) -> [f64; 18] {
+    let q = p.patch;
     [
         q.normal_force_n,
         q.creep.fx_n,
