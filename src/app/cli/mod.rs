@@ -159,7 +159,7 @@ pub enum Command {
     Statics {
         /// Vehicle URDF file.
         urdf: PathBuf,
-        /// An extra static force on a body's centre of mass, `BODY:FX,FY,FZ` [N] in the
+        /// An extra static force on a body's centre of mass, `BODY:FX,FY,FZ` \[N\] in the
         /// track frame (z up: a payload is negative), repeatable.
         #[arg(long, value_name = "BODY:FX,FY,FZ", allow_hyphen_values = true)]
         load: Vec<String>,
