@@ -389,3 +389,45 @@ fn trapezoidal_rule_conserves_energy_and_hht_alpha_barely_damps_the_low_frequenc
     assert!((e1 / e0 - 1.0).abs() < 1e-9);
     assert!(f1 < f0 && zeta < 1e-3);
 }
+
+/// A varying section answers its loads from responses solved once per factorisation and kept
+/// (src/track/beam/columns.rs); with the "varying" table constant it must move exactly as the
+/// same rail without a table (periodic responses, or a solve), under a load running along it.
+#[test]
+fn kept_responses_of_a_varying_section_equal_the_uniform_rails_solve() {
+    use rapier_rail::track::beam::SectionTable;
+    let sec = Section {
+        ei_n_m2: EI,
+        mass_per_m_kg: MASS,
+    };
+    let table = SectionTable {
+        x_m: vec![-100.0, 100.0],
+        sections: vec![sec, sec],
+    };
+    let mut plain = BeamLayer::new(0.6, 3, 60, -18.0, sec, None, zhai());
+    let mut varying = BeamLayer::new(0.6, 3, 60, -18.0, sec, Some(table), zhai());
+    let (dt, v) = (2.5e-4, 50.0);
+    for step in 0..400 {
+        let x = -3.0 + v * dt * step as f64;
+        for layer in [&mut plain, &mut varying] {
+            layer.predict(dt);
+            layer.add_force(x, -1e5);
+            layer.add_force(x - 2.5, -1e5);
+        }
+        let (cp, cv) = (
+            plain.one_step_compliance_at(x, x - 2.5),
+            varying.one_step_compliance_at(x, x - 2.5),
+        );
+        assert!((cp - cv).abs() <= 1e-9 * cp.abs(), "{cp} vs {cv}");
+        plain.step(dt);
+        varying.step(dt);
+    }
+    let (a, b) = (plain.node_displacements(), varying.node_displacements());
+    let peak = a.iter().fold(0.0f64, |m, (_, w)| m.max(w.abs()));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, ((_, p), (_, q))| m.max((p - q).abs()));
+    println!("kept responses: largest difference {worst:.3e} m of {peak:.3e} m");
+    assert!(peak > 1e-4 && worst < 1e-9 * peak, "{worst} of {peak}");
+}

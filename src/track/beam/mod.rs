@@ -29,6 +29,7 @@
 //! fixed track to 1e-13 m at 350 km/h.
 
 mod assembly;
+mod columns;
 mod response;
 mod stepping;
 
@@ -112,6 +113,9 @@ pub struct BeamLayer {
     a_free: Vec<f64>,
     /// Local responses to unit loads (see [`LoadResponses`]), for a uniform window.
     responses: Option<LoadResponses>,
+    /// Responses solved once per factorisation along a varying section (see
+    /// [`columns::ColumnCache`]).
+    column_cache: std::cell::RefCell<columns::ColumnCache>,
     /// The degrees of freedom loaded since the last step.
     loaded: Vec<usize>,
     /// The time step of a step begun by `predict`.
@@ -298,6 +302,7 @@ impl BeamLayer {
             integrator: HhtAlpha { rho_inf: 0.9 },
             a_free: vec![0.0; n],
             responses: None,
+            column_cache: Default::default(),
             loaded: Vec::new(),
             predicted: None,
             absorber: Absorber::default_for(bays as f64 * spacing_m),

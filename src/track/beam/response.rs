@@ -61,6 +61,24 @@ impl BeamLayer {
                 return scale * sum;
             }
         }
+        if self.section_table.is_some() {
+            // a varying section: the kept columns (see `columns`)
+            let mut sum = 0.0;
+            for l in 0..4 {
+                sum += nl[l]
+                    * self
+                        .with_column(dl[l], |start, vals| {
+                            (0..4)
+                                .filter_map(|k| {
+                                    let idx = de[k].checked_sub(start)?;
+                                    vals.get(idx).map(|v| ne[k] * v)
+                                })
+                                .sum::<f64>()
+                        })
+                        .unwrap_or(0.0);
+            }
+            return scale * sum;
+        }
         let mut rhs = vec![0.0; self.n];
         for k in 0..4 {
             rhs[dl[k]] += nl[k];

@@ -264,7 +264,13 @@ impl BeamLayer {
         for dof in self.end_dofs() {
             self.f[dof] = 0.0;
         }
-        if self.local_response(1.0 / (1.0 - am)) {
+        let scale = 1.0 / (1.0 - am);
+        // a varying section has no periodic responses: its kept columns instead of a solve
+        if self.local_response(scale)
+            || (self.responses.is_none()
+                && self.section_table.is_some()
+                && self.column_response(scale))
+        {
             for &i in &self.loaded {
                 self.f[i] = 0.0;
             }
