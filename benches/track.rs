@@ -4,7 +4,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rapier3d_f64::math::Vector;
 use rapier_rail::sim::{RailWorld, VehiclePlacement};
-use rapier_rail::track::beam::{BeamLayer, Section};
+use rapier_rail::track::beam::{BeamLayer, Section, SectionTable};
 use rapier_rail::track::flexible::{FlexibleTrack, FlexibleTrackConfig};
 use rapier_rail::track::{Level, Track};
 use rapier_rail::vehicle::VehicleModel;
@@ -36,7 +36,7 @@ fn track(c: &mut Criterion) {
         mass_per_m_kg: 60.21,
     };
     let (zhai, _) = FlexibleTrackConfig::default().foundations();
-    let mut layer = BeamLayer::new(0.6, 3, 100, 0.0, sec, None, zhai);
+    let mut layer = BeamLayer::new(0.6, 3, 100, 0.0, sec, None, zhai.clone());
     g.bench_function(
         "one vertical layer (60 m, 3 elements per bay): predict + step",
         |b| {
@@ -44,6 +44,30 @@ fn track(c: &mut Criterion) {
                 layer.predict(dt);
                 layer.add_force(30.0, -7e4);
                 layer.step(dt);
+            })
+        },
+    );
+    // a varying section (a transfer rail): the loads' responses kept per factorisation
+    // against a solve per step (the uniform layer above answers from its periodic responses)
+    let table = SectionTable {
+        x_m: vec![0.0, 60.0],
+        sections: vec![
+            sec,
+            Section {
+                ei_n_m2: 2.0 * sec.ei_n_m2,
+                ..sec
+            },
+        ],
+    };
+    let mut varying = BeamLayer::new(0.6, 3, 100, 0.0, sec, Some(table), zhai.clone());
+    g.bench_function(
+        "one varying-section layer: predict + load + compliance + step (kept responses)",
+        |b| {
+            b.iter(|| {
+                varying.predict(dt);
+                varying.add_force(30.0, -7e4);
+                black_box(varying.one_step_compliance_at(30.0, 30.0));
+                varying.step(dt);
             })
         },
     );
