@@ -113,16 +113,9 @@ pub struct PairArgs {
     /// tread datum positive towards the field side, F radius increase; or SIMPACK .prw).
     #[arg(long, value_name = "F", default_value = "S1002")]
     pub wheel: String,
-    /// Rail profile, given uninclined: 60E1 (default), UIC60, or a file (plain y–z CSV: y
-    /// towards the field side, z up; or SIMPACK .prr).
-    #[arg(long, value_name = "F", default_value = "60E1")]
-    pub rail: String,
-    /// Rail inclination, the n of 1:n (0: the profile is used as given, e.g. already inclined).
-    #[arg(long, value_name = "N", default_value_t = 40.0)]
-    pub rail_inclination: f64,
-    /// Track gauge, measured 14 mm below the rail tops \[m\].
-    #[arg(long, value_name = "M", default_value_t = 1.435)]
-    pub gauge: f64,
+    /// The rails and the gauge.
+    #[command(flatten)]
+    pub rails: RailArgs,
     /// Flange-back distance of the wheelset \[m\]; the tread datums lie 70 mm outside the flange
     /// backs (±0.750 m for 1.360 m).
     #[arg(long, value_name = "M", default_value_t = 1.360)]
@@ -143,7 +136,7 @@ impl PairArgs {
         material: ContactMaterial,
     ) -> Result<WheelsetOnRails, Box<dyn std::error::Error>> {
         let wheel = WheelProfile::load(&self.wheel)?;
-        let rail = laid_rail(&self.rail, self.rail_inclination)?;
+        let rail = self.rails.laid()?;
         let left = match self.blade_width {
             None => rail.clone(),
             Some(w) if w.is_finite() && w > 0.002 && w < 0.08 => rail.blade_section(w),
@@ -159,24 +152,45 @@ impl PairArgs {
             [self.radius, self.radius],
             self.flange_back,
             [left, rail],
-            self.gauge,
+            self.rails.gauge,
             ContactModel::new(material),
         )?)
     }
 }
 
-/// The rail profile `spec` (built-in name or file, given uninclined) laid at `1:inclination`
-/// (0: as given); a bad inclination names `--rail-inclination`.
-pub fn laid_rail(spec: &str, inclination: f64) -> Result<RailProfile, Box<dyn std::error::Error>> {
-    if !(inclination.is_finite() && inclination >= 0.0) {
-        return Err(
-            format!("invalid --rail-inclination {inclination}: give the n of 1:n, or 0").into(),
-        );
+/// The rails of `contact`, `conicity`, `climb`, `modes --speed-kmh` and `critical-speed`.
+#[derive(Debug, clap::Args)]
+pub struct RailArgs {
+    /// Rail profile, given uninclined: 60E1 (default), UIC60, or a file (plain y–z CSV: y
+    /// towards the field side, z up; or SIMPACK .prr).
+    #[arg(long, value_name = "F", default_value = "60E1")]
+    pub rail: String,
+    /// Rail inclination, the n of 1:n (0: the profile is used as given, e.g. already inclined).
+    #[arg(long, value_name = "N", default_value_t = 40.0)]
+    pub rail_inclination: f64,
+    /// Track gauge, measured 14 mm below the rail tops \[m\].
+    #[arg(long, value_name = "M", default_value_t = 1.435)]
+    pub gauge: f64,
+}
+
+impl RailArgs {
+    /// The rail profile laid at its inclination; a bad inclination or gauge names its option.
+    pub fn laid(&self) -> Result<RailProfile, Box<dyn std::error::Error>> {
+        let inclination = self.rail_inclination;
+        if !(inclination.is_finite() && inclination >= 0.0) {
+            return Err(format!(
+                "invalid --rail-inclination {inclination}: give the n of 1:n, or 0"
+            )
+            .into());
+        }
+        if !(self.gauge.is_finite() && self.gauge > 0.0) {
+            return Err(format!("invalid --gauge {}", self.gauge).into());
+        }
+        let angle = if inclination > 0.0 {
+            (1.0 / inclination).atan()
+        } else {
+            0.0
+        };
+        Ok(RailProfile::load(&self.rail)?.inclined_by(angle))
     }
-    let angle = if inclination > 0.0 {
-        (1.0 / inclination).atan()
-    } else {
-        0.0
-    };
-    Ok(RailProfile::load(spec)?.inclined_by(angle))
 }

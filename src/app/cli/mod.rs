@@ -46,7 +46,7 @@ mod study;
 mod track;
 mod vehicle;
 
-pub use args::{ContactArgs, PairArgs, Patches};
+pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
 pub use climb::{ClimbArgs, ClimbOutput};
 pub use contact::{ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureOutput, PressurePatchOutput, PressureWheelOutput};

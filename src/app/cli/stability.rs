@@ -17,15 +17,9 @@ use crate::vehicle::VehicleModel;
 /// The track and contact the wheel–rail forces are linearised on.
 #[derive(Debug, clap::Args)]
 pub struct RunningArgs {
-    /// Rail profile, given uninclined: 60E1 (default), UIC60, or a file.
-    #[arg(long, value_name = "F", default_value = "60E1")]
-    pub rail: String,
-    /// Rail inclination, the n of 1:n (0: the profile as given).
-    #[arg(long, value_name = "N", default_value_t = 40.0)]
-    pub rail_inclination: f64,
-    /// Track gauge, 14 mm below the rail tops \[m\].
-    #[arg(long, value_name = "M", default_value_t = 1.435)]
-    pub gauge: f64,
+    /// The rails and the gauge.
+    #[command(flatten)]
+    pub rails: super::RailArgs,
     /// Equivalent conicity to use instead of the profiles' (EN 15302 at the amplitude).
     #[arg(long, value_name = "LAMBDA", allow_negative_numbers = true)]
     pub conicity: Option<f64>,
@@ -46,17 +40,18 @@ impl RunningArgs {
                 return Err(format!("invalid --conicity {c}: give tan γe, e.g. 0.15").into());
             }
         }
-        if !(self.gauge.is_finite() && self.gauge > 0.0) {
-            return Err(format!("invalid --gauge {}", self.gauge).into());
-        }
-        let rail = super::args::laid_rail(&self.rail, self.rail_inclination)?;
+        let rail = self.rails.laid()?;
         let options = LinearisationOptions {
             amplitude_m: self.conicity_amplitude,
             conicity: self.conicity,
         };
         let model = ContactModel::new(ContactMaterial::default());
         Ok(linearise_vehicle(
-            vehicle, &rail, self.gauge, &model, &options,
+            vehicle,
+            &rail,
+            self.rails.gauge,
+            &model,
+            &options,
         )?)
     }
 }
@@ -123,9 +118,9 @@ pub fn critical_speed(req: &CriticalSpeedRequest<'_>, format: Format) -> CliResu
     let files = write_curve(&req.out, &linear)?;
     let nonlinear = if req.nonlinear {
         let opts = NonlinearOptions {
-            rail: req.running.rail.clone(),
-            rail_inclination: req.running.rail_inclination,
-            gauge_m: req.running.gauge,
+            rail: req.running.rails.rail.clone(),
+            rail_inclination: req.running.rails.rail_inclination,
+            gauge_m: req.running.rails.gauge,
             max_speed_m_s: req.scan.to_m_s,
             ..Default::default()
         };
