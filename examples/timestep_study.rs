@@ -3,7 +3,7 @@
 //! `cargo run --release --example timestep_study`
 //!
 //! The coach at 100 km/h on rigid straight track crosses a 2 mm × 6 m cosine dip; the normal
-//! force of the front left wheel (sampled every millisecond over 4 s) is compared with a run at
+//! force of the front left wheel (sampled every 2 ms over 4 s, a multiple of every step size) is compared with a run at
 //! dt = 25 µs. Printed: RMS error against the dynamic part and against the static load, error of
 //! the peak, and the real-time factor (simulated seconds per wall second, one core).
 
@@ -23,7 +23,8 @@ fn run(dt: f64) -> (Vec<f64>, f64) {
         .add_vehicle(&model, VehiclePlacement::at_m(0.0).speed_kmh(100.0))
         .expect("coach");
     let mut out = Vec::new();
-    let every = (1e-3 / dt).round() as usize;
+    // Sampled every 2 ms: every step size below divides it exactly.
+    let every = (2e-3 / dt).round() as usize;
     let mut k = 0;
     let t = std::time::Instant::now();
     world
@@ -49,7 +50,7 @@ fn main() {
         "{:>9} {:>14} {:>14} {:>12} {:>10}",
         "dt [s]", "RMS/dyn [%]", "RMS/load [%]", "peak [%]", "× real time"
     );
-    for dt in [5e-5, 1e-4, 2e-4, 2.5e-4, 4e-4] {
+    for dt in [5e-5, 1e-4, 2e-4, 2.5e-4, 4e-4, 5e-4, 1e-3] {
         let (x, wall) = run(dt);
         let n = x.len().min(r.len());
         let e = ((0..n).map(|i| (x[i] - r[i]).powi(2)).sum::<f64>() / n as f64).sqrt();
