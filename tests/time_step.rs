@@ -20,7 +20,10 @@ fn wheel_load(dt_s: f64, t_end_s: f64) -> Vec<f64> {
         .add_vehicle(&model, VehiclePlacement::at_m(0.0).speed_kmh(100.0))
         .expect("coach");
     let every = (2e-3 / dt_s).round() as usize;
-    assert!((every as f64 * dt_s - 2e-3).abs() < 1e-12, "2 ms is not a multiple of {dt_s}");
+    assert!(
+        (every as f64 * dt_s - 2e-3).abs() < 1e-12,
+        "2 ms is not a multiple of {dt_s}"
+    );
     let mut out = Vec::new();
     let mut k = 0;
     world
@@ -66,11 +69,21 @@ fn wheel_load_converges_with_the_step_and_250_us_keeps_the_stated_accuracy() {
     }
     // convergence: halving the step from 200 µs to 100 µs divides the error by more than 2
     // (between first and second order: the velocity terms are first order)
-    let e = |dt: f64| errors.iter().find(|x| x.0 == dt).map(|x| x.1).unwrap_or(f64::NAN);
+    let e = |dt: f64| {
+        errors
+            .iter()
+            .find(|x| x.0 == dt)
+            .map(|x| x.1)
+            .unwrap_or(f64::NAN)
+    };
     assert!(e(1e-4) < 0.5 * e(2e-4), "{} vs {}", e(1e-4), e(2e-4));
     assert!(e(2.5e-4) < e(4e-4) && e(2e-4) < e(2.5e-4));
     // the README's statement for the scenarios' 250 µs: within 0.05 % of the static load
-    assert!(100.0 * e(2.5e-4) / mean < 0.05, "{} % of the load", 100.0 * e(2.5e-4) / mean);
+    assert!(
+        100.0 * e(2.5e-4) / mean < 0.05,
+        "{} % of the load",
+        100.0 * e(2.5e-4) / mean
+    );
     // and the dynamic part within the 11.5 % the README's table gives
     assert!(100.0 * e(2.5e-4) / dyn_rms < 12.0);
     // and 400 µs is beyond it (why the scenarios do not use it)
