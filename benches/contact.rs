@@ -55,6 +55,32 @@ fn bench(c: &mut Criterion) {
                 })
             },
         );
+        // the same drift with the zones searched again on every lateral move (the search
+        // before the drift reuse; zone patches only)
+        if zones {
+            let searched = model.clone().with_search(geometry::SearchOptions {
+                zone_drift_m: 0.0,
+                ..*model.search()
+            });
+            let mut k = 0u64;
+            let mut tracker = ContactTracker::default();
+            g.bench_function(
+                format!("one wheel, {name}: tracked search + Hertz + creep, zones searched again"),
+                |b| {
+                    b.iter(|| {
+                        k += 1;
+                        let y = 1e-3 * ((k % 1000) as f64 * 1e-3).sin();
+                        let pose = WheelsetPose::from_shift(y, 0.42973, 1e-4, 5e-4);
+                        let pts = tracker.contact_points(&wheel, &placed, &pose, searched.search());
+                        let mut f = Vector::ZERO;
+                        for p in &pts {
+                            f += searched.patch(p, pose.centre_m, &motion, 27.8).force_n;
+                        }
+                        black_box(f)
+                    })
+                },
+            );
+        }
         // the same wheelset bouncing on the spot (the zone's nodes reused)
         let mut k = 0u64;
         let mut tracker = ContactTracker::default();

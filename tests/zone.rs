@@ -136,3 +136,95 @@ fn zone_patches_carry_the_load_through_the_tread_to_flange_transition() {
         assert!(w[1] >= w[0] - 0.5 && w[1] - w[0] < 8.0, "{w:?}");
     }
 }
+
+/// Normal force of the left wheel's patches (zone patches) at `pose`, searched by `tracker`.
+fn tracked_normal_force(
+    tracker: &mut rapier_rail::contact::geometry::ContactTracker,
+    model: &ContactModel,
+    rail: &RailProfile,
+    pose: &WheelsetPose,
+) -> f64 {
+    use rapier_rail::contact::geometry::{PlacedRail, Wheel};
+    use rapier_rail::contact::WheelsetMotion;
+    let wheel_p = WheelProfile::s1002();
+    let wheel = Wheel {
+        profile: &wheel_p,
+        side: Side::Left,
+        datum_m: 0.75,
+        radius_m: 0.43,
+    };
+    let placed = PlacedRail::at_gauge(rail, Side::Left, 1.435).expect("gauge point");
+    let motion = WheelsetMotion {
+        velocity_m_s: rapier3d_f64::math::Vector::new(27.8, 0.0, 0.0),
+        angular_velocity_rad_s: rapier3d_f64::math::Vector::new(0.0, 64.6, 0.0),
+    };
+    tracker
+        .contact_points(&wheel, &placed, pose, model.search())
+        .iter()
+        .map(|p| model.patch(p, pose.centre_m, &motion, 27.8).normal_force_n)
+        .sum()
+}
+
+#[test]
+fn zone_nodes_carried_over_a_drift_give_the_fresh_search_force() {
+    // the time loop's drift across the rail (irregular or flexible track): the tracker carries
+    // the zone's quadrature nodes (the rail to second order under each) instead of searching
+    // the zone again; a fresh tracker searches it from a scan
+    let rail = RailProfile::e60e1().inclined_by((1.0f64 / 40.0).atan());
+    let model = ContactModel::default().with_patches(PatchModel::Zones);
+    // tread (two minima in one zone), tread yawed, flange root, and the rail inclined 1:20
+    // (nearly conformal)
+    let rail20 = RailProfile::e60e1().inclined_by((1.0f64 / 20.0).atan());
+    // each at the height and roll where it carries 68.7 kN per wheel
+    let laid = |rail: &RailProfile, y: f64| {
+        let pair = WheelsetOnRails::new(
+            &WheelProfile::s1002(),
+            0.43,
+            1.360,
+            rail,
+            1.435,
+            model.clone(),
+        )
+        .expect("valid pair");
+        let c = pair
+            .loaded_contact(y, 0.0, 68_670.0, 27.8)
+            .expect("equilibrium");
+        (c.z_m, c.roll_rad)
+    };
+    let mut cases = Vec::new();
+    for (rail, y0, yaw) in [
+        (&rail, 1e-3, 0.0),
+        (&rail, 1e-3, 5e-3),
+        (&rail, 6.3e-3, 0.0),
+        (&rail20, 0.0, 0.0),
+    ] {
+        let (z, roll) = laid(rail, y0);
+        cases.push((rail, y0, z, roll, yaw));
+    }
+    for (rail, y0, z, roll, yaw) in cases {
+        let mut carried = rapier_rail::contact::geometry::ContactTracker::default();
+        let pose0 = WheelsetPose::from_shift(y0, z, roll, yaw);
+        tracked_normal_force(&mut carried, &model, rail, &pose0);
+        let mut worst = 0.0f64;
+        for k in 1..=12 {
+            // 12 µm across and 1.2e-6 rad of roll, in steps of 1 µm
+            let pose =
+                WheelsetPose::from_shift(y0 + 1e-6 * k as f64, z, roll + 1e-7 * k as f64, yaw);
+            let n_carried = tracked_normal_force(&mut carried, &model, rail, &pose);
+            let mut fresh = rapier_rail::contact::geometry::ContactTracker::default();
+            let n_fresh = tracked_normal_force(&mut fresh, &model, rail, &pose);
+            assert!(n_fresh > 1e3, "{n_fresh}");
+            worst = worst.max((n_carried / n_fresh - 1.0).abs());
+        }
+        let drifted = carried.zones.drifted;
+        println!("y {y0} yaw {yaw}: {drifted} of 12 carried, largest difference {worst:.2e}");
+        // on the flange the load changes by 1 % a micrometre: its zone is searched again
+        if y0 < 5e-3 {
+            assert!(drifted >= 6, "the drift reuse was not taken: {drifted}");
+        }
+        // the carried nodes integrate the change of the gap with the old quadrature, a fresh
+        // search with the new: they differ by the 8-point rule's error on a gap whose
+        // curvature jumps where the profiles' arcs meet (1e-5 of the force per µm of drift)
+        assert!(worst < 1e-4, "{worst:e}");
+    }
+}

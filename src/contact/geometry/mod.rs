@@ -126,6 +126,11 @@ pub struct SearchOptions {
     /// default of the time simulation, [`crate::sim::RailSystem`]). Zones only in contact
     /// searches (`max_gap_m` ≤ 0).
     pub patches: PatchModel,
+    /// [`ContactTracker`] with zone patches: the zones' quadrature nodes are carried over a
+    /// drift of the wheel across the rail up to this (their gaps taken again over the rail to
+    /// second order, [`zone::ZONE_DRIFT_M`]) before the zones are searched again \[m\]; 0
+    /// searches them again on every lateral move.
+    pub zone_drift_m: f64,
 }
 
 /// What one contact patch of the search stands for.
@@ -159,6 +164,7 @@ impl Default for SearchOptions {
             rescan_shift_m: 2e-4,
             candidate_margin_m: 1e-3,
             patches: PatchModel::Points,
+            zone_drift_m: zone::ZONE_DRIFT_M,
         }
     }
 }

@@ -186,7 +186,8 @@ pub(crate) fn finish(
 ) -> Points {
     let iters = iterations(pose);
     if opts.patches == PatchModel::Zones && opts.max_gap_m <= 0.0 {
-        return super::zone::zone_points(wheel, rail, pose, cands, iters, zones);
+        let drift = opts.zone_drift_m;
+        return super::zone::zone_points(wheel, rail, pose, cands, iters, zones, drift);
     }
     let mut kept: Cands = cands
         .iter()

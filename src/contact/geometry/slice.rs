@@ -46,15 +46,31 @@ pub(crate) fn slice(
     s: f64,
     iters: usize,
 ) -> Slice {
+    let r = wheel.radius_m + wheel.profile.curve.z(s);
+    slice_with(wheel, rail, pose, s, r, iters, |y| rail.z_dz(y))
+}
+
+/// [`slice`] for a slice circle of radius `r` \[m\] with the rail's surface (height and slope
+/// in profile coordinates, without the placement's height) from `rail_at`: the profile itself,
+/// or an expansion of it about an earlier evaluation (the zone's drift reuse).
+#[inline(always)]
+pub(crate) fn slice_with(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    s: f64,
+    r: f64,
+    iters: usize,
+    rail_at: impl Fn(f64) -> (f64, f64),
+) -> Slice {
     let sg = wheel.side.sign();
     let a = pose.axle;
     let centre = pose.centre_m + a * (sg * (wheel.datum_m + s));
-    let r = wheel.radius_m + wheel.profile.curve.z(s);
     // first the lowest point in the vertical: d = ẑ − (ẑ·a) a, |d|² = 1 − a_z²
     let inv_len = 1.0 / (1.0 - a.z * a.z).max(1e-24).sqrt();
     let mut p = centre - (Vector::Z - a * a.z) * (r * inv_len);
     let mut yr = rail.y_rail(p.y);
-    let (mut rz, mut rdz) = rail.z_dz(yr);
+    let (mut rz, mut rdz) = rail_at(yr);
     for _ in 1..iters.max(1) {
         // the point's move along the circle, r ψ tan γ: below 10 µm it is left out (the gap
         // changes by its square over the radius, 1e-10 m)
@@ -83,7 +99,7 @@ pub(crate) fn slice(
         let done = (q.x - p.x).abs() < SLICE_TOLERANCE_M && (q.y - p.y).abs() < SLICE_TOLERANCE_M;
         p = q;
         yr = rail.y_rail(p.y);
-        (rz, rdz) = rail.z_dz(yr);
+        (rz, rdz) = rail_at(yr);
         if done {
             break;
         }

@@ -152,9 +152,51 @@ pub(super) fn saddle(g: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     }
 }
 
+/// The saddle between minima at `a` < `b` followed from its last place `q`: the vertex of the
+/// parabola through the gap at `q` and 0.1 mm either side (its level is exact to the square of
+/// the vertex's error, and moves smoothly with the pose), or None where the gap is not concave
+/// there or the vertex lies beyond one step (then the full search, [`saddle`]).
+#[inline]
+pub(super) fn saddle_near(g: &dyn Fn(f64) -> f64, a: f64, b: f64, q: f64) -> Option<(f64, f64)> {
+    let h = SADDLE_STEP_M.min(0.25 * (q - a)).min(0.25 * (b - q));
+    if !(h > 0.0) {
+        return None;
+    }
+    let (gm, g0, gp) = (g(q - h), g(q), g(q + h));
+    let curv = gp - 2.0 * g0 + gm;
+    if !(curv < 0.0) {
+        return None;
+    }
+    let ds = -0.5 * h * (gp - gm) / curv;
+    if !(ds.abs() <= h) {
+        return None;
+    }
+    let s = q + ds;
+    let gs = g(s);
+    Some(if gs >= g0 { (s, gs) } else { (q, g0) })
+}
+
+/// The step of [`saddle_near`]'s parabola \[m\].
+const SADDLE_STEP_M: f64 = 1e-4;
+
 #[cfg(test)]
 mod tests {
-    use super::{edge, saddle};
+    use super::{edge, saddle, saddle_near};
+
+    #[test]
+    fn a_followed_saddle_is_the_searched_one() {
+        // g(s) = 1e-5 − 0.5 (s − c)² (per metre): the saddle at c, level 1e-5
+        for c in [1e-3, 1.05e-3, 0.97e-3] {
+            let g = |s: f64| 1e-5 - 0.5 * (s - c) * (s - c) + 3.0 * (s - c).powi(3);
+            let full = saddle(&g, 0.0, 2e-3);
+            let near = saddle_near(&g, 0.0, 2e-3, 1e-3).expect("concave");
+            assert!((near.1 - full.1).abs() < 1e-13, "{near:?} {full:?}");
+            assert!((near.0 - c).abs() < 1e-6, "{near:?}");
+        }
+        // a convex gap there: no saddle to follow
+        let convex = |s: f64| (s - 1e-3) * (s - 1e-3);
+        assert!(saddle_near(&convex, 0.0, 2e-3, 1e-3).is_none());
+    }
 
     #[test]
     fn edges_and_saddles_of_a_known_gap() {

@@ -34,21 +34,25 @@
 //! approaches use it: a part is not as stiff as a separate contact of its depth).
 //!
 //! **In the time loop** ([`super::ContactTracker`], [`ZoneCache`]) the edges start
-//! from the last evaluation's, and while the wheel has moved only vertically relative to the
-//! rail the quadrature nodes are reused, shifted.
+//! from the last evaluation's and a saddle is followed from its last place; while the wheel has
+//! moved only vertically relative to the rail the quadrature nodes are reused, shifted, and
+//! over a small drift across the rail they are carried, their gaps taken again over the rail to
+//! second order (`reuse`, [`ZONE_DRIFT_M`]).
 //!
 //! Integrals use 8-point Gauss–Legendre quadrature over the zone, exact for a parabolic gap.
 
 use rapier3d_f64::math::Vector;
 use smallvec::SmallVec;
 
+mod reuse;
+pub use reuse::ZONE_DRIFT_M;
 mod edges;
 mod split;
 
-use edges::{edge, saddle};
+use edges::{edge, saddle, saddle_near};
 use split::Zone;
 
-use super::slice::{slice, Slice};
+use super::slice::{slice, slice_with, Slice};
 use super::{ContactPoint, PlacedRail, Points, Wheel, WheelsetPose, MAX_PATCHES};
 
 /// Gauss–Legendre nodes on [−1, 1] (8 points).
@@ -91,14 +95,22 @@ const EDGE_WARM_STEP_M: f64 = 2e-5;
 struct Node {
     /// Wheel profile coordinate \[m\].
     s: f64,
-    /// Vertical interpenetration −g \[m\] (≤ 0: clear, or no rail under the slice).
+    /// Vertical interpenetration −g \[m\] as last taken (a drift carries it on).
     e: f64,
+    /// The same when the zone was searched (≤ 0: clear, or no rail under the slice): the
+    /// zone's edges were found then.
+    e0: f64,
     /// From vertical to normal interpenetration.
     cos: f64,
     /// Rail normal there.
     normal: Vector,
     /// Quadrature weight times the lateral extent \[m\].
     dy: f64,
+    /// Radius of the wheel's slice circle \[m\].
+    r_m: f64,
+    /// The rail under the slice: profile coordinate \[m\], height (without the placement's)
+    /// \[m\], slope and second derivative \[1/m\] (the drift reuse's expansion).
+    rail: [f64; 4],
 }
 
 /// A zone as last evaluated.
@@ -127,6 +139,29 @@ pub struct ZoneCache {
     blend: Option<f64>,
     /// How many evaluations reused the nodes (for statistics).
     pub reused: u64,
+    /// How many evaluations carried the nodes over a lateral drift (for statistics).
+    pub drifted: u64,
+    /// Where the wheel was across the rail when the nodes were evaluated (see
+    /// [`lateral_key`]).
+    key: [f64; 3],
+}
+
+/// [`ZoneCache`]: the nodes are reused for a vertical shift only while the wheel has moved across
+/// the rail (laterally, in roll or in yaw) by less than this since they were evaluated \[m,
+/// rad\]; a lateral move changes the gap at first order along the zone (1 µm: 3e-4 of the
+/// force on the tread), and the drift reuse takes it.
+pub const ZONE_STILL: f64 = 1e-8;
+
+/// The wheel's place across the rail: the tread datum's lateral offset from the rail's origin
+/// and its height over the axle centre \[m\], and the axle's yaw component.
+fn lateral_key(wheel: &Wheel, rail: &PlacedRail, pose: &WheelsetPose) -> [f64; 3] {
+    let sg = wheel.side.sign();
+    let lift = pose.axle * (sg * wheel.datum_m);
+    [
+        pose.centre_m.y + lift.y - sg * rail.origin_m,
+        lift.z,
+        pose.axle.x,
+    ]
 }
 
 /// [`ZoneCache`]: the nodes are reused while the common vertical shift of the gap since they
@@ -147,8 +182,9 @@ pub(crate) enum RelativeMotion {
 
 /// One patch per interpenetration zone from the refined minima `cands` (wheel coordinate and
 /// slice): see the module documentation. At most [`MAX_PATCHES`]. With a cache, the zone edges
-/// start from the last evaluation's, and after a [`RelativeMotion::Vertical`] the nodes are
-/// reused.
+/// start from the last evaluation's, after a [`RelativeMotion::Vertical`] the nodes are
+/// reused, and over a drift across the rail up to `drift_m` \[m\] they are carried
+/// ([`ZONE_DRIFT_M`]).
 pub(crate) fn zone_points(
     wheel: &Wheel,
     rail: &PlacedRail,
@@ -156,15 +192,17 @@ pub(crate) fn zone_points(
     cands: &[(f64, Slice)],
     iters: usize,
     mut cache: Option<(&mut ZoneCache, RelativeMotion)>,
+    drift_m: f64,
 ) -> Points {
     let mut m: SmallVec<[(f64, Slice); 8]> =
         cands.iter().copied().filter(|c| c.1.gap < 0.0).collect();
     m.sort_by(|a, b| a.0.total_cmp(&b.0));
     m.dedup_by(|b, a| (b.0 - a.0).abs() < EDGE_TOLERANCE_M);
     let blend = rail.blend.map(|b| b.1);
-    if let Some((c, RelativeMotion::Vertical)) = cache.as_mut() {
-        if let Some(points) = reuse(wheel, rail, pose, &m, iters, c, blend) {
-            c.reused += 1;
+    let key = lateral_key(wheel, rail, pose);
+    if let Some((c, motion)) = cache.as_mut() {
+        let (wr, p) = ((wheel, rail, pose), (&m[..], iters, blend, key));
+        if let Some(points) = reuse::from_cache(wr, p, c, *motion, drift_m) {
             return points;
         }
     }
@@ -175,7 +213,8 @@ pub(crate) fn zone_points(
     let mut fresh: SmallVec<[CachedZone; 2]> = SmallVec::new();
     let mut i = 0;
     while i < m.len() && out.len() < MAX_PATCHES {
-        let (mut zone, mut j) = join_minima(&m, i, &g);
+        let last = cache.as_ref().map(|(c, _)| &c.zones[..]).unwrap_or(&[]);
+        let (mut zone, mut j) = join_minima(&m, i, &g, last);
         // the last evaluation's zone around these minima, if any: its edges are where the
         // search starts, unless another zone's minimum lies before them
         let before = cache.as_ref().and_then(|(c, _)| {
@@ -200,7 +239,16 @@ pub(crate) fn zone_points(
             .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
             .collect();
         patches(
-            wheel, rail, pose, iters, &zone, &nodes, 0.0, None, &minima, &mut out,
+            wheel,
+            rail,
+            pose,
+            iters,
+            &zone,
+            &nodes,
+            (0.0, None),
+            None,
+            &minima,
+            &mut out,
         );
         fresh.push(CachedZone {
             zone,
@@ -214,13 +262,19 @@ pub(crate) fn zone_points(
     if let Some((c, _)) = cache {
         c.zones = fresh;
         c.blend = blend;
+        c.key = key;
     }
     out
 }
 
 /// The zone of minima `i..=j` of `m` (sorted along the wheel) joined by negative saddles, at
 /// most [`MAX_PATCHES`], and its last minimum `j`.
-fn join_minima(m: &[(f64, Slice)], i: usize, g: &dyn Fn(f64) -> f64) -> (Zone, usize) {
+fn join_minima(
+    m: &[(f64, Slice)],
+    i: usize,
+    g: &dyn Fn(f64) -> f64,
+    last: &[CachedZone],
+) -> (Zone, usize) {
     let mut zone = Zone {
         minima: SmallVec::new(),
         saddles: SmallVec::new(),
@@ -229,7 +283,15 @@ fn join_minima(m: &[(f64, Slice)], i: usize, g: &dyn Fn(f64) -> f64) -> (Zone, u
     let mut j = i;
     while j + 1 < m.len() && zone.minima.len() < MAX_PATCHES {
         let (a, b) = (m[j].0, m[j + 1].0);
-        let saddle = saddle(g, a, b);
+        // the last evaluation's saddle between these minima, if any, is followed
+        let near = last
+            .iter()
+            .flat_map(|z| z.zone.saddles.iter())
+            .map(|q| q.0)
+            .find(|&q| a < q && q < b);
+        let saddle = near
+            .and_then(|q| saddle_near(g, a, b, q))
+            .unwrap_or_else(|| saddle(g, a, b));
         if saddle.1 >= 0.0 {
             break;
         }
@@ -297,14 +359,20 @@ fn quadrature(
         let (a, half) = (w2[0], 0.5 * (w2[1] - w2[0]));
         for (x, w) in GAUSS_X.iter().zip(GAUSS_W) {
             let s = a + half * (1.0 + x);
-            let sl = slice(wheel, rail, pose, s, iters);
+            let r = wheel.radius_m + wheel.profile.curve.z(s);
+            let sl = slice_with(wheel, rail, pose, s, r, iters, |y| rail.z_dz(y));
             let inv = 1.0 / (1.0 + sl.rail_dz * sl.rail_dz).sqrt();
+            let ddz = rail.eval(sl.y_rail).ddz;
+            let e = if sl.rail_dz.is_finite() { -sl.gap } else { 0.0 };
             nodes.push(Node {
                 s,
-                e: if sl.rail_dz.is_finite() { -sl.gap } else { 0.0 },
+                e,
+                e0: e,
                 cos: normal_cosine(wheel, &sl, s),
                 normal: Vector::new(0.0, -sg * sl.rail_dz * inv, inv),
                 dy: w * half * dy_ds,
+                r_m: r,
+                rail: [sl.y_rail, sl.rail_z - rail.height_m, sl.rail_dz, ddz],
             });
         }
     }
@@ -319,69 +387,11 @@ fn normal_cosine(wheel: &Wheel, sl: &Slice, s: f64) -> f64 {
     1.0 / (1.0 + steeper * steeper).sqrt()
 }
 
-/// The cached zones shifted by the common vertical shift of the gap, if the candidates are the
-/// cached minima and the shift is small (see [`ZONE_SHIFT_REUSE`]).
-fn reuse(
-    wheel: &Wheel,
-    rail: &PlacedRail,
-    pose: &WheelsetPose,
-    m: &[(f64, Slice)],
-    iters: usize,
-    cache: &ZoneCache,
-    blend: Option<f64>,
-) -> Option<Points> {
-    if cache.blend != blend || cache.zones.is_empty() {
-        return None;
-    }
-    let cached: usize = cache.zones.iter().map(|z| z.zone.minima.len()).sum();
-    if cached != m.len() {
-        return None;
-    }
-    let mut out = Points::new();
-    let mut k = 0;
-    for z in &cache.zones {
-        let n = z.zone.minima.len();
-        let here = &m[k..k + n];
-        k += n;
-        if here.iter().zip(&z.zone.minima).any(|(c, q)| c.0 != q.0) {
-            return None;
-        }
-        let shift = -here[0].1.gap - z.zone.minima[0].1;
-        let depth = z.zone.minima.iter().map(|q| q.1).fold(0.0, f64::max);
-        if !(shift.abs() <= ZONE_SHIFT_REUSE * depth) {
-            return None;
-        }
-        let minima: SmallVec<[(f64, f64, f64); MAX_PATCHES]> = here
-            .iter()
-            .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
-            .collect();
-        // the edges move by the shift over the gap's slope: the strips gained (or lost, the
-        // nodes' interpenetration is carried on linearly below zero) add shift²/(2 slope)
-        let strips = z.slopes.map(|k| shift * shift / (2.0 * k));
-        let edges = [
-            (strips[0], z.left, z.nodes[0].normal),
-            (strips[1], z.right, z.nodes[z.nodes.len() - 1].normal),
-        ];
-        patches(
-            wheel,
-            rail,
-            pose,
-            iters,
-            &z.zone,
-            &z.nodes,
-            shift,
-            Some(&edges),
-            &minima,
-            &mut out,
-        );
-    }
-    Some(out)
-}
-
 /// The patches of one zone from its quadrature nodes (their interpenetration, and the zone's
-/// levels, raised by `shift`), the interpenetration gained beyond the nodes' edges if the zone
-/// was shifted (area, place and normal of each edge's strip) and the minima (coordinate,
-/// vertical interpenetration, cosine to the normal one).
+/// levels, raised by `shift.0`; each node's by `shift.1[i]` more when given), the
+/// interpenetration gained beyond the nodes' edges if the zone was shifted (area, place and
+/// normal of each edge's strip) and the minima (coordinate, vertical interpenetration, cosine
+/// to the normal one).
 #[allow(clippy::too_many_arguments)]
 fn patches(
     wheel: &Wheel,
@@ -390,7 +400,7 @@ fn patches(
     iters: usize,
     zone: &Zone,
     nodes: &[Node],
-    shift: f64,
+    (shift, node_shifts): (f64, Option<&[f64]>),
     edges: Option<&[(f64, f64, Vector); 2]>,
     minima: &[(f64, f64, f64)],
     out: &mut Points,
@@ -407,12 +417,13 @@ fn patches(
     let mut parts = [0.0f64; MAX_PATCHES];
     // where each part is deepest (interpenetration, place)
     let mut peak = [(0.0f64, 0.0f64); MAX_PATCHES];
-    for node in nodes.iter().filter(|n| n.e > 0.0) {
-        split(node.e + shift, node.s, &mut parts);
+    for (i, node) in nodes.iter().enumerate().filter(|(_, n)| n.e0 > 0.0) {
+        let e = node.e + shift + node_shifts.map_or(0.0, |d| d[i]);
+        split(e, node.s, &mut parts);
         for k in 0..n {
             if parts[k] * node.cos > depth[k] {
                 depth[k] = parts[k] * node.cos;
-                peak[k] = (node.e + shift, node.s);
+                peak[k] = (e, node.s);
             }
             area[k] += parts[k] * node.dy;
             moment[k] += parts[k] * node.dy * node.s;
