@@ -367,6 +367,11 @@ impl BeamLayer {
         self.predicted = None;
         self.start_m += k as f64 * self.spacing_m;
         if self.section_table.is_some() {
+            // the kept responses clear of the ends survive (the absorbing zones and the new
+            // bays, and one bay more)
+            let zone = (self.absorber.length_m / self.spacing_m).ceil() as usize;
+            let ends = (zone + k + 1) * per;
+            self.column_cache.get_mut().window_moved(shift, ends);
             self.assemble();
         }
     }
