@@ -78,9 +78,7 @@ impl PairDiagonals {
 
     /// `y = A₁ x₁ + A₂ x₂`.
     pub fn mul(&self, x: [&[f64]; 2], y: &mut [f64]) {
-        let z = vec![0.0; self.n];
-        let mut q = vec![0.0; self.n];
-        pair_mul2(&self.diags, self.n, x, y, [&z, &z], &mut q);
+        pair_mul(&self.diags, self.n, x, y);
     }
 
     /// [`PairDiagonals::mul`] for two sets of vectors in one pass over the matrices.
@@ -127,6 +125,32 @@ fn pair_mul2(
             for i in 0..m {
                 yl[i] += d1[i] * a[i] + d2[i] * b[i];
                 ql[i] += d1[i] * e[i] + d2[i] * f[i];
+            }
+        }
+    }
+}
+
+/// One fused product `y = A₁ x₁ + A₂ x₂` (a rail whose matrices no other rail shares),
+/// compiled like [`pair_mul2`].
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+sse4.1"))]
+#[allow(clippy::needless_range_loop)] // equal-length slices indexed together vectorise best
+fn pair_mul(diags: &[[Vec<f64>; 2]], n: usize, x: [&[f64]; 2], y: &mut [f64]) {
+    let (x1, x2, y) = (&x[0][..n], &x[1][..n], &mut y[..n]);
+    for (k, [d1, d2]) in diags.iter().enumerate() {
+        let m = n - k;
+        let (d1, d2) = (&d1[..m], &d2[..m]);
+        if k == 0 {
+            for i in 0..m {
+                y[i] = d1[i] * x1[i] + d2[i] * x2[i];
+            }
+        } else {
+            let (yu, a, b) = (&mut y[..m], &x1[k..], &x2[k..]);
+            for i in 0..m {
+                yu[i] += d1[i] * a[i] + d2[i] * b[i];
+            }
+            let (yl, a, b) = (&mut y[k..], &x1[..m], &x2[..m]);
+            for i in 0..m {
+                yl[i] += d1[i] * a[i] + d2[i] * b[i];
             }
         }
     }

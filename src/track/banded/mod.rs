@@ -287,4 +287,24 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn fused_products_match_the_dense_ones() {
+        let (a, da) = random_band(41, 5, 3);
+        let (c, dc) = random_band(41, 5, 8);
+        let pair = PairDiagonals::new(&a, &c);
+        let v = |k: f64| (0..41).map(|i| (k * i as f64).cos()).collect::<Vec<f64>>();
+        let (x1, x2, p1, p2) = (v(0.3), v(0.7), v(1.3), v(2.1));
+        let dense = |x: &[f64], y: &[f64]| {
+            &da * DVector::from_column_slice(x) + &dc * DVector::from_column_slice(y)
+        };
+        let (mut y, mut q, mut single) = (vec![0.0; 41], vec![0.0; 41], vec![0.0; 41]);
+        pair.mul2([&x1, &x2], &mut y, [&p1, &p2], &mut q);
+        pair.mul([&x1, &x2], &mut single);
+        let (wy, wq) = (dense(&x1, &x2), dense(&p1, &p2));
+        for i in 0..41 {
+            assert!((y[i] - wy[i]).abs() < 1e-13 && (q[i] - wq[i]).abs() < 1e-13);
+            assert_eq!(single[i], y[i], "row {i}");
+        }
+    }
 }
