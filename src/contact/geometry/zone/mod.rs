@@ -234,10 +234,7 @@ pub(crate) fn zone_points(
         let (right, slope_right) = right_edge(&m, &mut j, &mut zone, &g, hi, before);
         let mut nodes = Nodes::new();
         quadrature(wheel, rail, pose, iters, &zone, left, right, &mut nodes);
-        let minima: SmallVec<[(f64, f64, f64); MAX_PATCHES]> = m[i..=j]
-            .iter()
-            .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
-            .collect();
+        let minima = minima_of(wheel, &m[i..=j]);
         patches(
             wheel,
             rail,
@@ -376,6 +373,14 @@ fn quadrature(
             });
         }
     }
+}
+
+/// The minima of a zone for [`patches`]: coordinate, vertical interpenetration, and the
+/// cosine to the normal one.
+fn minima_of(wheel: &Wheel, m: &[(f64, Slice)]) -> SmallVec<[(f64, f64, f64); MAX_PATCHES]> {
+    m.iter()
+        .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
+        .collect()
 }
 
 /// The cosine that turns a slice's vertical interpenetration into the normal one: of the

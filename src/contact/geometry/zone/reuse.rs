@@ -22,11 +22,12 @@
 //! drift (S1002 on 60E1, `tests/zone.rs`), so the force steps by up to 6e-5 of itself when the
 //! zone is searched again after 5 µm.
 
+use rapier3d_f64::math::Vector;
 use smallvec::SmallVec;
 
 use super::edges::saddle_near;
 use super::{
-    normal_cosine, patches, RelativeMotion, ZoneCache, MAX_PATCHES, ZONE_SHIFT_REUSE, ZONE_STILL,
+    minima_of, patches, CachedZone, RelativeMotion, ZoneCache, ZONE_SHIFT_REUSE, ZONE_STILL,
 };
 use crate::contact::geometry::slice::{slice, slice_with, Slice};
 use crate::contact::geometry::{PlacedRail, Points, Wheel, WheelsetPose};
@@ -56,11 +57,7 @@ pub(super) fn carried(
     blend: Option<f64>,
     drift_m: f64,
 ) -> Option<Points> {
-    if cache.blend != blend || cache.zones.is_empty() {
-        return None;
-    }
-    let cached: usize = cache.zones.iter().map(|z| z.zone.minima.len()).sum();
-    if cached != m.len() {
+    if !holds(cache, m, blend) {
         return None;
     }
     let mut out = Points::new();
@@ -87,15 +84,8 @@ pub(super) fn carried(
             return None;
         }
         let zone = followed(wheel, rail, pose, &z.zone, here, iters)?;
-        let minima: SmallVec<[(f64, f64, f64); MAX_PATCHES]> = here
-            .iter()
-            .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
-            .collect();
-        let strips = [0, 1].map(|i| edge_shift[i] * edge_shift[i] / (2.0 * z.slopes[i]));
-        let edges = [
-            (strips[0], z.left, z.nodes[0].normal),
-            (strips[1], z.right, z.nodes[z.nodes.len() - 1].normal),
-        ];
+        let minima = minima_of(wheel, here);
+        let edges = edge_strips(z, edge_shift);
         patches(
             wheel,
             rail,
@@ -174,6 +164,24 @@ fn followed(
     Some(zone)
 }
 
+/// Whether the cache can stand for the refined minima `m`: it has zones, of the rail's blend
+/// now, with as many minima.
+fn holds(cache: &ZoneCache, m: &[(f64, Slice)], blend: Option<f64>) -> bool {
+    let cached: usize = cache.zones.iter().map(|z| z.zone.minima.len()).sum();
+    cache.blend == blend && !cache.zones.is_empty() && cached == m.len()
+}
+
+/// The interpenetration gained beyond each edge of a cached zone whose level there changed
+/// by `shift` since it was searched (shift²/2 over the gap's slope), with where and which way it
+/// acts.
+fn edge_strips(z: &CachedZone, shift: [f64; 2]) -> [(f64, f64, Vector); 2] {
+    let strips = [0, 1].map(|i| shift[i] * shift[i] / (2.0 * z.slopes[i]));
+    [
+        (strips[0], z.left, z.nodes[0].normal),
+        (strips[1], z.right, z.nodes[z.nodes.len() - 1].normal),
+    ]
+}
+
 /// The wheel and the rail, and the pose.
 type Bodies<'a, 'b> = (&'a Wheel<'b>, &'a PlacedRail<'b>, &'a WheelsetPose);
 
@@ -223,11 +231,7 @@ fn reuse(
     cache: &ZoneCache,
     blend: Option<f64>,
 ) -> Option<Points> {
-    if cache.blend != blend || cache.zones.is_empty() {
-        return None;
-    }
-    let cached: usize = cache.zones.iter().map(|z| z.zone.minima.len()).sum();
-    if cached != m.len() {
+    if !holds(cache, m, blend) {
         return None;
     }
     let mut out = Points::new();
@@ -244,19 +248,12 @@ fn reuse(
         if !(shift.abs() <= ZONE_SHIFT_REUSE * depth) {
             return None;
         }
-        let minima: SmallVec<[(f64, f64, f64); MAX_PATCHES]> = here
-            .iter()
-            .map(|c| (c.0, -c.1.gap, normal_cosine(wheel, &c.1, c.0)))
-            .collect();
+        let minima = minima_of(wheel, here);
         // the edges move by the shift over the gap's slope: the strips gained (or lost, the
         // nodes' interpenetration is carried on linearly below zero) add shift²/(2 slope)
         let last = z.nodes.len() - 1;
         let edge_shift = [&z.nodes[0], &z.nodes[last]].map(|q| q.e - q.e0 + shift);
-        let strips = [0, 1].map(|i| edge_shift[i] * edge_shift[i] / (2.0 * z.slopes[i]));
-        let edges = [
-            (strips[0], z.left, z.nodes[0].normal),
-            (strips[1], z.right, z.nodes[z.nodes.len() - 1].normal),
-        ];
+        let edges = edge_strips(z, edge_shift);
         patches(
             wheel,
             rail,
