@@ -4,7 +4,7 @@ use smallvec::SmallVec;
 
 use super::search::{finish, refine, scan, Cands};
 use super::slice::{iterations, slice, Slice};
-use super::zone::{RelativeMotion, ZoneCache};
+use super::zone::{lateral_key, RelativeMotion, ZoneCache};
 use super::{PlacedRail, Points, SearchOptions, Wheel, WheelsetPose};
 
 /// Candidate minima of one wheel on one rail carried from one evaluation to the next: a full
@@ -43,16 +43,12 @@ impl ContactTracker {
         pose: &WheelsetPose,
         opts: &SearchOptions,
     ) -> Points {
-        let sg = wheel.side.sign();
         // lateral position of the tread datum and its height over the axle centre (roll):
-        // what decides where on the profiles contact can be
-        let lift = pose.axle * (sg * wheel.datum_m);
-        // relative to the rail, which may move (a flexible rail) or change its shape along the
-        // track (a switch blade rising and widening)
-        let (dy, dz) = (
-            pose.centre_m.y + lift.y - sg * rail.origin_m,
-            lift.z - rail.height_m,
-        );
+        // what decides where on the profiles contact can be, relative to the rail, which may
+        // move (a flexible rail) or change its shape along the track (a switch blade rising
+        // and widening)
+        let here = lateral_key(wheel, rail, pose);
+        let (dy, dz) = (here[0], here[1] - rail.height_m);
         let shape = rail.shape_key();
         let moved = self.scan_position.is_none_or(|(y, z)| {
             (dy - y).abs() > opts.rescan_shift_m || (dz - z).abs() > opts.rescan_shift_m
@@ -80,7 +76,7 @@ impl ContactTracker {
         let mut cands = Cands::new();
         // a rail moving vertically shifts every gap alike and leaves the minima where they
         // are: only the lateral offset, the roll and the yaw move them
-        let here = (dy, lift.z, pose.axle.x);
+        let here = (here[0], here[1], here[2]);
         let still = self.refine_position.is_some_and(|(y, z, a)| {
             (here.0 - y).abs() < TRACK_STILL
                 && (here.1 - z).abs() < TRACK_STILL

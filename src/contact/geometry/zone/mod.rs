@@ -154,7 +154,7 @@ pub const ZONE_STILL: f64 = 1e-8;
 
 /// The wheel's place across the rail: the tread datum's lateral offset from the rail's origin
 /// and its height over the axle centre \[m\], and the axle's yaw component.
-fn lateral_key(wheel: &Wheel, rail: &PlacedRail, pose: &WheelsetPose) -> [f64; 3] {
+pub(crate) fn lateral_key(wheel: &Wheel, rail: &PlacedRail, pose: &WheelsetPose) -> [f64; 3] {
     let sg = wheel.side.sign();
     let lift = pose.axle * (sg * wheel.datum_m);
     [
