@@ -71,6 +71,37 @@ fn track(c: &mut Criterion) {
             })
         },
     );
+    // the same with a load running along it at 230 km/h and the window following it by whole
+    // bays (a move every 37 steps: the turnout's case; the kept responses survive the moves)
+    let table_moving = SectionTable {
+        x_m: vec![0.0, 1e6],
+        sections: vec![
+            sec,
+            Section {
+                ei_n_m2: 2.0 * sec.ei_n_m2,
+                ..sec
+            },
+        ],
+    };
+    let mut moving = BeamLayer::new(0.6, 3, 100, 0.0, sec, Some(table_moving), zhai.clone());
+    let mut x = 30.0;
+    g.bench_function(
+        "one varying-section layer under a load at 230 km/h, the window following it",
+        |b| {
+            b.iter(|| {
+                x += 63.9 * dt;
+                let mid = moving.start_m + 30.0;
+                let bays = ((x - mid) / 0.6).floor();
+                if bays >= 1.0 {
+                    moving.shift(bays as usize);
+                }
+                moving.predict(dt);
+                moving.add_force(x, -7e4);
+                black_box(moving.one_step_compliance_at(x, x));
+                moving.step(dt);
+            })
+        },
+    );
     g.finish();
 
     let model =
