@@ -389,3 +389,62 @@ fn shipped_profile_files_are_the_generated_profiles() {
         assert!(worst < 1e-7, "{file}: the shipped file is not the generated profile (regenerate with `rapier-rail profile`)");
     }
 }
+
+/// Two Hertz points of one interpenetration zone (S1002 on 60E1 1:40 under 68.7 kN, at the
+/// lateral shifts where the gap has two penetrating minima) share the zone's depth; a common
+/// approach of wheel and rail deepens each only by its share, which the points report as their
+/// approach gain (the flexible rails' implicit approaches scale the rail's give by it).
+/// Measured here by moving the wheel down by 10 nm.
+#[test]
+fn points_sharing_a_zone_report_their_share_of_a_common_approach() {
+    use rapier_rail::contact::geometry::{self, PlacedRail, Wheel, WheelsetPose};
+    let rail = RailProfile::e60e1().inclined_by((1.0f64 / 40.0).atan());
+    let wheel_p = WheelProfile::s1002();
+    let model = ContactModel::default();
+    let pair = WheelsetOnRails::new(&wheel_p, 0.43, 1.360, &rail, 1.435, model.clone())
+        .expect("valid pair");
+    let wheel = Wheel {
+        profile: &wheel_p,
+        side: Side::Left,
+        datum_m: 0.75,
+        radius_m: 0.43,
+    };
+    let placed = PlacedRail::at_gauge(&rail, Side::Left, 1.435).expect("gauge point");
+    let mut shared = 0;
+    for k in -16..=16 {
+        let y = 2.5e-4 * k as f64;
+        let Ok(c) = pair.loaded_contact(y, 0.0, 68_670.0, 27.8) else {
+            continue;
+        };
+        let points = |dz: f64| {
+            let pose = WheelsetPose::from_shift(y, c.z_m - dz, c.roll_rad, 0.0);
+            geometry::contact_points(&wheel, &placed, &pose, model.search())
+        };
+        let (p0, p1) = (points(0.0), points(1e-8));
+        if p0.len() != 2 || p1.len() != 2 {
+            continue;
+        }
+        shared += 1;
+        let sum: f64 = p0.iter().map(|p| p.approach_gain).sum();
+        for (a, b) in p0.iter().zip(&p1) {
+            let measured = (a.gap_m - b.gap_m) / 1e-8;
+            let reported = a.approach_gain * a.normal.z;
+            println!(
+                "y {:+.2} mm, point at {:.4} m: gain {:.4}, measured {measured:.4}",
+                y * 1e3,
+                a.y_track_m,
+                a.approach_gain
+            );
+            assert!(
+                (measured - reported).abs() < 2e-3,
+                "{measured} vs {reported}"
+            );
+        }
+        // two minima of one zone share it (or stand apart, each with its own gain of 1)
+        assert!(
+            (sum - 1.0).abs() < 1e-9 || (sum - 2.0).abs() < 1e-9,
+            "{sum}"
+        );
+    }
+    assert!(shared > 0, "no shift with two minima");
+}

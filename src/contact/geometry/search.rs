@@ -194,12 +194,38 @@ pub(crate) fn finish(
         .copied()
         .filter(|c| c.1.gap <= opts.max_gap_m)
         .collect();
-    // two penetrating minima in one interpenetration zone (the gap between them stays below
-    // zero, saddle g_m < 0): each keeps its depth below the saddle, d_i = g_m − g_i, and they
-    // share the common depth −g_m in proportion to d_i. A minimum born at the saddle starts at
-    // zero force, depths are continuous through a change of which minimum is deeper, and the
-    // full depths −g_i return as the zones separate (g_m → 0)
+    let gains = share_zones(wheel, rail, pose, iters, &mut kept);
+    let mut out = Points::new();
+    for ((s, sl), gain) in kept
+        .iter()
+        .zip(gains)
+        .filter(|((_, sl), _)| sl.gap < 0.0 || opts.max_gap_m > 0.0)
+        .take(MAX_PATCHES)
+    {
+        let mut p = make_point(wheel, rail, pose, sl, *s);
+        p.approach_gain = gain;
+        out.push(p);
+    }
+    out
+}
+
+/// Two penetrating minima in one interpenetration zone (the gap between them stays below
+/// zero, saddle g_m < 0): each keeps its depth below the saddle, d_i = g_m − g_i, and they
+/// share the common depth −g_m in proportion to d_i (their gaps in `kept` raised to that). A
+/// minimum born at the saddle starts at zero force, depths are continuous through a change of
+/// which minimum is deeper, and the full depths −g_i return as the zones separate (g_m → 0).
+/// Returns each minimum's [`ContactPoint::approach_gain`](super::ContactPoint::approach_gain):
+/// a common approach h lowers the saddle with the minima and leaves d_i, so a shared depth
+/// grows by d_i / Σd (1 for a minimum of its own).
+fn share_zones(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    iters: usize,
+    kept: &mut Cands,
+) -> SmallVec<[f64; 8]> {
     let original: SmallVec<[f64; 8]> = kept.iter().map(|c| c.1.gap).collect();
+    let mut gains: SmallVec<[f64; 8]> = kept.iter().map(|_| 1.0).collect();
     for k in 1..kept.len() {
         let (a, b) = (kept[k - 1], kept[k]);
         let (ga, gb) = (original[k - 1], original[k]);
@@ -221,16 +247,16 @@ pub(crate) fn finish(
         if saddle < 0.0 {
             let (da, db) = ((saddle - ga).max(0.0), (saddle - gb).max(0.0));
             let sum = (da + db).max(1e-300);
-            kept[k - 1].1.gap = kept[k - 1].1.gap.max(-(da - saddle * da / sum));
-            kept[k].1.gap = kept[k].1.gap.max(-(db - saddle * db / sum));
+            for (i, d) in [(k - 1, da), (k, db)] {
+                let shared = -(d - saddle * d / sum);
+                if shared > kept[i].1.gap {
+                    kept[i].1.gap = shared;
+                    gains[i] = d / sum;
+                }
+            }
         }
     }
-    kept.retain(|c| c.1.gap < 0.0 || opts.max_gap_m > 0.0);
-    let mut out = Points::new();
-    for (s, sl) in kept.iter().take(MAX_PATCHES) {
-        out.push(make_point(wheel, rail, pose, sl, *s));
-    }
-    out
+    gains
 }
 
 /// Brent's minimisation of the slice gap on [a, b].
