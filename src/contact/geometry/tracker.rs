@@ -18,8 +18,9 @@ pub struct ContactTracker {
     evaluations_since_scan: u32,
     scan_position: Option<(f64, f64)>,
     scan_shape: (usize, i64),
-    /// Where the wheel was (relative to the rail, and its yaw) when the candidates were last
-    /// refined.
+    /// Where the wheel was across the rail (lateral offset, roll lift, yaw: see
+    /// `zone::lateral_key`; the rail's height does not move the minima) when the candidates were
+    /// last refined or scanned.
     refine_position: Option<(f64, f64, f64)>,
     /// Number of full scans done (for statistics).
     pub scans: u64,
@@ -59,7 +60,7 @@ impl ContactTracker {
             self.evaluations_since_scan = 0;
             self.scan_position = Some((dy, dz));
             self.scan_shape = shape;
-            self.refine_position = Some((dy, dz, pose.axle.x));
+            self.refine_position = Some((here[0], here[1], here[2]));
             self.scans += 1;
             return finish(
                 wheel,
