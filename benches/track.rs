@@ -49,8 +49,9 @@ fn track(c: &mut Criterion) {
     );
     // a varying section (a transfer rail): the loads' responses kept per factorisation
     // against a solve per step (the uniform layer above answers from its periodic responses)
-    let table = SectionTable {
-        x_m: vec![0.0, 60.0],
+    // the section doubling its bending stiffness from station 0 to `to_m`
+    let stiffening = |to_m: f64| SectionTable {
+        x_m: vec![0.0, to_m],
         sections: vec![
             sec,
             Section {
@@ -59,7 +60,7 @@ fn track(c: &mut Criterion) {
             },
         ],
     };
-    let mut varying = BeamLayer::new(0.6, 3, 100, 0.0, sec, Some(table), zhai.clone());
+    let mut varying = BeamLayer::new(0.6, 3, 100, 0.0, sec, Some(stiffening(60.0)), zhai.clone());
     g.bench_function(
         "one varying-section layer: predict + load + compliance + step (kept responses)",
         |b| {
@@ -73,17 +74,7 @@ fn track(c: &mut Criterion) {
     );
     // the same with a load running along it at 230 km/h and the window following it by whole
     // bays (a move every 37 steps: the turnout's case; the kept responses survive the moves)
-    let table_moving = SectionTable {
-        x_m: vec![0.0, 1e6],
-        sections: vec![
-            sec,
-            Section {
-                ei_n_m2: 2.0 * sec.ei_n_m2,
-                ..sec
-            },
-        ],
-    };
-    let mut moving = BeamLayer::new(0.6, 3, 100, 0.0, sec, Some(table_moving), zhai.clone());
+    let mut moving = BeamLayer::new(0.6, 3, 100, 0.0, sec, Some(stiffening(1e6)), zhai.clone());
     let mut x = 30.0;
     g.bench_function(
         "one varying-section layer under a load at 230 km/h, the window following it",
