@@ -8,6 +8,8 @@
 //!   approaches implicit in a flexible rail's motion.
 //! * [`tangential`]: creepages and creep forces — Kalker's linear theory with Shen–Hedrick–
 //!   Elkins saturation, FASTSIM.
+//! * [`subsurface`]: below the surface — the stresses under a patch (DC-FFT), first yield,
+//!   elastic–perfectly-plastic contact, Johnson's shakedown map and the surface fatigue index.
 //! * [`quasi_static`]: a wheelset standing on its rails — rigid contact, the loaded
 //!   equilibrium, the rolling-radius difference and EN 15302 equivalent conicity.
 //!
@@ -20,6 +22,7 @@ pub mod model;
 pub mod normal;
 pub mod patch;
 pub mod quasi_static;
+pub mod subsurface;
 pub mod tangential;
 
 pub use geometry::{

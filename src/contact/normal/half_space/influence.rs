@@ -1,10 +1,9 @@
 //! Love's influence coefficients of a uniformly loaded rectangle on the half-space, and their
 //! convolution with a pressure field by FFT.
 
-use std::sync::Arc;
-
 use rustfft::num_complex::Complex64;
-use rustfft::{Fft, FftPlanner};
+
+use super::fft2::Fft2;
 
 /// Displacement of both surfaces at (x, y) under a unit pressure on the rectangle of half sizes
 /// a × b centred at the origin, times π E* [m/Pa · Pa] (Love).
@@ -27,159 +26,35 @@ fn love_h(x: f64, y: f64) -> f64 {
     t1 + t2
 }
 
-/// The smallest n' ≥ n whose prime factors are 2, 3 and 5 (fast FFT sizes).
-fn smooth_size(n: usize) -> usize {
-    let mut m = n.max(1);
-    loop {
-        let mut k = m;
-        for p in [2, 3, 5] {
-            while k % p == 0 {
-                k /= p;
-            }
-        }
-        if k == 1 {
-            return m;
-        }
-        m += 1;
-    }
-}
-
-/// The smallest even n' ≥ n whose prime factors are 2, 3 and 5.
-fn smooth_even(n: usize) -> usize {
-    let mut m = smooth_size(n);
-    while m % 2 == 1 {
-        m = smooth_size(m + 1);
-    }
-    m
-}
-
-/// The FFT convolution with the influence kernel on one grid: real-to-complex transforms along
-/// the rows, complex ones along the columns, the kernel's transform (real: the kernel is even)
-/// computed once.
+/// The FFT convolution with the influence kernel on one grid (see [`Fft2`]), the kernel's
+/// transform (real: the kernel is even) computed once.
 pub(super) struct Convolution {
-    nx: usize,
-    ny: usize,
-    /// Padded sizes (my even).
-    mx: usize,
-    my: usize,
-    /// Complex row length my/2 + 1.
-    cy: usize,
+    fft: Fft2,
     /// The kernel's transform, transposed layout `[jy * mx + jx]`, scaled by 1/(mx my).
     kernel: Vec<f64>,
-    r2c: Arc<dyn realfft::RealToComplex<f64>>,
-    c2r: Arc<dyn realfft::ComplexToReal<f64>>,
-    col: Arc<dyn Fft<f64>>,
-    col_inv: Arc<dyn Fft<f64>>,
-    row: Vec<f64>,
-    spec: Vec<Complex64>,
     tspec: Vec<Complex64>,
-    scratch: Vec<Complex64>,
 }
 
 impl Convolution {
     pub(super) fn new(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Self {
-        let (mx, my) = (smooth_size(2 * nx), smooth_even(2 * ny));
-        let cy = my / 2 + 1;
-        // planners cache their plans: one per thread, kept across solves
-        thread_local! {
-            static PLANNERS: std::cell::RefCell<(realfft::RealFftPlanner<f64>, FftPlanner<f64>)> =
-                std::cell::RefCell::new((realfft::RealFftPlanner::new(), FftPlanner::new()));
-        }
-        let (r2c, c2r, col, col_inv) = PLANNERS.with(|p| {
-            let mut p = p.borrow_mut();
-            let (rp, cp) = &mut *p;
-            (
-                rp.plan_fft_forward(my),
-                rp.plan_fft_inverse(my),
-                cp.plan_fft_forward(mx),
-                cp.plan_fft_inverse(mx),
-            )
-        });
-        let scratch_len = [
-            r2c.get_scratch_len(),
-            c2r.get_scratch_len(),
-            col.get_inplace_scratch_len(),
-            col_inv.get_inplace_scratch_len(),
-        ]
-        .into_iter()
-        .max()
-        .unwrap_or(0);
-        let zero = Complex64::new(0.0, 0.0);
-        let mut c = Self {
-            nx,
-            ny,
-            mx,
-            my,
-            cy,
-            kernel: Vec::new(),
-            r2c,
-            c2r,
-            col,
-            col_inv,
-            row: vec![0.0; my],
-            spec: vec![zero; mx * cy],
-            tspec: vec![zero; mx * cy],
-            scratch: vec![zero; scratch_len],
-        };
+        let mut fft = Fft2::new(nx, ny);
+        let (mx, my) = (fft.mx, fft.my);
+        let mut tspec = vec![Complex64::new(0.0, 0.0); fft.spectrum_len()];
         let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
-        c.forward(&field, mx);
+        fft.forward_padded(&field, &mut tspec);
         let norm = 1.0 / (mx * my) as f64;
-        c.kernel = c.tspec.iter().map(|z| z.re * norm).collect();
-        c
-    }
-
-    /// The first `rows` rows of `field` (row-major, width my; the rest zero) → `tspec`, their
-    /// 2-D transform in transposed layout (cy × mx).
-    fn forward(&mut self, field: &[f64], rows: usize) {
-        let (mx, my, cy) = (self.mx, self.my, self.cy);
-        self.spec.fill(Complex64::new(0.0, 0.0));
-        for ix in 0..rows {
-            self.row.copy_from_slice(&field[ix * my..(ix + 1) * my]);
-            // lengths are the plan's: cannot fail
-            let _ = self.r2c.process_with_scratch(
-                &mut self.row,
-                &mut self.spec[ix * cy..(ix + 1) * cy],
-                &mut self.scratch,
-            );
-        }
-        transpose(&self.spec, &mut self.tspec, mx, cy);
-        self.col
-            .process_with_scratch(&mut self.tspec, &mut self.scratch);
+        let kernel = tspec.iter().map(|z| z.re * norm).collect();
+        Self { fft, kernel, tspec }
     }
 
     /// The displacements `out` = K ∗ `p` at the grid's elements.
     pub(super) fn apply(&mut self, p: &[f64], out: &mut [f64]) {
-        let (nx, ny, mx, cy) = (self.nx, self.ny, self.mx, self.cy);
-        let zero = Complex64::new(0.0, 0.0);
-        self.spec.fill(zero);
-        for ix in 0..nx {
-            self.row[..ny].copy_from_slice(&p[ix * ny..(ix + 1) * ny]);
-            self.row[ny..].fill(0.0);
-            let _ = self.r2c.process_with_scratch(
-                &mut self.row,
-                &mut self.spec[ix * cy..(ix + 1) * cy],
-                &mut self.scratch,
-            );
-        }
-        transpose(&self.spec, &mut self.tspec, mx, cy);
-        self.col
-            .process_with_scratch(&mut self.tspec, &mut self.scratch);
+        let (nx, ny) = (self.fft.nx, self.fft.ny);
+        self.fft.forward(p, nx, ny, &mut self.tspec);
         for (z, k) in self.tspec.iter_mut().zip(&self.kernel) {
             *z *= *k;
         }
-        self.col_inv
-            .process_with_scratch(&mut self.tspec, &mut self.scratch);
-        transpose(&self.tspec, &mut self.spec, cy, mx);
-        for ix in 0..nx {
-            let row = &mut self.spec[ix * cy..(ix + 1) * cy];
-            // a real signal's transform: the first and the last (Nyquist) terms are real
-            row[0].im = 0.0;
-            row[cy - 1].im = 0.0;
-            let _ = self
-                .c2r
-                .process_with_scratch(row, &mut self.row, &mut self.scratch);
-            out[ix * ny..(ix + 1) * ny].copy_from_slice(&self.row[..ny]);
-        }
+        self.fft.inverse(&mut self.tspec, out);
     }
 }
 
@@ -244,20 +119,6 @@ fn kernel_field(
     field
 }
 
-/// `dst[c * rows + r] = src[r * cols + c]`.
-fn transpose(src: &[Complex64], dst: &mut [Complex64], rows: usize, cols: usize) {
-    const B: usize = 16;
-    for r0 in (0..rows).step_by(B) {
-        for c0 in (0..cols).step_by(B) {
-            for r in r0..(r0 + B).min(rows) {
-                for c in c0..(c0 + B).min(cols) {
-                    dst[c * rows + r] = src[r * cols + c];
-                }
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -304,12 +165,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn smooth_sizes() {
-        assert_eq!(smooth_size(14), 15);
-        assert_eq!(smooth_size(64), 64);
-        assert_eq!(smooth_size(97), 100);
     }
 }

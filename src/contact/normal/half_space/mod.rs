@@ -29,6 +29,7 @@
 //! * [`patches`]: the contact search's patches solved on half-spaces, and the half-space law
 //!   the time loop uses for conformal points.
 
+pub(crate) mod fft2;
 pub mod gap;
 pub mod grid;
 pub mod influence;
@@ -40,7 +41,7 @@ pub use grid::GapGrid;
 pub use influence::love_influence;
 pub use patches::{half_space_law, solve_patch, solve_wheel, HertzPatch, PatchPressure};
 
-use solver::{solve_core, Prescribed};
+use solver::{solve_capped, solve_core, Prescribed};
 
 /// Errors of the normal problem.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -149,4 +150,39 @@ pub fn solve_normal_approach(
         opts,
         None,
     )
+}
+
+/// Solves the normal problem on `grid` for the load `load_n` with the pressure bounded by
+/// `yield_pressure_pa`: an elastic–perfectly-plastic surface (the elements at the bound sink in
+/// plastically; see [`crate::contact::subsurface::plastic`]).
+pub fn solve_normal_capped(
+    grid: GapGrid,
+    load_n: f64,
+    e_star_pa: f64,
+    yield_pressure_pa: f64,
+    opts: &PressureOptions,
+) -> Result<PressureSolution, PressureError> {
+    if !(yield_pressure_pa > 0.0) {
+        return Err(PressureError::Invalid {
+            what: "yield pressure [Pa]",
+            value: yield_pressure_pa,
+        });
+    }
+    solve_capped(
+        grid,
+        Prescribed::Load(load_n),
+        e_star_pa,
+        opts,
+        None,
+        yield_pressure_pa,
+    )
+}
+
+/// The normal surface displacement of both bodies together under `pressure_pa` on `grid`'s
+/// elements (row-major), contact modulus `e_star_pa` \[m\].
+pub fn surface_displacement(grid: &GapGrid, pressure_pa: &[f64], e_star_pa: f64) -> Vec<f64> {
+    let mut conv = influence::Convolution::new(grid.nx, grid.ny, grid.dx, grid.dy, e_star_pa);
+    let mut u = vec![0.0; grid.nx * grid.ny];
+    conv.apply(pressure_pa, &mut u);
+    u
 }

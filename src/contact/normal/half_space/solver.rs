@@ -15,17 +15,34 @@ pub(super) enum Prescribed {
 
 /// Solves the normal problem on `grid` (see the [module documentation](super)).
 pub(super) fn solve_core(
+    grid: GapGrid,
+    prescribed: Prescribed,
+    e_star_pa: f64,
+    opts: &PressureOptions,
+    initial: Option<Vec<f64>>,
+) -> Result<PressureSolution, PressureError> {
+    solve_capped(grid, prescribed, e_star_pa, opts, initial, f64::INFINITY)
+}
+
+/// [`solve_core`] with the pressure bounded by `cap_pa` (an elastic–perfectly-plastic
+/// surface: elements at the bound are free to interpenetrate); `f64::INFINITY` is elastic.
+pub(super) fn solve_capped(
     mut grid: GapGrid,
     prescribed: Prescribed,
     e_star_pa: f64,
     opts: &PressureOptions,
     initial: Option<Vec<f64>>,
+    cap_pa: f64,
 ) -> Result<PressureSolution, PressureError> {
     let load_n = check(&grid, prescribed, e_star_pa)?;
     let conv = Convolution::new(grid.nx, grid.ny, grid.dx, grid.dy, e_star_pa);
     let area = grid.dx * grid.dy;
     let h = std::mem::take(&mut grid.gap_m);
     let mut cg = Iteration::new(h, area, prescribed, load_n, conv, initial);
+    cg.cap = cap_pa;
+    if cap_pa.is_finite() {
+        cg.p.iter_mut().for_each(|v| *v = v.min(cap_pa));
+    }
     let (mut iterations, mut residual) = (0, f64::INFINITY);
     for it in 0..opts.max_iterations {
         iterations = it + 1;
@@ -68,6 +85,38 @@ fn check(grid: &GapGrid, prescribed: Prescribed, e_star_pa: f64) -> Result<f64, 
         });
     }
     Ok(load_n)
+}
+
+/// Scales the elements below `cap` so that the pressures sum to `sum` (the load over the
+/// element area), holding those at the bound; a few rounds, as scaling pushes more to it.
+fn rescale_capped(p: &mut [f64], sum: f64, cap: f64) {
+    for _ in 0..8 {
+        let (mut held, mut free) = (0.0, 0.0);
+        for &v in p.iter() {
+            if v >= cap {
+                held += v;
+            } else {
+                free += v;
+            }
+        }
+        if free <= 0.0 {
+            return;
+        }
+        let k = ((sum - held) / free).max(0.0);
+        let mut clipped = false;
+        for v in p.iter_mut() {
+            if *v < cap {
+                *v *= k;
+                if *v > cap {
+                    *v = cap;
+                    clipped = true;
+                }
+            }
+        }
+        if !clipped {
+            return;
+        }
+    }
 }
 
 /// The initial pressure: the given one, or shaped like √(1 − gap/level) over the elements whose
@@ -123,6 +172,10 @@ struct Iteration {
     delta: f64,
     /// The deformed gap's level at the last step.
     gbar: f64,
+    /// The largest pressure an element carries (∞: elastic) \[Pa\].
+    cap: f64,
+    /// The elements the conjugate gradients move at this step.
+    active: Vec<bool>,
 }
 
 impl Iteration {
@@ -150,6 +203,8 @@ impl Iteration {
             g_old: 1.0,
             delta: 0.0,
             gbar: 0.0,
+            cap: f64::INFINITY,
+            active: vec![false; n],
             h,
         }
     }
@@ -157,12 +212,12 @@ impl Iteration {
     /// The deformed gap up to its level (the mean over the contact set, or the prescribed
     /// approach) into `g`; returns Σ g² over the contact set.
     fn deformed_gap(&mut self) -> f64 {
-        let (p, g, u, h) = (&self.p, &mut self.g, &self.u, &self.h);
+        let (p, g, u, h, cap) = (&self.p, &mut self.g, &self.u, &self.h, self.cap);
         let mut nc = 0usize;
         let mut s = 0.0;
         for i in 0..p.len() {
             g[i] = u[i] + h[i];
-            if p[i] > 0.0 {
+            if p[i] > 0.0 && p[i] < cap {
                 s += g[i];
                 nc += 1;
             }
@@ -180,7 +235,9 @@ impl Iteration {
         let mut gg = 0.0;
         for i in 0..p.len() {
             g[i] -= self.gbar;
-            if p[i] > 0.0 {
+            // active: elastic elements, and those at the bound whose gap opens
+            self.active[i] = (p[i] > 0.0 && p[i] < cap) || (p[i] >= cap && g[i] > 0.0);
+            if self.active[i] {
                 gg += g[i] * g[i];
             }
         }
@@ -190,10 +247,10 @@ impl Iteration {
     /// The step length τ along the search direction (its displacements `r` made mean-free on
     /// the contact set under a prescribed load).
     fn step_length(&mut self) -> f64 {
-        let (p, r, g, t) = (&self.p, &mut self.r, &self.g, &self.t);
+        let (active, r, g, t) = (&self.active, &mut self.r, &self.g, &self.t);
         let (mut rs, mut rc) = (0.0, 0usize);
-        for i in 0..p.len() {
-            if p[i] > 0.0 {
+        for i in 0..active.len() {
+            if active[i] {
                 rs += r[i];
                 rc += 1;
             }
@@ -203,8 +260,8 @@ impl Iteration {
             _ => 0.0,
         };
         let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..p.len() {
-            if p[i] > 0.0 {
+        for i in 0..active.len() {
+            if active[i] {
                 r[i] -= rbar;
                 num += g[i] * t[i];
                 den += r[i] * t[i];
@@ -229,7 +286,7 @@ impl Iteration {
             self.delta * gg / self.g_old
         };
         for i in 0..n {
-            self.t[i] = if self.p[i] > 0.0 {
+            self.t[i] = if self.active[i] {
                 self.g[i] + beta * self.t[i]
             } else {
                 0.0
@@ -238,19 +295,19 @@ impl Iteration {
         self.g_old = gg.max(1e-300);
         self.conv.apply(&self.t, &mut self.r);
         let tau = self.step_length();
-        let (p, old, t, g) = (&mut self.p, &mut self.old, &self.t, &self.g);
+        let (p, old, t, g, cap) = (&mut self.p, &mut self.old, &self.t, &self.g, self.cap);
         let p_prev_sum: f64 = p.iter().sum();
         old.copy_from_slice(p);
         for i in 0..n {
-            if p[i] > 0.0 {
-                p[i] = (p[i] - tau * t[i]).max(0.0);
+            if self.active[i] {
+                p[i] = (p[i] - tau * t[i]).max(0.0).min(cap);
             }
         }
         // overlap: free elements that penetrate join the contact set
         let mut overlap = false;
         for i in 0..n {
             if old[i] <= 0.0 && g[i] < 0.0 {
-                p[i] = -tau * g[i];
+                p[i] = (-tau * g[i]).min(cap);
                 overlap = true;
             }
         }
@@ -259,7 +316,9 @@ impl Iteration {
         if matches!(self.prescribed, Prescribed::Approach(_)) {
             // nothing to rescale: the approach fixes the level
         } else if total <= 0.0 {
-            p.fill(self.load_n / (n as f64 * self.area));
+            p.fill((self.load_n / (n as f64 * self.area)).min(cap));
+        } else if cap.is_finite() {
+            rescale_capped(p, self.load_n / self.area, cap);
         } else {
             let k = self.load_n / total;
             p.iter_mut().for_each(|v| *v *= k);
@@ -275,15 +334,16 @@ impl Iteration {
     /// area, peak and centre of pressure.
     fn finish(mut self, mut grid: GapGrid, iterations: usize, residual: f64) -> PressureSolution {
         self.conv.apply(&self.p, &mut self.u);
-        let (p, u, h) = (&self.p, &self.u, &self.h);
+        let (p, u, h, cap) = (&self.p, &self.u, &self.h, self.cap);
         let (mut s, mut nc) = (0.0, 0usize);
         for i in 0..p.len() {
-            if p[i] > 0.0 {
+            if p[i] > 0.0 && p[i] < cap {
                 s += u[i] + h[i];
                 nc += 1;
             }
         }
         let approach = if nc > 0 { s / nc as f64 } else { self.gbar };
+        let nc = p.iter().filter(|v| **v > 0.0).count();
         let (nx, ny) = (grid.nx, grid.ny);
         let (mut cx, mut cy, mut f, mut p_max) = (0.0, 0.0, 0.0, 0.0f64);
         let mut touches = false;

@@ -1,0 +1,191 @@
+//! Two-dimensional real FFTs on a grid padded for linear (not circular) convolution: the
+//! plumbing shared by the surface displacements ([`super::influence`]) and the subsurface
+//! stresses ([`crate::contact::subsurface`]).
+
+use std::sync::Arc;
+
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+
+/// The smallest n' ≥ n whose prime factors are 2, 3 and 5 (fast FFT sizes).
+pub(crate) fn smooth_size(n: usize) -> usize {
+    let mut m = n.max(1);
+    loop {
+        let mut k = m;
+        for p in [2, 3, 5] {
+            while k % p == 0 {
+                k /= p;
+            }
+        }
+        if k == 1 {
+            return m;
+        }
+        m += 1;
+    }
+}
+
+/// The smallest even n' ≥ n whose prime factors are 2, 3 and 5.
+fn smooth_even(n: usize) -> usize {
+    let mut m = smooth_size(n);
+    while m % 2 == 1 {
+        m = smooth_size(m + 1);
+    }
+    m
+}
+
+/// Real-to-complex transforms along the rows (length `my`), complex ones along the columns
+/// (length `mx`), of an `nx × ny` grid padded to `mx × my ≥ 2nx × 2ny`. Spectra are kept in
+/// transposed layout `[jy * mx + jx]`, `cy = my/2 + 1` by `mx`.
+pub(crate) struct Fft2 {
+    /// Grid elements in x and y.
+    pub(crate) nx: usize,
+    pub(crate) ny: usize,
+    /// Padded sizes (my even).
+    pub(crate) mx: usize,
+    pub(crate) my: usize,
+    /// Complex row length my/2 + 1.
+    pub(crate) cy: usize,
+    r2c: Arc<dyn realfft::RealToComplex<f64>>,
+    c2r: Arc<dyn realfft::ComplexToReal<f64>>,
+    col: Arc<dyn Fft<f64>>,
+    col_inv: Arc<dyn Fft<f64>>,
+    row: Vec<f64>,
+    spec: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+}
+
+impl Fft2 {
+    /// The transforms of an `nx × ny` grid.
+    pub(crate) fn new(nx: usize, ny: usize) -> Self {
+        let (mx, my) = (smooth_size(2 * nx), smooth_even(2 * ny));
+        let cy = my / 2 + 1;
+        // planners cache their plans: one per thread, kept across solves
+        thread_local! {
+            static PLANNERS: std::cell::RefCell<(realfft::RealFftPlanner<f64>, FftPlanner<f64>)> =
+                std::cell::RefCell::new((realfft::RealFftPlanner::new(), FftPlanner::new()));
+        }
+        let (r2c, c2r, col, col_inv) = PLANNERS.with(|p| {
+            let mut p = p.borrow_mut();
+            let (rp, cp) = &mut *p;
+            (
+                rp.plan_fft_forward(my),
+                rp.plan_fft_inverse(my),
+                cp.plan_fft_forward(mx),
+                cp.plan_fft_inverse(mx),
+            )
+        });
+        let scratch_len = [
+            r2c.get_scratch_len(),
+            c2r.get_scratch_len(),
+            col.get_inplace_scratch_len(),
+            col_inv.get_inplace_scratch_len(),
+        ]
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+        let zero = Complex64::new(0.0, 0.0);
+        Self {
+            nx,
+            ny,
+            mx,
+            my,
+            cy,
+            r2c,
+            c2r,
+            col,
+            col_inv,
+            row: vec![0.0; my],
+            spec: vec![zero; mx * cy],
+            scratch: vec![zero; scratch_len],
+        }
+    }
+
+    /// Length of a spectrum (`cy × mx`).
+    pub(crate) fn spectrum_len(&self) -> usize {
+        self.mx * self.cy
+    }
+
+    /// The 2-D transform of the first `rows` rows of `field` (row-major, rows `width` long,
+    /// zero beyond) into `out` (transposed layout).
+    pub(crate) fn forward(
+        &mut self,
+        field: &[f64],
+        rows: usize,
+        width: usize,
+        out: &mut [Complex64],
+    ) {
+        let (mx, my, cy) = (self.mx, self.my, self.cy);
+        self.spec.fill(Complex64::new(0.0, 0.0));
+        for ix in 0..rows {
+            self.row[..width].copy_from_slice(&field[ix * width..(ix + 1) * width]);
+            self.row[width..my].fill(0.0);
+            // lengths are the plan's: cannot fail
+            let _ = self.r2c.process_with_scratch(
+                &mut self.row,
+                &mut self.spec[ix * cy..(ix + 1) * cy],
+                &mut self.scratch,
+            );
+        }
+        transpose(&self.spec, out, mx, cy);
+        self.col.process_with_scratch(out, &mut self.scratch);
+    }
+
+    /// The transform of a padded `mx × my` field (a kernel wrapped circularly).
+    pub(crate) fn forward_padded(&mut self, field: &[f64], out: &mut [Complex64]) {
+        let (mx, my) = (self.mx, self.my);
+        self.forward(field, mx, my, out);
+    }
+
+    /// The inverse transform of `spec` (transposed layout; overwritten) on the grid's
+    /// `nx × ny` elements into `out` (row-major), unnormalised (times `mx my`).
+    pub(crate) fn inverse(&mut self, spec: &mut [Complex64], out: &mut [f64]) {
+        let (nx, ny, mx, cy) = (self.nx, self.ny, self.mx, self.cy);
+        self.col_inv.process_with_scratch(spec, &mut self.scratch);
+        transpose(spec, &mut self.spec, cy, mx);
+        for ix in 0..nx {
+            let row = &mut self.spec[ix * cy..(ix + 1) * cy];
+            // a real signal's transform: the first and the last (Nyquist) terms are real
+            row[0].im = 0.0;
+            row[cy - 1].im = 0.0;
+            let _ = self
+                .c2r
+                .process_with_scratch(row, &mut self.row, &mut self.scratch);
+            out[ix * ny..(ix + 1) * ny].copy_from_slice(&self.row[..ny]);
+        }
+    }
+
+    /// The padded position of the offset `(ox, oy)` (each within ±(n − 1)) in a circularly
+    /// wrapped `mx × my` kernel field.
+    pub(crate) fn wrapped(&self, ox: isize, oy: isize) -> usize {
+        let jx = ox.rem_euclid(self.mx as isize) as usize;
+        let jy = oy.rem_euclid(self.my as isize) as usize;
+        jx * self.my + jy
+    }
+}
+
+/// `dst[c * rows + r] = src[r * cols + c]`.
+fn transpose(src: &[Complex64], dst: &mut [Complex64], rows: usize, cols: usize) {
+    const B: usize = 16;
+    for r0 in (0..rows).step_by(B) {
+        for c0 in (0..cols).step_by(B) {
+            for r in r0..(r0 + B).min(rows) {
+                for c in c0..(c0 + B).min(cols) {
+                    dst[c * rows + r] = src[r * cols + c];
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smooth_sizes() {
+        assert_eq!(smooth_size(14), 15);
+        assert_eq!(smooth_size(64), 64);
+        assert_eq!(smooth_size(97), 100);
+        assert_eq!(smooth_even(14), 16);
+    }
+}

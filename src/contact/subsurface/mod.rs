@@ -1,0 +1,411 @@
+//! Below the surface: the stresses in the rail (or wheel) under a patch's pressure and
+//! tangential traction, von Mises and orthogonal shear, and what follows from them — first
+//! yield, elastic–perfectly-plastic normal contact, rolling contact fatigue.
+//!
+//! * [`kernels`]: the stresses under a uniform load on one surface element (closed forms from
+//!   the Boussinesq–Cerruti potentials).
+//! * this module: the six stress components on a grid of depths under a whole patch, by the
+//!   influence-coefficient method with FFT (the discrete convolution of Liu, Wang & Liu, Wear
+//!   2000, "DC-FFT": each depth's kernels on the grid padded to twice its size, so the
+//!   convolution is linear, not circular), and the field's peaks.
+//! * [`closed_form`]: Hertz's circular contact on its axis and the line contact (McEwen) in
+//!   closed form, the references the tests hold the grid against.
+//! * [`fatigue`]: materials, Johnson's shakedown map and Ekberg's surface fatigue index.
+//! * [`plastic`]: elastic–perfectly-plastic normal contact and the first-yield load.
+//!
+//! Frames: x the rolling direction, y lateral, z the depth into the body (the contact's
+//! frame of [`crate::contact::normal::half_space`]). Stresses are tension positive \[Pa\].
+
+pub mod closed_form;
+pub mod fatigue;
+pub mod kernels;
+pub mod plastic;
+
+pub use fatigue::{shakedown_region, surface_fatigue_index, ShakedownRegion, Steel};
+pub use kernels::{rectangle_stresses, Stress6};
+pub use plastic::{first_yield_load, solve_plastic, PlasticSolution};
+
+use rustfft::num_complex::Complex64;
+
+use crate::contact::normal::half_space::fft2::Fft2;
+use crate::contact::normal::half_space::GapGrid;
+use kernels::{element_stresses, Corner};
+
+/// Errors of the subsurface stresses.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SubsurfaceError {
+    /// An input is out of range.
+    #[error("subsurface stresses: invalid {what}: {value}")]
+    Invalid {
+        /// What.
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// A peak of a stress measure in the field.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StressPeak {
+    /// The value \[Pa\].
+    pub value_pa: f64,
+    /// Its depth (between the grid's depths by a parabola through the three nearest) \[m\].
+    pub depth_m: f64,
+    /// Its place on the surface grid (x, y) \[m\].
+    pub x_m: f64,
+    /// Lateral place \[m\].
+    pub y_m: f64,
+}
+
+/// The stresses on a grid of depths below a patch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StressField {
+    /// Elements along x and y (the surface grid's).
+    pub nx: usize,
+    /// Elements along y.
+    pub ny: usize,
+    /// Element sizes \[m\].
+    pub dx_m: f64,
+    /// Element width \[m\].
+    pub dy_m: f64,
+    /// Centre of the first element (x, y) \[m\].
+    pub x0_m: f64,
+    /// y of the first element's centre \[m\].
+    pub y0_m: f64,
+    /// The depths \[m\].
+    pub depths_m: Vec<f64>,
+    /// Per depth, per element (row-major as the surface grid): `[σxx, σyy, σzz, τxy, τxz, τyz]`
+    /// \[Pa\].
+    pub stress_pa: Vec<Vec<Stress6>>,
+}
+
+/// Von Mises equivalent stress of `s` \[Pa\].
+pub fn von_mises(s: &Stress6) -> f64 {
+    let [xx, yy, zz, xy, xz, yz] = *s;
+    (0.5 * ((xx - yy).powi(2) + (yy - zz).powi(2) + (zz - xx).powi(2))
+        + 3.0 * (xy * xy + xz * xz + yz * yz))
+        .sqrt()
+}
+
+impl StressField {
+    /// The peak of `measure` over the field, its depth refined by a parabola through the
+    /// depths either side at the same element.
+    pub fn peak(&self, measure: impl Fn(&Stress6) -> f64) -> StressPeak {
+        let (mut best, mut at) = (f64::NEG_INFINITY, (0, 0));
+        for (k, layer) in self.stress_pa.iter().enumerate() {
+            for (i, s) in layer.iter().enumerate() {
+                let v = measure(s);
+                if v > best {
+                    best = v;
+                    at = (k, i);
+                }
+            }
+        }
+        let (k, i) = at;
+        let (mut value, mut depth) = (best, self.depths_m.get(k).copied().unwrap_or(0.0));
+        if k > 0 && k + 1 < self.depths_m.len() {
+            let z = [self.depths_m[k - 1], self.depths_m[k], self.depths_m[k + 1]];
+            let f = [
+                measure(&self.stress_pa[k - 1][i]),
+                best,
+                measure(&self.stress_pa[k + 1][i]),
+            ];
+            if let Some((zv, fv)) = parabola_vertex(z, f) {
+                depth = zv;
+                value = fv.max(best);
+            }
+        }
+        StressPeak {
+            value_pa: value,
+            depth_m: depth,
+            x_m: self.x0_m + (i / self.ny.max(1)) as f64 * self.dx_m,
+            y_m: self.y0_m + (i % self.ny.max(1)) as f64 * self.dy_m,
+        }
+    }
+
+    /// The largest von Mises stress.
+    pub fn max_von_mises(&self) -> StressPeak {
+        self.peak(von_mises)
+    }
+
+    /// The largest orthogonal shear stress |τxz| (x the rolling direction: its range over a
+    /// wheel's passage drives subsurface fatigue and the shakedown limit).
+    pub fn max_orthogonal_shear(&self) -> StressPeak {
+        self.peak(|s| s[4].abs())
+    }
+}
+
+/// The vertex of the parabola through three points, if it opens downwards and lies between
+/// the outer two.
+fn parabola_vertex(z: [f64; 3], f: [f64; 3]) -> Option<(f64, f64)> {
+    let (d1, d2) = (z[1] - z[0], z[2] - z[1]);
+    let (s1, s2) = ((f[1] - f[0]) / d1, (f[2] - f[1]) / d2);
+    let a = (s2 - s1) / (z[2] - z[0]);
+    if !(a < 0.0) {
+        return None;
+    }
+    // f = f1 + b (ζ − z1) + a (ζ − z1)², b the slope at z1
+    let b = s1 + a * d1;
+    let t = -b / (2.0 * a);
+    let zv = z[1] + t;
+    (zv > z[0] && zv < z[2]).then(|| (zv, f[1] + b * t + a * t * t))
+}
+
+/// Depths for a patch whose smaller half-extent is `s_m`: `count` depths from the surface to
+/// 1.5 s, evenly spaced (Hertz's deepest maxima lie at 0.48–0.8 of the smaller semi-axis).
+pub fn default_depths(s_m: f64, count: usize) -> Vec<f64> {
+    let n = count.max(2);
+    (0..n)
+        .map(|k| 1.5 * s_m * k as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The stress field at `depths_m` below the surface loads on `grid`'s elements: the pressure
+/// `pressure_pa` and, if given, the tangential traction `traction_pa` (qx, qy) on the body
+/// (row-major like the grid), Poisson's ratio `poisson`.
+pub fn stress_field(
+    grid: &GapGrid,
+    pressure_pa: &[f64],
+    traction_pa: Option<&[(f64, f64)]>,
+    poisson: f64,
+    depths_m: &[f64],
+) -> Result<StressField, SubsurfaceError> {
+    check(grid, pressure_pa, traction_pa, poisson, depths_m)?;
+    let (nx, ny) = (grid.nx, grid.ny);
+    let mut fft = Fft2::new(nx, ny);
+    let len = fft.spectrum_len();
+    let zero = Complex64::new(0.0, 0.0);
+    let mut loads = vec![vec![zero; len]];
+    fft.forward(pressure_pa, nx, ny, &mut loads[0]);
+    if let Some(t) = traction_pa {
+        for c in 0..2 {
+            let q: Vec<f64> = t.iter().map(|v| if c == 0 { v.0 } else { v.1 }).collect();
+            let mut s = vec![zero; len];
+            fft.forward(&q, nx, ny, &mut s);
+            loads.push(s);
+        }
+    }
+    let norm = 1.0 / (fft.mx * fft.my) as f64;
+    let mut field = vec![0.0; fft.mx * fft.my];
+    let mut kspec = vec![zero; len];
+    let mut acc = vec![vec![zero; len]; 6];
+    let mut out = vec![0.0; nx * ny];
+    let mut stress_pa = Vec::with_capacity(depths_m.len());
+    for &z in depths_m {
+        let quad = quadrant_kernels(grid, z, poisson);
+        acc.iter_mut().for_each(|a| a.fill(zero));
+        for (l, load) in loads.iter().enumerate() {
+            for (c, a) in acc.iter_mut().enumerate() {
+                wrap_kernel(&fft, &quad, l, c, &mut field);
+                fft.forward_padded(&field, &mut kspec);
+                for ((a, k), p) in a.iter_mut().zip(&kspec).zip(load) {
+                    *a += k * p;
+                }
+            }
+        }
+        let mut layer = vec![[0.0; 6]; nx * ny];
+        for (c, a) in acc.iter_mut().enumerate() {
+            fft.inverse(a, &mut out);
+            for (s, v) in layer.iter_mut().zip(&out) {
+                s[c] = v * norm;
+            }
+        }
+        stress_pa.push(layer);
+    }
+    Ok(StressField {
+        nx,
+        ny,
+        dx_m: grid.dx,
+        dy_m: grid.dy,
+        x0_m: grid.x0,
+        y0_m: grid.y0,
+        depths_m: depths_m.to_vec(),
+        stress_pa,
+    })
+}
+
+fn check(
+    grid: &GapGrid,
+    pressure_pa: &[f64],
+    traction_pa: Option<&[(f64, f64)]>,
+    poisson: f64,
+    depths_m: &[f64],
+) -> Result<(), SubsurfaceError> {
+    let n = grid.nx * grid.ny;
+    let bad = |what, value| Err(SubsurfaceError::Invalid { what, value });
+    if grid.nx == 0 || grid.ny == 0 || pressure_pa.len() != n {
+        return bad("pressure grid (elements)", pressure_pa.len() as f64);
+    }
+    if !(grid.dx > 0.0 && grid.dy > 0.0 && grid.dx.is_finite() && grid.dy.is_finite()) {
+        return bad("element size [m]", grid.dx.min(grid.dy));
+    }
+    if let Some(v) = pressure_pa.iter().find(|v| !v.is_finite()) {
+        return bad("pressure [Pa]", *v);
+    }
+    if let Some(t) = traction_pa {
+        if t.len() != n {
+            return bad("traction grid (elements)", t.len() as f64);
+        }
+        if let Some(v) = t.iter().find(|v| !(v.0.is_finite() && v.1.is_finite())) {
+            return bad("traction [Pa]", v.0 + v.1);
+        }
+    }
+    if !(poisson > -1.0 && poisson < 0.5) {
+        return bad("Poisson's ratio", poisson);
+    }
+    if let Some(z) = depths_m.iter().find(|z| !(z.is_finite() && **z >= 0.0)) {
+        return bad("depth [m]", *z);
+    }
+    Ok(())
+}
+
+/// Parity of each kernel in the offset's x and y: `[load][component] = (sx, sy)`, loads
+/// pressure, traction x, traction y (from the loads' mirror symmetries).
+const PARITY: [[(f64, f64); 6]; 3] = [
+    [
+        (1., 1.),
+        (1., 1.),
+        (1., 1.),
+        (-1., -1.),
+        (-1., 1.),
+        (1., -1.),
+    ],
+    [
+        (-1., 1.),
+        (-1., 1.),
+        (-1., 1.),
+        (1., -1.),
+        (1., 1.),
+        (-1., -1.),
+    ],
+    [
+        (1., -1.),
+        (1., -1.),
+        (1., -1.),
+        (-1., 1.),
+        (-1., -1.),
+        (1., 1.),
+    ],
+];
+
+/// The kernels at offsets (field − source) `ox, oy ≥ 0` (in elements), row-major `nx × ny`.
+fn quadrant_kernels(grid: &GapGrid, z: f64, nu: f64) -> Vec<[Stress6; 3]> {
+    let (nx, ny, dx, dy) = (grid.nx, grid.ny, grid.dx, grid.dy);
+    // corner functions at |X| = (m + ½) dx, |Y| = (n + ½) dy
+    let base: Vec<Corner> = (0..nx)
+        .flat_map(|m| {
+            (0..ny).map(move |n| Corner::new((m as f64 + 0.5) * dx, (n as f64 + 0.5) * dy, z))
+        })
+        .collect();
+    let lnq_x: Vec<f64> = (0..nx)
+        .map(|m| (((m as f64 + 0.5) * dx).powi(2) + z * z).ln())
+        .collect();
+    let lnq_y: Vec<f64> = (0..ny)
+        .map(|n| (((n as f64 + 0.5) * dy).powi(2) + z * z).ln())
+        .collect();
+    // the source's edges relative to the field point: X₁ = −(o + ½), X₂ = −(o − ½) elements
+    let edges = |o: usize| -> [(f64, usize); 2] {
+        let lo = (-1.0, o);
+        let hi = if o == 0 { (1.0, 0) } else { (-1.0, o - 1) };
+        [lo, hi]
+    };
+    let mut quad = Vec::with_capacity(nx * ny);
+    for ox in 0..nx {
+        let ex = edges(ox);
+        for oy in 0..ny {
+            let ey = edges(oy);
+            let c = |(sx, m): (f64, usize), (sy, n): (f64, usize)| {
+                base[m * ny + n].signed(sx, sy, lnq_x[m], lnq_y[n])
+            };
+            let corners = [
+                c(ex[0], ey[0]),
+                c(ex[1], ey[0]),
+                c(ex[0], ey[1]),
+                c(ex[1], ey[1]),
+            ];
+            quad.push(element_stresses(&corners, z, nu));
+        }
+    }
+    quad
+}
+
+/// Kernel `(load l, component c)` on the padded grid, wrapped circularly, from its quadrant.
+fn wrap_kernel(fft: &Fft2, quad: &[[Stress6; 3]], l: usize, c: usize, field: &mut [f64]) {
+    let (nx, ny) = (fft.nx, fft.ny);
+    field.fill(0.0);
+    let (px, py) = PARITY[l][c];
+    for ox in 0..nx {
+        for oy in 0..ny {
+            let v = quad[ox * ny + oy][l][c];
+            let (ix, iy) = (ox as isize, oy as isize);
+            field[fft.wrapped(ix, iy)] = v;
+            if ox > 0 {
+                field[fft.wrapped(-ix, iy)] = px * v;
+            }
+            if oy > 0 {
+                field[fft.wrapped(ix, -iy)] = py * v;
+            }
+            if ox > 0 && oy > 0 {
+                field[fft.wrapped(-ix, -iy)] = px * py * v;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fft_field_equals_the_direct_sum() {
+        // a small grid with arbitrary loads: the FFT convolution (with mirrored quadrant
+        // kernels) against the direct sum of every element's closed-form stresses
+        let (nx, ny, dx, dy) = (5, 4, 1e-3, 0.7e-3);
+        let grid = GapGrid::from_fn(nx, ny, dx, dy, |_, _| 0.0);
+        let p: Vec<f64> = (0..nx * ny).map(|i| ((i * 37) % 11) as f64 * 1e6).collect();
+        let t: Vec<(f64, f64)> = (0..nx * ny)
+            .map(|i| {
+                (
+                    ((i * 13) % 7) as f64 * 1e5 - 3e5,
+                    ((i * 5) % 9) as f64 * 1e5 - 4e5,
+                )
+            })
+            .collect();
+        let depths = [0.0, 0.3e-3, 1.1e-3];
+        let f = stress_field(&grid, &p, Some(&t), 0.3, &depths).expect("field");
+        for (k, &z) in depths.iter().enumerate() {
+            for i in 0..nx * ny {
+                let (x, y) = grid.centre(i / ny, i % ny);
+                let mut d = [0.0; 6];
+                for j in 0..nx * ny {
+                    let (xs, ys) = grid.centre(j / ny, j % ny);
+                    let s = rectangle_stresses(
+                        (xs - 0.5 * dx, xs + 0.5 * dx),
+                        (ys - 0.5 * dy, ys + 0.5 * dy),
+                        (x, y, z),
+                        0.3,
+                    );
+                    for c in 0..6 {
+                        d[c] += s[0][c] * p[j] + s[1][c] * t[j].0 + s[2][c] * t[j].1;
+                    }
+                }
+                for c in 0..6 {
+                    let got = f.stress_pa[k][i][c];
+                    assert!(
+                        (got - d[c]).abs() < 1e-6 * 1e7,
+                        "z {z} element {i} comp {c}: {got} vs {}",
+                        d[c]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn parabola_vertex_of_a_parabola() {
+        let f = |z: f64| 3.0 - 2.0 * (z - 0.37).powi(2);
+        let (zv, fv) = parabola_vertex([0.1, 0.3, 0.6], [f(0.1), f(0.3), f(0.6)]).expect("vertex");
+        assert!((zv - 0.37).abs() < 1e-12 && (fv - 3.0).abs() < 1e-12);
+        assert!(parabola_vertex([0.0, 1.0, 2.0], [0.0, 1.0, 2.0]).is_none());
+    }
+}
