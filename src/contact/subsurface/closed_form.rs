@@ -65,13 +65,14 @@ pub fn line_contact(x: f64, z: f64, traction_coefficient: f64, poisson: f64) -> 
     } else {
         (0.0, 0.0, 0.0)
     };
-    // pressure
+    // McEwen's expressions as Johnson prints them (§7.3) hold for a traction along −x with
+    // the opposite sign of τxz; here: the traction along +x on the body and τxz = σ_xz with
+    // z into it (so that the surface traction is −τxz, as in the grid's kernels)
     let sx_p = -(m * (1.0 + f1) - 2.0 * z);
     let sz_p = -m * (1.0 - f1);
-    let txz_p = n * f2;
-    // traction
+    let txz_p = -n * f2;
     let q = traction_coefficient;
-    let sx_q = -q * (n * (2.0 - f3) - 2.0 * x);
+    let sx_q = q * (n * (2.0 - f3) - 2.0 * x);
     let sz_q = -q * n * f2;
     let txz_q = -q * (m * (1.0 + f1) - 2.0 * z);
     let (sx, sz) = (sx_p + sx_q, sz_p + sz_q);
@@ -87,13 +88,48 @@ mod tests {
         // the centre of the circle: σz = −p0, σr = −(1 + 2ν)/2 p0
         let (sr, sz) = circular_axis(0.0, 0.3);
         assert!((sz + 1.0).abs() < 1e-15 && (sr + 0.8).abs() < 1e-15);
-        // the line contact's surface: σx = σz = −p, τxz = −μ p, σx gains 2 μ x
+        // the line contact's surface: σx = σz = −p, τxz = −μ p, σx gains −2 μ x (compressed
+        // ahead of the traction's direction)
         let s = line_contact(0.6, 0.0, 0.25, 0.3);
-        assert!((s[2] + 0.8).abs() < 1e-12 && (s[0] - (-0.8 + 2.0 * 0.25 * 0.6)).abs() < 1e-12);
+        assert!((s[2] + 0.8).abs() < 1e-12 && (s[0] - (-0.8 - 2.0 * 0.25 * 0.6)).abs() < 1e-12);
         assert!((s[4] + 0.25 * 0.8).abs() < 1e-12);
         // outside the strip the surface is free
         let o = line_contact(1.4, 0.0, 0.3, 0.3);
         assert!(o[2].abs() < 1e-12 && o[4].abs() < 1e-12);
+    }
+
+    #[test]
+    fn line_contact_is_in_equilibrium() {
+        // ∂σx/∂x + ∂τxz/∂z = 0 and ∂τxz/∂x + ∂σz/∂z = 0 for the pressure and the traction
+        // apart (this fixes the signs of every term independently of any solver)
+        let h = 1e-6;
+        for mu in [0.0, 1.0] {
+            let f = |x: f64, z: f64| {
+                let s = line_contact(x, z, mu, 0.3);
+                if mu == 0.0 {
+                    s
+                } else {
+                    let p = line_contact(x, z, 0.0, 0.3);
+                    std::array::from_fn(|c| s[c] - p[c])
+                }
+            };
+            for &(x, z) in &[(0.3, 0.4), (-0.7, 0.2), (1.4, 0.5), (-1.2, 1.1)] {
+                let dx = |c: usize| (f(x + h, z)[c] - f(x - h, z)[c]) / (2.0 * h);
+                let dz = |c: usize| (f(x, z + h)[c] - f(x, z - h)[c]) / (2.0 * h);
+                assert!(
+                    (dx(0) + dz(4)).abs() < 1e-6,
+                    "μ {mu} x: {} {}",
+                    dx(0),
+                    dz(4)
+                );
+                assert!(
+                    (dx(4) + dz(2)).abs() < 1e-6,
+                    "μ {mu} z: {} {}",
+                    dx(4),
+                    dz(2)
+                );
+            }
+        }
     }
 
     #[test]

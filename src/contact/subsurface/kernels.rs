@@ -322,9 +322,9 @@ mod tests {
         assert!(inside[1][2].abs() < 1e-6 && inside[1][5].abs() < 1e-6);
         assert!((inside[2][5] + 1.0).abs() < 1e-6, "{}", inside[2][5]);
         let outside = rectangle_stresses((-1.0, 1.0), (-1.0, 1.0), (1.5, 0.3, z), nu);
-        for l in 0..3 {
+        for (l, o) in outside.iter().enumerate() {
             for c in [2, 4, 5] {
-                assert!(outside[l][c].abs() < 1e-6, "{l} {c} {}", outside[l][c]);
+                assert!(o[c].abs() < 1e-6, "{l} {c} {}", o[c]);
             }
         }
     }

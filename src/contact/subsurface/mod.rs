@@ -385,16 +385,15 @@ mod tests {
                         (x, y, z),
                         0.3,
                     );
-                    for c in 0..6 {
-                        d[c] += s[0][c] * p[j] + s[1][c] * t[j].0 + s[2][c] * t[j].1;
+                    for (c, dc) in d.iter_mut().enumerate() {
+                        *dc += s[0][c] * p[j] + s[1][c] * t[j].0 + s[2][c] * t[j].1;
                     }
                 }
-                for c in 0..6 {
+                for (c, want) in d.iter().enumerate() {
                     let got = f.stress_pa[k][i][c];
                     assert!(
-                        (got - d[c]).abs() < 1e-6 * 1e7,
-                        "z {z} element {i} comp {c}: {got} vs {}",
-                        d[c]
+                        (got - want).abs() < 10.0,
+                        "z {z} element {i} comp {c}: {got} vs {want}"
                     );
                 }
             }

@@ -154,7 +154,10 @@ pub fn solve_normal_approach(
 
 /// Solves the normal problem on `grid` for the load `load_n` with the pressure bounded by
 /// `yield_pressure_pa`: an elastic–perfectly-plastic surface (the elements at the bound sink in
-/// plastically; see [`crate::contact::subsurface::plastic`]).
+/// plastically; see [`crate::contact::subsurface::plastic`]). The bounded problem is solved
+/// with the approach prescribed (well posed however much of the contact is at the bound), the
+/// approach found by the Illinois variant of regula falsi from the elastic one (a lower
+/// bound: bounding the pressure only lowers the force) until the load is carried to 1e-7.
 pub fn solve_normal_capped(
     grid: GapGrid,
     load_n: f64,
@@ -168,14 +171,61 @@ pub fn solve_normal_capped(
             value: yield_pressure_pa,
         });
     }
-    solve_capped(
-        grid,
-        Prescribed::Load(load_n),
-        e_star_pa,
-        opts,
-        None,
-        yield_pressure_pa,
-    )
+    let elastic = solve_normal(grid.clone(), load_n, e_star_pa, opts)?;
+    if elastic.p_max_pa <= yield_pressure_pa {
+        return Ok(elastic);
+    }
+    let at = |d: f64, initial: Option<Vec<f64>>| {
+        solve_capped(
+            grid.clone(),
+            Prescribed::Approach(d),
+            e_star_pa,
+            opts,
+            initial,
+            yield_pressure_pa,
+        )
+    };
+    let (mut lo, mut hi) = (elastic.approach_m, 2.0 * elastic.approach_m);
+    let mut s_lo = at(lo, Some(elastic.pressure_pa.clone()))?;
+    let mut s_hi = at(hi, Some(s_lo.pressure_pa.clone()))?;
+    for _ in 0..40 {
+        if s_hi.normal_force_n >= load_n {
+            break;
+        }
+        (lo, s_lo) = (hi, s_hi);
+        hi *= 2.0;
+        s_hi = at(hi, Some(s_lo.pressure_pa.clone()))?;
+    }
+    let (mut f_lo, mut f_hi) = (s_lo.normal_force_n - load_n, s_hi.normal_force_n - load_n);
+    let mut best = if f_hi.abs() < f_lo.abs() {
+        s_hi.clone()
+    } else {
+        s_lo.clone()
+    };
+    let mut side = 0;
+    for _ in 0..60 {
+        if (best.normal_force_n / load_n - 1.0).abs() < 1e-7 || f_hi <= f_lo {
+            break;
+        }
+        let d = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+        let s = at(d, Some(best.pressure_pa.clone()))?;
+        let f = s.normal_force_n - load_n;
+        if f > 0.0 {
+            (hi, f_hi) = (d, f);
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        } else {
+            (lo, f_lo) = (d, f);
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
+        }
+        best = s;
+    }
+    Ok(best)
 }
 
 /// The normal surface displacement of both bodies together under `pressure_pa` on `grid`'s
