@@ -4,15 +4,24 @@
 //! half-space pressure grid. Each solve includes building the gap grid and the kernel's
 //! transform.
 //!
+//! Issue 15's cases: S1002 on UIC60 1:40 (the Manchester benchmark's profiles from
+//! `../shared/reference/profiles`, skipped without them, `--rail-inclination 0`) at 10 kN per
+//! wheel with the wheelset centred and shifted 1 and 2 mm (the ≤ 2 ms target), and the
+//! subsurface stresses of those patches on 10 depths with FASTSIM's traction (≤ 10 ms).
+//!
 //! `cargo bench --bench pressure`. Compare figures of one run with each other.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use rapier_rail::contact::normal::half_space::{solve_patch, PressureOptions};
+use rapier_rail::contact::normal::half_space::{solve_patch, solve_wheel, PressureOptions};
 use rapier_rail::contact::quasi_static::WheelsetOnRails;
+use rapier_rail::contact::subsurface::plastic::half_extent_m;
+use rapier_rail::contact::subsurface::{default_depths, stress_field, traction_grid};
+use rapier_rail::contact::tangential::fastsim::on_half_space;
 use rapier_rail::contact::tangential::fastsim::{forces_on_ellipse, on_grid, Flexibility};
 use rapier_rail::contact::tangential::kalker::coefficients;
 use rapier_rail::contact::Creepages;
 use rapier_rail::contact::{ContactMaterial, ContactModel, Side, WheelsetPose};
+use rapier_rail::profile::{RailProfile, WheelProfile};
 
 fn bench(c: &mut Criterion) {
     let ws = WheelsetOnRails::standard(0.43, ContactModel::new(ContactMaterial::default()))
@@ -73,7 +82,81 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    mbench(&mut g);
     g.finish();
+}
+
+/// Issue 15's cases on the Manchester benchmark's profiles (skipped without `../shared`).
+fn mbench(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/profiles");
+    let (w, r) = (
+        dir.join("S1002_MBench_v3.prw"),
+        dir.join("UIC60_MBench_v3_canted_1in40.prr"),
+    );
+    if !(w.exists() && r.exists()) {
+        eprintln!(
+            "pressure bench: {} absent, the MBench cases skipped",
+            dir.display()
+        );
+        return;
+    }
+    let wheel = WheelProfile::load(&w.display().to_string()).expect("wheel");
+    let rail = RailProfile::load(&r.display().to_string()).expect("rail");
+    let ws = WheelsetOnRails::new(
+        &wheel,
+        0.46,
+        1.360,
+        &rail,
+        1.435,
+        ContactModel::new(ContactMaterial::default()),
+    )
+    .expect("pair");
+    let e_star = ws.model.e_star_pa();
+    for shift in [0.0, 0.001, 0.002] {
+        let contact = ws
+            .loaded_contact(shift, 0.0, 10_000.0, 30.0)
+            .expect("contact");
+        let pose = WheelsetPose::from_shift(shift, contact.z_m, contact.roll_rad, 0.0);
+        let solve = || {
+            solve_wheel(
+                &ws.wheel(Side::Left),
+                &ws.rail(Side::Left),
+                &pose,
+                &contact.patches[0],
+                e_star,
+                2e-4,
+                &PressureOptions::default(),
+            )
+            .expect("solves")
+        };
+        let name = format!("MBench 10 kN, shift {:.0} mm", shift * 1e3);
+        g.bench_function(format!("{name}: the wheel's patches, 0.2 mm"), |b| {
+            b.iter(|| black_box(solve()))
+        });
+        let solved = solve();
+        let (s, p) = (&solved[0], &contact.patches[0][solved[0].patches[0]]);
+        let t = on_half_space(
+            &p.hertz,
+            &p.creepage,
+            &s.solution,
+            ws.model.shear_pa(),
+            0.28,
+            0.3,
+        );
+        let q = traction_grid(&s.solution.grid, &t, -1.0);
+        let depths = default_depths(half_extent_m(&s.solution), 10);
+        g.bench_function(format!("{name}: subsurface stresses, 10 depths"), |b| {
+            b.iter(|| {
+                black_box(stress_field(
+                    &s.solution.grid,
+                    &s.solution.pressure_pa,
+                    Some(&q),
+                    0.28,
+                    &depths,
+                ))
+            })
+        });
+    }
 }
 
 criterion_group! {

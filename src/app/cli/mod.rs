@@ -24,7 +24,11 @@
 //! * `rapier-rail pressure --load N [--shift Y] [--yaw PSI] [--grid H] [--out DIR] … --json`:
 //!   every patch of `contact` on elastic half-spaces, `{"wheels":[{"side", "patches":[{
 //!   "normal_force_n", "area_m2", "p_max_pa", "hertz_p0_pa", "hertz_area_m2",
-//!   "centre_y_track_m", "solve_time_s", …}]}]}`, and PNG pressure maps with `--out`.
+//!   "centre_y_track_m", "solve_time_s", …}]}]}`, and PNG pressure maps with `--out`; with
+//!   `--subsurface [--yield-stress PA] [--shear-yield PA]` each patch adds
+//!   `"max_von_mises_pa", "max_von_mises_depth_m", "max_orthogonal_shear_pa",
+//!   "max_orthogonal_shear_depth_m", "plastic_area_m2", "first_yield_load_n", "fi_surf",
+//!   "shakedown_region"` (and with `--out` a PNG of the von Mises section).
 //! * `rapier-rail climb [--wheel F] [--rail F] … --load N --yaw PSI --friction MU [--speed V]
 //!   --json`: one wheelset pushed sideways by a slowly growing force until its flange climbs,
 //!   `{"climbed", "y_q_at_climb", "nadal_limit", "max_contact_angle_rad",
@@ -43,6 +47,7 @@ mod pressure;
 mod stability;
 mod statics;
 mod study;
+mod subsurface;
 mod track;
 mod vehicle;
 
@@ -187,9 +192,21 @@ pub enum Command {
         /// Element size of the potential contact area \[m\].
         #[arg(long, value_name = "H", default_value_t = 0.2e-3)]
         grid: f64,
-        /// Write a PNG map of each patch's pressure into this directory.
+        /// Write a PNG map of each patch's pressure into this directory (and with
+        /// `--subsurface` its von Mises section).
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Also the stresses below each patch (von Mises, orthogonal shear), its plastic
+        /// area on an elastic–perfectly-plastic surface, its first-yield load, Ekberg's
+        /// surface fatigue index and its region of Johnson's shakedown map.
+        #[arg(long)]
+        subsurface: bool,
+        /// Yield stress of the rail steel for `--subsurface` \[Pa\] (default R260: 480e6).
+        #[arg(long, value_name = "PA")]
+        yield_stress: Option<f64>,
+        /// Shear yield stress k for `--subsurface` \[Pa\] (default yield stress / √3).
+        #[arg(long, value_name = "PA")]
+        shear_yield: Option<f64>,
         /// Print JSON (otherwise a table).
         #[arg(long)]
         json: bool,
@@ -304,8 +321,22 @@ fn execute(cli: Cli) -> CliResult {
             args,
             grid,
             out,
+            subsurface,
+            yield_stress,
+            shear_yield,
             json,
-        } => pressure::pressure(&args, grid, out.as_deref(), Format::from_flag(json)),
+        } => {
+            let steel = subsurface
+                .then(|| subsurface::steel_of(yield_stress, shear_yield))
+                .transpose()?;
+            pressure::pressure(
+                &args,
+                grid,
+                out.as_deref(),
+                steel.as_ref(),
+                Format::from_flag(json),
+            )
+        }
         Command::Profile { name, out } => contact::profile(&name, &out),
         Command::Track {
             track,

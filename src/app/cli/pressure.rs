@@ -3,9 +3,11 @@
 use std::path::Path;
 
 use super::args::{ContactArgs, Patches};
+use super::subsurface::{subsurface_output, SubsurfacePatchOutput};
 use super::{CliResult, Format};
 use crate::contact::normal::half_space::{solve_wheel, PatchPressure, PressureOptions};
 use crate::contact::quasi_static::WheelsetOnRails;
+use crate::contact::subsurface::Steel;
 use crate::contact::tangential::fastsim;
 use crate::contact::{Patch, Side, WheelsetPose};
 
@@ -63,6 +65,9 @@ pub struct PressurePatchOutput {
     /// The PNG map written (with `--out`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub map: Option<String>,
+    /// With `--subsurface`: the stresses below, plasticity and fatigue.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub subsurface: Option<SubsurfacePatchOutput>,
 }
 
 /// One wheel of `rapier-rail pressure --json`.
@@ -81,8 +86,15 @@ pub struct PressureOutput {
     pub wheels: Vec<PressureWheelOutput>,
 }
 
-/// `rapier-rail pressure`: every patch of `contact` on elastic half-spaces.
-pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, format: Format) -> CliResult {
+/// `rapier-rail pressure`: every patch of `contact` on elastic half-spaces; with `subsurface`
+/// (the body's steel) each patch's stresses below, plasticity and fatigue too.
+pub fn pressure(
+    args: &ContactArgs,
+    grid: f64,
+    out: Option<&Path>,
+    subsurface: Option<&Steel>,
+    format: Format,
+) -> CliResult {
     if !(grid.is_finite() && (2e-5..=2e-3).contains(&grid)) {
         return Err(
             format!("invalid --grid {grid}: give the element size in metres, 2e-5 … 2e-3").into(),
@@ -114,7 +126,19 @@ pub fn pressure(args: &ContactArgs, grid: f64, out: Option<&Path>, format: Forma
                 Some(d) => Some(pressure_map(d, name, i, s)?),
                 None => None,
             };
-            patches.push(patch_output(args, &ws, &c.patches[k], s, grid, map));
+            let (mut o, traction) = patch_output(args, &ws, &c.patches[k], s, grid, map);
+            if let Some(steel) = subsurface {
+                let png = out.map(|d| d.join(format!("von_mises_{name}_{}.png", i + 1)));
+                o.subsurface = Some(subsurface_output(
+                    s,
+                    &traction,
+                    e_star,
+                    args.poisson,
+                    steel,
+                    png.as_deref(),
+                )?);
+            }
+            patches.push(o);
         }
         wheels.push(PressureWheelOutput {
             side: name,
@@ -151,7 +175,7 @@ fn pressure_map(
 }
 
 /// The JSON of one solved patch `s` (of the wheel's Hertz patches `hertz`), with FASTSIM on
-/// its half-space pressure.
+/// its half-space pressure (and that traction).
 fn patch_output(
     args: &ContactArgs,
     ws: &WheelsetOnRails,
@@ -159,7 +183,7 @@ fn patch_output(
     s: &PatchPressure,
     grid: f64,
     map: Option<String>,
-) -> PressurePatchOutput {
+) -> (PressurePatchOutput, fastsim::Traction) {
     let p = &hertz[s.patches[0]];
     let traction = fastsim::on_half_space(
         &p.hertz,
@@ -169,7 +193,7 @@ fn patch_output(
         args.poisson,
         args.friction,
     );
-    PressurePatchOutput {
+    let o = PressurePatchOutput {
         normal_force_n: s.solution.normal_force_n,
         area_m2: s.solution.area_m2,
         p_max_pa: s.solution.p_max_pa,
@@ -193,7 +217,9 @@ fn patch_output(
         creep_force_x_n: s.patches.iter().map(|&j| hertz[j].creep.fx_n).sum(),
         creep_force_y_n: s.patches.iter().map(|&j| hertz[j].creep.fy_n).sum(),
         map,
-    }
+        subsurface: None,
+    };
+    (o, traction)
 }
 
 /// The text table of `pressure`.

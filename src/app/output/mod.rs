@@ -20,6 +20,7 @@ mod elements;
 pub mod plot;
 mod sample;
 mod stats;
+pub mod subsurface_plot;
 mod wheels_csv;
 
 pub use crate::contact::geometry::RailKind;

@@ -13,7 +13,7 @@ use super::{temporary_path, OutputError};
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans-subset.ttf");
 static REGISTER: Once = Once::new();
 
-fn register_font() {
+pub(super) fn register_font() {
     REGISTER.call_once(|| {
         // the font is compiled in and known to parse (tested); a failure only loses the text
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
@@ -199,6 +199,15 @@ pub fn pressure_map(
 
 /// The colour scale of a pressure map, 0 … `top` MPa, into `bar`.
 fn colour_scale(bar: &DrawingArea<BitMapBackend<'_>, Shift>, top: f64) -> Result<(), String> {
+    labelled_scale(bar, top, "pressure [MPa]")
+}
+
+/// A colour scale 0 … `top` (blue to red) labelled `label`, into `bar`.
+pub(super) fn labelled_scale(
+    bar: &DrawingArea<BitMapBackend<'_>, Shift>,
+    top: f64,
+    label: &str,
+) -> Result<(), String> {
     let mut scale = ChartBuilder::on(bar)
         .margin_top(15)
         .margin_bottom(65)
@@ -210,7 +219,7 @@ fn colour_scale(bar: &DrawingArea<BitMapBackend<'_>, Shift>, top: f64) -> Result
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc("pressure [MPa]")
+        .y_desc(label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 16))
         .draw()

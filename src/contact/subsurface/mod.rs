@@ -12,15 +12,19 @@
 //!   closed form, the references the tests hold the grid against.
 //! * [`fatigue`]: materials, Johnson's shakedown map and Ekberg's surface fatigue index.
 //! * [`plastic`]: elastic–perfectly-plastic normal contact and the first-yield load.
+//! * [`assess`]: one patch assessed: all of the above, as `rapier-rail pressure --subsurface`
+//!   reports it.
 //!
 //! Frames: x the rolling direction, y lateral, z the depth into the body (the contact's
 //! frame of [`crate::contact::normal::half_space`]). Stresses are tension positive \[Pa\].
 
+pub mod assess;
 pub mod closed_form;
 pub mod fatigue;
 pub mod kernels;
 pub mod plastic;
 
+pub use assess::{assess_patch, traction_grid, PatchAssessment};
 pub use fatigue::{shakedown_region, surface_fatigue_index, ShakedownRegion, Steel};
 pub use kernels::{rectangle_stresses, Stress6};
 pub use plastic::{first_yield_load, solve_plastic, PlasticSolution};
@@ -194,12 +198,23 @@ pub fn stress_field(
     for &z in depths_m {
         let quad = quadrant_kernels(grid, z, poisson);
         acc.iter_mut().for_each(|a| a.fill(zero));
-        for (l, load) in loads.iter().enumerate() {
-            for (c, a) in acc.iter_mut().enumerate() {
+        for l in 0..loads.len() {
+            for c in 0..6 {
+                if twin_of(l, c).is_some_and(|(l2, _)| l2 < l) {
+                    continue; // the same kernel, already applied
+                }
+                if quad.iter().all(|k| k[l][c] == 0.0) {
+                    continue; // at the surface some kernels vanish
+                }
                 wrap_kernel(&fft, &quad, l, c, &mut field);
                 fft.forward_padded(&field, &mut kspec);
-                for ((a, k), p) in a.iter_mut().zip(&kspec).zip(load) {
+                for ((a, k), p) in acc[c].iter_mut().zip(&kspec).zip(&loads[l]) {
                     *a += k * p;
+                }
+                if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
+                    for ((a, k), p) in acc[c2].iter_mut().zip(&kspec).zip(&loads[l2]) {
+                        *a += k * p;
+                    }
                 }
             }
         }
@@ -257,6 +272,21 @@ fn check(
         return bad("depth [m]", *z);
     }
     Ok(())
+}
+
+/// The kernels that are one function (`τxz` of the pressure and `σzz` of the traction along x
+/// are both `−z H_xzz / 2π`, H = ∬ ln(ρ + z); likewise along y; `τyz` of the traction along x
+/// and `τxz` of the one along y are both `−z F_xyz / 2π`): `(load, component)` → its twin.
+fn twin_of(l: usize, c: usize) -> Option<(usize, usize)> {
+    match (l, c) {
+        (0, 4) => Some((1, 2)),
+        (1, 2) => Some((0, 4)),
+        (0, 5) => Some((2, 2)),
+        (2, 2) => Some((0, 5)),
+        (1, 5) => Some((2, 4)),
+        (2, 4) => Some((1, 5)),
+        _ => None,
+    }
 }
 
 /// Parity of each kernel in the offset's x and y: `[load][component] = (sx, sy)`, loads
@@ -395,6 +425,22 @@ mod tests {
                         (got - want).abs() < 10.0,
                         "z {z} element {i} comp {c}: {got} vs {want}"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn twin_kernels_are_equal() {
+        let grid = GapGrid::from_fn(6, 5, 1e-3, 1e-3, |_, _| 0.0);
+        for z in [0.0, 0.2e-3, 2e-3] {
+            for k in quadrant_kernels(&grid, z, 0.3) {
+                for l in 0..3 {
+                    for c in 0..6 {
+                        if let Some((l2, c2)) = twin_of(l, c) {
+                            assert!((k[l][c] - k[l2][c2]).abs() < 1e-15, "{l} {c} at {z}");
+                        }
+                    }
                 }
             }
         }

@@ -124,7 +124,9 @@ pub enum FirstYieldError {
 /// The normal load at which the largest von Mises stress under the elastic, frictionless
 /// patch of `grid` reaches `steel`'s yield stress \[N\], from the load `load_n`: each round
 /// solves the patch and its stress field on `depths` depths and scales the load by
-/// `(σ_y/σ_vm)³` (exact for Hertz), until it changes by less than 1e-4.
+/// `(σ_y/σ_vm)³` (exact for Hertz), until it changes by less than 1e-4. A first-yield load
+/// above `load_n` is that scaling's from the last solve at most `load_n` (the grid is sized
+/// for `load_n`: a larger contact would not fit it).
 pub fn first_yield_load(
     grid: &GapGrid,
     load_n: f64,
@@ -142,7 +144,7 @@ pub fn first_yield_load(
             break;
         }
         let next = n * (steel.yield_stress_pa / vm).powi(3);
-        let done = ((next - n) / n).abs() < 1e-4;
+        let done = ((next - n) / n).abs() < 1e-4 || next > load_n;
         n = next;
         if done {
             break;
