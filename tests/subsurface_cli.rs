@@ -1,0 +1,159 @@
+//! `rapier-rail pressure --subsurface`: the contract's fields, their consistency with each
+//! other and with Hertz's scaling, the material options.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn patches(out: &str) -> Vec<serde_json::Value> {
+    let json: serde_json::Value = serde_json::from_str(out).expect("json");
+    json["wheels"]
+        .as_array()
+        .expect("wheels")
+        .iter()
+        .flat_map(|w| w["patches"].as_array().expect("patches").clone())
+        .collect()
+}
+
+fn f(p: &serde_json::Value, key: &str) -> f64 {
+    p[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} missing in {p}"))
+}
+
+#[test]
+fn subsurface_fields_are_there_and_agree() {
+    let dir = std::env::temp_dir().join(format!("rapier-rail-subsurface-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (ok, out, err) = run(&[
+        "pressure",
+        "--load",
+        "12000",
+        "--shift",
+        "0.003",
+        "--subsurface",
+        "--out",
+        dir.to_str().expect("utf-8 path"),
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    for p in patches(&out) {
+        for key in [
+            "max_von_mises_pa",
+            "max_von_mises_depth_m",
+            "max_orthogonal_shear_pa",
+            "max_orthogonal_shear_depth_m",
+            "plastic_area_m2",
+            "first_yield_load_n",
+            "fi_surf",
+        ] {
+            assert!(p[key].is_f64(), "{key} missing in {p}");
+        }
+        // the existing fields stay
+        assert!(p["p_max_pa"].is_f64() && p["map"].is_string());
+        let region = p["shakedown_region"].as_str().expect("region");
+        assert!(
+            [
+                "elastic",
+                "elastic_shakedown",
+                "plastic_shakedown",
+                "ratchetting"
+            ]
+            .contains(&region),
+            "{region}"
+        );
+        // Ekberg's index from its parts; elastic below first yield
+        let (pm, n) = (f(&p, "p_max_pa"), f(&p, "normal_force_n"));
+        let k = f(&p, "shear_yield_pa");
+        assert!((f(&p, "fi_surf") - (f(&p, "traction_coefficient") - k / pm)).abs() < 1e-12);
+        if f(&p, "max_von_mises_pa") < f(&p, "yield_stress_pa") {
+            assert_eq!(region, "elastic");
+        }
+        assert!(f(&p, "plastic_area_m2") >= 0.0 && f(&p, "first_yield_load_n") > 0.0);
+        assert!(n > 0.0);
+        let map = p["von_mises_map"].as_str().expect("a section with --out");
+        assert!(std::path::Path::new(map).exists(), "{map}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    // frictionless (no traction): a smooth tread patch close to Hertz, von Mises 0.55–0.63 p0
+    // (elliptic Hertz, line to circle) below the surface, orthogonal shear 0.15–0.26 p0 (it
+    // falls as the ellipse lengthens along the rolling direction: a/b ≈ 2 here), and
+    // the first-yield load Hertz's scaling of the field (σ_vm ∝ N^(1/3)) to a few per cent
+    let (ok, out, err) = run(&[
+        "pressure",
+        "--load",
+        "12000",
+        "--shift",
+        "0.003",
+        "--friction",
+        "0",
+        "--subsurface",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    for p in patches(&out) {
+        let (pm, n) = (f(&p, "p_max_pa"), f(&p, "normal_force_n"));
+        assert_eq!(f(&p, "traction_coefficient"), 0.0);
+        let vm = f(&p, "max_von_mises_pa") / pm;
+        assert!((0.55..0.63).contains(&vm), "σ_vm / p_max = {vm}");
+        assert!(f(&p, "max_von_mises_depth_m") > 1e-4);
+        let tau = f(&p, "max_orthogonal_shear_pa") / pm;
+        assert!((0.15..0.26).contains(&tau), "τ / p_max = {tau}");
+        let scaled = n * (f(&p, "yield_stress_pa") / f(&p, "max_von_mises_pa")).powi(3);
+        let fy = f(&p, "first_yield_load_n");
+        assert!((fy / scaled - 1.0).abs() < 0.03, "{fy} vs {scaled}");
+    }
+}
+
+#[test]
+fn a_soft_steel_yields_and_its_pressure_is_bounded() {
+    // a 250 MPa steel under the coach's wheel load: p_max ≈ 0.8 GPa > 2.8 σ_y = 700 MPa, so a
+    // plastic area, first yield well below the load, and past the elastic region
+    let (ok, out, err) = run(&[
+        "pressure",
+        "--load",
+        "68670",
+        "--subsurface",
+        "--yield-stress",
+        "250e6",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    for p in patches(&out) {
+        assert!(f(&p, "plastic_area_m2") > 0.0, "{p}");
+        assert!(f(&p, "first_yield_load_n") < 0.5 * f(&p, "normal_force_n"));
+        assert_ne!(p["shakedown_region"], "elastic");
+        assert!((f(&p, "shear_yield_pa") - 250e6 / 3f64.sqrt()).abs() < 1.0);
+    }
+    // k given apart
+    let (ok, out, _) = run(&[
+        "pressure",
+        "--load",
+        "12000",
+        "--subsurface",
+        "--shear-yield",
+        "3e8",
+        "--json",
+    ]);
+    assert!(ok);
+    assert_eq!(f(&patches(&out)[0], "shear_yield_pa"), 3e8);
+    // bad material values name the option
+    let (ok, _, err) = run(&[
+        "pressure",
+        "--load",
+        "12000",
+        "--subsurface",
+        "--yield-stress=-1",
+    ]);
+    assert!(!ok && err.contains("--yield-stress"), "{err}");
+}
