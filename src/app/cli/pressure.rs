@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use super::args::{ContactArgs, Patches};
-use super::subsurface::{subsurface_output, SubsurfacePatchOutput};
 use super::{CliResult, Format};
+use crate::app::output::assessment::{subsurface_output, SubsurfacePatchOutput};
 use crate::contact::normal::half_space::{solve_wheel, PatchPressure, PressureOptions};
 use crate::contact::quasi_static::WheelsetOnRails;
 use crate::contact::subsurface::Steel;

@@ -16,8 +16,10 @@
 //!   Nadal's limit `(tan γ − μ) / (1 + μ tan γ)` at the largest contact angle γ of the wheel's
 //!   patches; wheel unloading `ΔQ/Q = (Q₀ − Q)/Q₀` against the static wheel load Q₀.
 
+pub mod assessment;
 mod elements;
 pub mod plot;
+pub mod rcf;
 mod sample;
 mod stats;
 pub mod subsurface_plot;

@@ -137,6 +137,8 @@ pub struct WheelStats {
     pub track_shift_force: SignalStats,
     /// Prud'homme's limit of ΣY \[N\].
     pub prud_homme_limit_n: f64,
+    /// Rolling contact fatigue (set its shear yield stress to record it).
+    pub rcf: super::rcf::RcfStats,
 }
 
 /// The mean of a signal over the last `window_m` metres of track, and its largest value once
@@ -218,6 +220,7 @@ impl WheelStats {
         self.angle_of_attack.push(s.angle_of_attack_mrad);
         self.track_shift_force.push(s.track_shift_force_n);
         self.prud_homme_limit_n = s.prud_homme_limit_n;
+        self.rcf.push(s.patches.iter().map(|p| p.patch));
     }
 }
 
@@ -271,6 +274,10 @@ pub struct WheelSummary {
     /// Prud'homme's limit of ΣY, 10 kN + P/3 (P the static axle load) \[N\].
     #[serde(default)]
     pub prud_homme_limit_n: f64,
+    /// Rolling contact fatigue: Ekberg's surface fatigue index and Johnson's shakedown map,
+    /// the largest over the run (the rail's steel of `[rail_steel]`).
+    #[serde(default)]
+    pub rcf: super::rcf::RcfSummary,
 }
 
 impl WheelSummary {
@@ -299,6 +306,7 @@ impl WheelSummary {
             angle_of_attack_mrad: s.angle_of_attack.stats(),
             track_shift_force_n: s.track_shift_force.stats(),
             prud_homme_limit_n: s.prud_homme_limit_n,
+            rcf: s.rcf.summary(),
         }
     }
 }

@@ -184,11 +184,9 @@ pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<
                 });
         }
         chart
-            .draw_series(
-                points
-                    .iter()
-                    .map(|&(m, l)| Circle::new((m.min(mu_top), l.min(lf_top)), 2, BLACK.filled())),
-            )
+            .draw_series(points.iter().map(|&(m, l)| {
+                Circle::new((m.min(mu_top), l.min(lf_top)), 1, BLACK.mix(0.5).filled())
+            }))
             .map_err(|e| fail(e.to_string()))?;
         chart
             .configure_series_labels()

@@ -37,6 +37,10 @@
 //! archard_k = 1e-4
 //! hardness_pa = 3e9
 //!
+//! [rail_steel]                       # the fatigue outputs' steel (default R260)
+//! yield_stress_pa = 480e6
+//! shear_yield_pa = 277e6             # default yield_stress_pa / √3
+//!
 //! [[loads]]                          # optional, any number: a force on a vehicle body
 //! body = "wheelset_1"                # link name in the vehicle file
 //! force_n = [0.0, 1.5e5, 0.0]        # local track frame at the body [N] (y to the left)

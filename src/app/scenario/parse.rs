@@ -108,6 +108,24 @@ fn check_spec(
             s.friction.to_string(),
         ));
     }
+    if let Err(e) = s.rail_steel.steel() {
+        let bad_k = s
+            .rail_steel
+            .shear_yield_pa
+            .filter(|k| !(k.is_finite() && *k > 0.0));
+        let (key, value) = match bad_k {
+            Some(k) => ("shear_yield_pa", k),
+            None => (
+                "yield_stress_pa",
+                s.rail_steel.yield_stress_pa.unwrap_or(f64::NAN),
+            ),
+        };
+        return Err(invalid(
+            key,
+            &format!("[rail_steel] {e}"),
+            value.to_string(),
+        ));
+    }
     if !(2..=100).contains(&s.fastsim_points) {
         return Err(invalid(
             "fastsim_points",

@@ -38,6 +38,8 @@ struct Recorder {
     plot: [Vec<PlotRow>; 2],
     /// Track shift force ΣY of each wheelset at the samples: (distance \[m\], ΣY \[N\]).
     shift: Vec<Vec<(f64, f64)>>,
+    /// Every wheel's patches on the shakedown map at the samples: (μ_t, p₀/k).
+    rcf_points: Vec<(f64, f64)>,
     /// Prud'homme's limit of the front wheelset \[N\].
     prud_homme_n: f64,
     step: u64,
@@ -97,6 +99,11 @@ impl Recorder {
                     self.shift[j].push((dist, ws_sample.track_shift_force_n));
                     self.prud_homme_n = ws_sample.prud_homme_limit_n;
                 }
+                let k_pa = self.stats[j][k].rcf.shear_yield_pa;
+                self.rcf_points
+                    .extend(ws_sample.patches.iter().filter_map(|p| {
+                        crate::app::output::rcf::patch_rcf(p.patch, k_pa).map(|r| (r.0, r.1))
+                    }));
                 if j == self.plot_wheelset {
                     let (a, b, p0) = ws_sample.main_patch();
                     self.plot[k].push([dist, ws_sample.normal_force_n, a, b, p0]);
@@ -261,6 +268,7 @@ impl Scenario {
             plot_wheelset,
             shift,
             prud_homme_n,
+            rcf_points,
             ..
         } = rec;
         csv.finish()?;
@@ -286,6 +294,14 @@ impl Scenario {
         if s.output.plots {
             self.plots(out_dir, &names[plot_wheelset], &plot)?;
             self.shift_plot(out_dir, &names, &shift, prud_homme_n)?;
+            crate::app::output::subsurface_plot::shakedown_map(
+                &out_dir.join("shakedown_map.png"),
+                &format!(
+                    "{}: every wheel's patches on the shakedown map, {:.0} km/h",
+                    self.name, s.speed_kmh
+                ),
+                &rcf_points,
+            )?;
         }
         let json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError::Io {
             file: out_dir.join("summary.json").display().to_string(),
@@ -357,7 +373,12 @@ impl Scenario {
             .collect();
         Ok(Recorder {
             order: front_first.iter().map(|&(i, _)| i).collect(),
-            stats: vec![Default::default(); names.len()],
+            stats: {
+                let mut w = WheelStats::default();
+                // validated with the scenario
+                w.rcf.shear_yield_pa = s.rail_steel.steel().map_or(0.0, |t| t.shear_yield_pa);
+                vec![[w.clone(), w]; names.len()]
+            },
             names,
             csv: CsvWriter::create(&out_dir.join("wheels.csv"))?,
             elements: ElementRecorder::new(
@@ -371,6 +392,7 @@ impl Scenario {
             plot_wheelset: s.output.plot_wheelset - 1,
             plot: [Vec::new(), Vec::new()],
             shift: vec![Vec::new(); front_first.len()],
+            rcf_points: Vec::new(),
             prud_homme_n: 0.0,
             step: 0,
             result: Ok(()),

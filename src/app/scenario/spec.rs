@@ -139,6 +139,10 @@ pub struct ScenarioSpec {
     /// External loads on vehicle bodies (`[[loads]]` tables; none by default).
     #[serde(default)]
     pub loads: Vec<LoadSpec>,
+    /// The rail's steel for the fatigue outputs (`[rail_steel]`: `yield_stress_pa`,
+    /// `shear_yield_pa`; default R260).
+    #[serde(default)]
+    pub rail_steel: crate::app::output::rcf::SteelSpec,
 }
 
 /// One `[[loads]]` table: a force on a body of the vehicle over a time window.
@@ -201,6 +205,7 @@ impl Default for ScenarioSpec {
             output: OutputSpec::default(),
             wear: WearModel::default(),
             loads: Vec::new(),
+            rail_steel: Default::default(),
         }
     }
 }

@@ -131,7 +131,8 @@ fn ellipse_lines(spec: &EllipseSpec, points: &[EllipsePoint]) -> Vec<(String, Ve
 
 /// The paper's Figs 12–13: the contact of an S1002 wheel on a switch-blade section (cut from
 /// 60E1 1:40 to `top_width_m`) on elastic half-spaces under each load; writes
-/// `switch_pressure_<load>kN.png` into `dir`.
+/// `switch_pressure_<load>kN.png` into `dir`, and below the surface (R260 rail steel) the von
+/// Mises section `switch_von_mises_<load>kN.png`.
 pub fn switch_pressure(
     spec: &SwitchPressureSpec,
     dir: &Path,
@@ -185,6 +186,27 @@ pub fn switch_pressure(
             ),
             &s.solution,
         )?;
+        // below the surface: the rail's stresses under the pressure and FASTSIM's traction
+        let p = &c.patches[0][s.patches[0]];
+        let traction = crate::contact::tangential::fastsim::on_half_space(
+            &p.hertz,
+            &p.creepage,
+            &s.solution,
+            ws.model.shear_pa(),
+            ws.model.material().poisson,
+            ws.model.material().friction,
+        );
+        let vm_name = format!("switch_von_mises_{:.0}kN.png", load / 1e3);
+        let mut sub = crate::app::output::assessment::subsurface_output(
+            s,
+            &traction,
+            ws.model.e_star_pa(),
+            ws.model.material().poisson,
+            &crate::contact::subsurface::Steel::default(),
+            Some(&dir.join(&vm_name)),
+        )
+        .map_err(|e| bad(format!("subsurface stresses at {load} N: {e}")))?;
+        sub.von_mises_map = Some(format!("contact_ellipse/{vm_name}"));
         out.push(SwitchPressurePoint {
             load_n: load,
             normal_force_n: s.solution.normal_force_n,
@@ -193,6 +215,7 @@ pub fn switch_pressure(
             hertz_p0_pa: s.hertz_p0_pa,
             hertz_area_m2: s.hertz_area_m2,
             map: format!("contact_ellipse/{name}"),
+            subsurface: Some(sub),
         });
     }
     Ok(out)

@@ -34,6 +34,10 @@ pub struct SwitchPressurePoint {
     pub hertz_area_m2: f64,
     /// The pressure map (relative to the output directory).
     pub map: String,
+    /// Below the surface (R260 rail steel): stresses, plasticity, fatigue, the von Mises
+    /// section's PNG.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub subsurface: Option<crate::app::output::assessment::SubsurfacePatchOutput>,
 }
 
 /// One point of the ellipse sweep.

@@ -1,0 +1,152 @@
+//! Rolling contact fatigue in the time loop: each step's patches on Johnson's shakedown map
+//! and Ekberg's surface fatigue index ([`crate::contact::subsurface::fatigue`]), per wheel.
+
+use crate::contact::subsurface::fatigue::{shakedown_region, surface_fatigue_index};
+use crate::contact::subsurface::{ShakedownRegion, Steel};
+use crate::contact::Patch;
+
+/// The `[rail_steel]` table of a scenario: the rail's yield data for the fatigue outputs
+/// (default R260: σ_y = 480 MPa, k = σ_y/√3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteelSpec {
+    /// Yield stress in tension \[Pa\] (default 480e6, R260).
+    #[serde(default)]
+    pub yield_stress_pa: Option<f64>,
+    /// Shear yield stress k \[Pa\] (default yield_stress_pa / √3).
+    #[serde(default)]
+    pub shear_yield_pa: Option<f64>,
+}
+
+impl SteelSpec {
+    /// The steel, or what is wrong with it.
+    pub fn steel(&self) -> Result<Steel, String> {
+        let mut s = self
+            .yield_stress_pa
+            .map(Steel::from_yield)
+            .unwrap_or_default();
+        if let Some(k) = self.shear_yield_pa {
+            s.shear_yield_pa = k;
+        }
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+/// One patch on the map: traction coefficient √(Fx² + Fy²)/N, load factor p₀/k, FI_surf and
+/// the region; `None` without load.
+pub fn patch_rcf(p: &Patch, shear_yield_pa: f64) -> Option<(f64, f64, f64, ShakedownRegion)> {
+    let (n, p0) = (p.normal_force_n, p.hertz.p0_pa);
+    if !(n > 0.0 && p0 > 0.0) {
+        return None;
+    }
+    let mu = p.creep.fx_n.hypot(p.creep.fy_n) / n;
+    let lf = p0 / shear_yield_pa;
+    Some((
+        mu,
+        lf,
+        surface_fatigue_index(mu, p0, shear_yield_pa),
+        shakedown_region(lf, mu),
+    ))
+}
+
+/// One wheel's fatigue statistics over a run.
+#[derive(Clone, Debug, Default)]
+pub struct RcfStats {
+    /// Shear yield stress k of the rail \[Pa\] (0: not set, nothing recorded).
+    pub shear_yield_pa: f64,
+    /// The largest FI_surf of the wheel's patches.
+    pub fi_surf_max: f64,
+    /// The largest load factor p₀/k.
+    pub load_factor_max: f64,
+    /// The largest traction coefficient.
+    pub traction_coefficient_max: f64,
+    /// Steps whose worst patch lies in each region (elastic … ratchetting).
+    pub region_steps: [u64; 4],
+}
+
+impl RcfStats {
+    /// Adds one step's patches.
+    pub fn push<'a>(&mut self, patches: impl Iterator<Item = &'a Patch>) {
+        if self.shear_yield_pa <= 0.0 {
+            return;
+        }
+        let (mut fi, mut lf, mut mu, mut worst) = (f64::NEG_INFINITY, 0.0f64, 0.0f64, None);
+        for p in patches {
+            if let Some((m, l, f, r)) = patch_rcf(p, self.shear_yield_pa) {
+                fi = fi.max(f);
+                lf = lf.max(l);
+                mu = mu.max(m);
+                worst = worst.max(Some(r));
+            }
+        }
+        if let Some(r) = worst {
+            let first = self.region_steps.iter().all(|&n| n == 0);
+            self.fi_surf_max = if first { fi } else { self.fi_surf_max.max(fi) };
+            self.load_factor_max = self.load_factor_max.max(lf);
+            self.traction_coefficient_max = self.traction_coefficient_max.max(mu);
+            self.region_steps[r as usize] += 1;
+        }
+    }
+
+    /// The summary.
+    pub fn summary(&self) -> RcfSummary {
+        let n = self.region_steps.iter().sum::<u64>().max(1) as f64;
+        let f = |i: usize| self.region_steps[i] as f64 / n;
+        let worst = (0..4).rev().find(|&i| self.region_steps[i] > 0);
+        let names = [
+            "elastic",
+            "elastic_shakedown",
+            "plastic_shakedown",
+            "ratchetting",
+        ];
+        RcfSummary {
+            fi_surf_max: if worst.is_some() {
+                self.fi_surf_max
+            } else {
+                0.0
+            },
+            load_factor_max: self.load_factor_max,
+            traction_coefficient_max: self.traction_coefficient_max,
+            worst_region: worst.map_or("", |i| names[i]).to_string(),
+            region_fractions: RegionFractions {
+                elastic: f(0),
+                elastic_shakedown: f(1),
+                plastic_shakedown: f(2),
+                ratchetting: f(3),
+            },
+            shear_yield_pa: self.shear_yield_pa,
+        }
+    }
+}
+
+/// Fractions of the loaded steps whose worst patch lies in each region.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RegionFractions {
+    /// Below the elastic limit.
+    pub elastic: f64,
+    /// Elastic shakedown.
+    pub elastic_shakedown: f64,
+    /// Plastic shakedown.
+    pub plastic_shakedown: f64,
+    /// Ratchetting (FI_surf > 0).
+    pub ratchetting: f64,
+}
+
+/// One wheel's fatigue entry in `summary.json` (`rcf`).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RcfSummary {
+    /// The largest surface fatigue index FI_surf (positive: surface-initiated RCF expected).
+    pub fi_surf_max: f64,
+    /// The largest load factor p₀/k.
+    pub load_factor_max: f64,
+    /// The largest traction coefficient √(Fx² + Fy²)/N.
+    pub traction_coefficient_max: f64,
+    /// The worst region reached: `elastic`, `elastic_shakedown`, `plastic_shakedown` or
+    /// `ratchetting` (empty when never loaded).
+    pub worst_region: String,
+    /// How often each region was the worst.
+    pub region_fractions: RegionFractions,
+    /// The rail steel's shear yield stress k used \[Pa\].
+    pub shear_yield_pa: f64,
+}
