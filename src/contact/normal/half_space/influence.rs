@@ -32,6 +32,8 @@ pub(super) struct Convolution {
     fft: Fft2,
     /// The kernel's transform, transposed layout `[jy * mx + jx]`, scaled by 1/(mx my).
     kernel: Vec<f64>,
+    /// The kernel itself on the padded grid, wrapped circularly (for sparse loads).
+    field: Vec<f64>,
     tspec: Vec<Complex64>,
 }
 
@@ -44,7 +46,12 @@ impl Convolution {
         fft.forward_padded(&field, &mut tspec);
         let norm = 1.0 / (mx * my) as f64;
         let kernel = tspec.iter().map(|z| z.re * norm).collect();
-        Self { fft, kernel, tspec }
+        Self {
+            fft,
+            kernel,
+            field,
+            tspec,
+        }
     }
 
     /// The displacements `out` = K ∗ `p` at the grid's elements.
@@ -55,6 +62,31 @@ impl Convolution {
             *z *= *k;
         }
         self.fft.inverse(&mut self.tspec, out);
+    }
+
+    /// Whether `count` point loads are cheaper summed directly ([`Self::add_point`]) than a
+    /// whole convolution (about 8 operations per padded element).
+    pub(super) fn direct_is_cheaper(&self, count: usize) -> bool {
+        count * self.fft.nx * self.fft.ny <= 8 * self.fft.mx * self.fft.my
+    }
+
+    /// Adds the displacements of the load `value` on element `j` alone to `out`.
+    pub(super) fn add_point(&self, j: usize, value: f64, out: &mut [f64]) {
+        let (nx, ny, my) = (self.fft.nx, self.fft.ny, self.fft.my);
+        let (jx, jy) = ((j / ny) as isize, j % ny);
+        for ix in 0..nx {
+            let start = self.fft.wrapped(ix as isize - jx, 0);
+            let krow = &self.field[start..start + my];
+            let o = &mut out[ix * ny..(ix + 1) * ny];
+            // offsets iy − jy: negative ones wrapped to the row's end
+            let (below, above) = o.split_at_mut(jy);
+            for (v, k) in below.iter_mut().zip(&krow[my - jy..]) {
+                *v += value * k;
+            }
+            for (v, k) in above.iter_mut().zip(krow) {
+                *v += value * k;
+            }
+        }
     }
 }
 

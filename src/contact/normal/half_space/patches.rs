@@ -244,6 +244,24 @@ fn coarse_solve(
 
 /// The fine solve on elements `element_m` over the coarse contact's bounding box plus a
 /// margin (doubled while the contact reaches the edge), started from the coarse pressure.
+/// The pressure of `s` at the fractional element position (u, v), bilinear between element
+/// centres, zero outside the grid.
+fn bilinear(s: &PressureSolution, u: f64, v: f64) -> f64 {
+    let g = &s.grid;
+    let at = |i: isize, j: isize| -> f64 {
+        if i < 0 || j < 0 || i >= g.nx as isize || j >= g.ny as isize {
+            0.0
+        } else {
+            s.pressure_pa[i as usize * g.ny + j as usize]
+        }
+    };
+    let (i, j) = (u.floor(), v.floor());
+    let (fu, fv) = (u - i, v - j);
+    let (i, j) = (i as isize, j as isize);
+    (1.0 - fu) * ((1.0 - fv) * at(i, j) + fv * at(i, j + 1))
+        + fu * ((1.0 - fv) * at(i + 1, j) + fv * at(i + 1, j + 1))
+}
+
 fn fine_solve(
     gap: &ProfileGap,
     coarse: &PressureSolution,
@@ -276,18 +294,13 @@ fn fine_solve(
         let xh = x0.abs().max(x1.abs()) + margin;
         let grid = gap.grid(xh, (y0 - margin, y1 + margin), element_m, 10.0 * reach);
         last = (grid.nx, grid.ny);
-        // start from the coarse pressure at the fine elements' centres (nearest element)
+        // start from the coarse pressure at the fine elements' centres (bilinear between the
+        // coarse centres, zero beyond the coarse grid)
         let start: Vec<f64> = (0..grid.nx)
             .flat_map(|ix| (0..grid.ny).map(move |iy| (ix, iy)))
             .map(|(ix, iy)| {
                 let (x, y) = grid.centre(ix, iy);
-                let jx = ((x - g.x0) / g.dx).round();
-                let jy = ((y - g.y0) / g.dy).round();
-                if jx < 0.0 || jy < 0.0 || jx >= g.nx as f64 || jy >= g.ny as f64 {
-                    0.0
-                } else {
-                    coarse.pressure_pa[jx as usize * g.ny + jy as usize]
-                }
+                bilinear(coarse, (x - g.x0) / g.dx, (y - g.y0) / g.dy)
             })
             .collect();
         let solution = solve_normal_from(grid, load, e_star_pa, opts, Some(start))?;

@@ -148,6 +148,10 @@ fn initial_pressure(h: &[f64], area: f64, load_n: f64, initial: Option<Vec<f64>>
     p
 }
 
+/// Steps the surface displacements are carried (updated linearly) before they are convolved
+/// afresh, bounding the rounding they gather.
+const REFRESH_EVERY: usize = 12;
+
 /// The state of the conjugate-gradient iteration.
 struct Iteration {
     /// The undeformed gap (taken from the grid while the iteration runs) \[m\].
@@ -176,6 +180,12 @@ struct Iteration {
     cap: f64,
     /// The elements the conjugate gradients move at this step.
     active: Vec<bool>,
+    /// The elements a step moved off its straight line, and by how much.
+    moved: Vec<(usize, f64)>,
+    /// Whether `u` holds the displacements of `p` (carried from the last step).
+    u_valid: bool,
+    /// Steps since `u` was last convolved afresh.
+    carried: usize,
 }
 
 impl Iteration {
@@ -205,6 +215,9 @@ impl Iteration {
             gbar: 0.0,
             cap: f64::INFINITY,
             active: vec![false; n],
+            moved: Vec::new(),
+            u_valid: false,
+            carried: 0,
             h,
         }
     }
@@ -247,7 +260,7 @@ impl Iteration {
     /// The step length τ along the search direction (its displacements `r` made mean-free on
     /// the contact set under a prescribed load).
     fn step_length(&mut self) -> f64 {
-        let (active, r, g, t) = (&self.active, &mut self.r, &self.g, &self.t);
+        let (active, r, g, t) = (&self.active, &self.r, &self.g, &self.t);
         let (mut rs, mut rc) = (0.0, 0usize);
         for i in 0..active.len() {
             if active[i] {
@@ -262,9 +275,8 @@ impl Iteration {
         let (mut num, mut den) = (0.0, 0.0);
         for i in 0..active.len() {
             if active[i] {
-                r[i] -= rbar;
                 num += g[i] * t[i];
-                den += r[i] * t[i];
+                den += (r[i] - rbar) * t[i];
             }
         }
         if den > 0.0 {
@@ -277,7 +289,10 @@ impl Iteration {
     /// One iteration; returns the relative change of the pressure (Σ|Δp| / Σp).
     fn step(&mut self, first: bool) -> f64 {
         let n = self.p.len();
-        self.conv.apply(&self.p, &mut self.u);
+        if !self.u_valid || self.carried >= REFRESH_EVERY {
+            self.conv.apply(&self.p, &mut self.u);
+            self.carried = 0;
+        }
         let gg = self.deformed_gap();
         // the search direction on the contact set
         let beta = if first {
@@ -296,37 +311,66 @@ impl Iteration {
         self.conv.apply(&self.t, &mut self.r);
         let tau = self.step_length();
         let (p, old, t, g, cap) = (&mut self.p, &mut self.old, &self.t, &self.g, self.cap);
-        let p_prev_sum: f64 = p.iter().sum();
-        old.copy_from_slice(p);
+        // the step, clipped to [0, cap]; free elements that penetrate join the contact set
+        // (active elements carry pressure, so the two never meet); δ where an element left
+        // p − τ t, for the displacements below
+        let (mut p_prev_sum, mut total, mut overlap) = (0.0, 0.0, false);
+        self.moved.clear();
         for i in 0..n {
-            if self.active[i] {
-                p[i] = (p[i] - tau * t[i]).max(0.0).min(cap);
-            }
-        }
-        // overlap: free elements that penetrate join the contact set
-        let mut overlap = false;
-        for i in 0..n {
-            if old[i] <= 0.0 && g[i] < 0.0 {
-                p[i] = (-tau * g[i]).min(cap);
+            let pi = p[i];
+            p_prev_sum += pi;
+            old[i] = pi;
+            let lin = pi - tau * t[i];
+            let new = if self.active[i] {
+                lin.max(0.0).min(cap)
+            } else if pi <= 0.0 && g[i] < 0.0 {
                 overlap = true;
+                (-tau * g[i]).min(cap)
+            } else {
+                pi
+            };
+            if new != lin {
+                self.moved.push((i, new - lin));
+            }
+            p[i] = new;
+            total += new;
+        }
+        let total = total * self.area;
+        self.delta = if overlap { 0.0 } else { 1.0 };
+        // u follows p linearly: u ← s (u − τ K t + K δ), s the load's scale (δ: few elements,
+        // none once the contact set settles)
+        self.u_valid = !cap.is_finite() && self.conv.direct_is_cheaper(self.moved.len());
+        if self.u_valid {
+            for &(j, d) in &self.moved {
+                self.conv.add_point(j, d, &mut self.u);
             }
         }
-        self.delta = if overlap { 0.0 } else { 1.0 };
-        let total: f64 = p.iter().sum::<f64>() * self.area;
-        if matches!(self.prescribed, Prescribed::Approach(_)) {
+        let scale = match self.prescribed {
             // nothing to rescale: the approach fixes the level
-        } else if total <= 0.0 {
-            p.fill((self.load_n / (n as f64 * self.area)).min(cap));
-        } else if cap.is_finite() {
-            rescale_capped(p, self.load_n / self.area, cap);
-        } else {
-            let k = self.load_n / total;
-            p.iter_mut().for_each(|v| *v *= k);
-        }
+            Prescribed::Approach(_) => 1.0,
+            _ if total <= 0.0 || cap.is_finite() => f64::NAN,
+            _ => self.load_n / total,
+        };
         let mut change = 0.0;
-        for i in 0..n {
-            change += (p[i] - old[i]).abs();
+        if scale.is_nan() {
+            if total <= 0.0 {
+                p.fill((self.load_n / (n as f64 * self.area)).min(cap));
+                self.u_valid = false;
+            } else {
+                rescale_capped(p, self.load_n / self.area, cap);
+            }
+            for i in 0..n {
+                change += (p[i] - old[i]).abs();
+            }
+        } else {
+            let (u, r) = (&mut self.u, &self.r);
+            for i in 0..n {
+                p[i] *= scale;
+                u[i] = scale * (u[i] - tau * r[i]);
+                change += (p[i] - old[i]).abs();
+            }
         }
+        self.carried += 1;
         change / p_prev_sum.max(1e-300)
     }
 
