@@ -90,6 +90,13 @@ impl Convolution {
     }
 }
 
+/// [`love_h`] for X, Y > 0: `X ln((Y + ρ)/X) + Y ln((X + ρ)/Y)`, ρ = √(X² + Y²) (one root
+/// for both inverse hyperbolic sines).
+fn love_h_positive(x: f64, y: f64) -> f64 {
+    let rho = x.hypot(y);
+    x * ((y + rho) / x).ln() + y * ((x + rho) / y).ln()
+}
+
 /// The influence kernel of an `nx × ny` grid of `dx × dy` elements (times 1/(π E*)) on the
 /// padded `mx × my` grid, wrapped circularly: offsets −(n−1) … n−1, the rest zero.
 fn kernel_field(
@@ -115,7 +122,9 @@ fn kernel_field(
     // each argument, so the corners (k + ½) dx, (l + ½) dy of the quadrant's elements give
     // every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) + H(i−1, j−1), H(−1, ·) = −H(0, ·)
     let corner: Vec<f64> = (0..nx)
-        .flat_map(|k| (0..ny).map(move |l| love_h((k as f64 + 0.5) * dx, (l as f64 + 0.5) * dy)))
+        .flat_map(|k| {
+            (0..ny).map(move |l| love_h_positive((k as f64 + 0.5) * dx, (l as f64 + 0.5) * dy))
+        })
         .collect();
     let hc = |k: isize, l: isize| -> f64 {
         let (sk, kk) = if k < 0 {
@@ -165,6 +174,14 @@ mod tests {
         let r = 0.2;
         let far = love_influence(r, 0.0, a, a);
         assert!((far / (4.0 * a * a / r) - 1.0).abs() < 1e-4, "{far}");
+    }
+
+    #[test]
+    fn love_h_positive_is_love_h() {
+        for (x, y) in [(1e-4, 3e-4), (2.5e-3, 1e-4), (1.0, 1.0), (7e-5, 7e-3)] {
+            let (a, b) = (love_h(x, y), love_h_positive(x, y));
+            assert!((a - b).abs() <= 16.0 * f64::EPSILON * a.abs(), "{a} vs {b}");
+        }
     }
 
     #[test]
