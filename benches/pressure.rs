@@ -15,7 +15,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use rapier_rail::contact::normal::half_space::{solve_patch, solve_wheel, PressureOptions};
 use rapier_rail::contact::quasi_static::WheelsetOnRails;
 use rapier_rail::contact::subsurface::plastic::half_extent_m;
-use rapier_rail::contact::subsurface::{default_depths, stress_field, traction_grid};
+use rapier_rail::contact::subsurface::{default_depths, stress_field_threads, traction_grid};
 use rapier_rail::contact::tangential::fastsim::on_half_space;
 use rapier_rail::contact::tangential::fastsim::{forces_on_ellipse, on_grid, Flexibility};
 use rapier_rail::contact::tangential::kalker::coefficients;
@@ -145,17 +145,23 @@ fn mbench(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime
         );
         let q = traction_grid(&s.solution.grid, &t, -1.0);
         let depths = default_depths(half_extent_m(&s.solution), 10);
-        g.bench_function(format!("{name}: subsurface stresses, 10 depths"), |b| {
-            b.iter(|| {
-                black_box(stress_field(
-                    &s.solution.grid,
-                    &s.solution.pressure_pa,
-                    Some(&q),
-                    0.28,
-                    &depths,
-                ))
-            })
-        });
+        for threads in [1, 2] {
+            g.bench_function(
+                format!("{name}: subsurface stresses, 10 depths, {threads} thread(s)"),
+                |b| {
+                    b.iter(|| {
+                        black_box(stress_field_threads(
+                            &s.solution.grid,
+                            &s.solution.pressure_pa,
+                            Some(&q),
+                            0.28,
+                            &depths,
+                            threads,
+                        ))
+                    })
+                },
+            );
+        }
     }
 }
 

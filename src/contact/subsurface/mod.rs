@@ -166,13 +166,28 @@ pub fn default_depths(s_m: f64, count: usize) -> Vec<f64> {
 
 /// The stress field at `depths_m` below the surface loads on `grid`'s elements: the pressure
 /// `pressure_pa` and, if given, the tangential traction `traction_pa` (qx, qy) on the body
-/// (row-major like the grid), Poisson's ratio `poisson`.
+/// (row-major like the grid), Poisson's ratio `poisson`. The depths are shared among the
+/// machine's cores (at most 4 threads; [`stress_field_threads`] to choose); the result does
+/// not depend on how many.
 pub fn stress_field(
     grid: &GapGrid,
     pressure_pa: &[f64],
     traction_pa: Option<&[(f64, f64)]>,
     poisson: f64,
     depths_m: &[f64],
+) -> Result<StressField, SubsurfaceError> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
+    stress_field_threads(grid, pressure_pa, traction_pa, poisson, depths_m, threads)
+}
+
+/// [`stress_field`] on `threads` threads (1: on the caller's).
+pub fn stress_field_threads(
+    grid: &GapGrid,
+    pressure_pa: &[f64],
+    traction_pa: Option<&[(f64, f64)]>,
+    poisson: f64,
+    depths_m: &[f64],
+    threads: usize,
 ) -> Result<StressField, SubsurfaceError> {
     check(grid, pressure_pa, traction_pa, poisson, depths_m)?;
     let (nx, ny) = (grid.nx, grid.ny);
@@ -189,43 +204,45 @@ pub fn stress_field(
             loads.push(s);
         }
     }
-    let norm = 1.0 / (fft.mx * fft.my) as f64;
-    let mut field = vec![0.0; fft.mx * fft.my];
-    let mut kspec = vec![zero; len];
-    let mut acc = vec![vec![zero; len]; 6];
-    let mut out = vec![0.0; nx * ny];
-    let mut stress_pa = Vec::with_capacity(depths_m.len());
-    for &z in depths_m {
-        let quad = quadrant_kernels(grid, z, poisson);
-        acc.iter_mut().for_each(|a| a.fill(zero));
-        for l in 0..loads.len() {
-            for c in 0..6 {
-                if twin_of(l, c).is_some_and(|(l2, _)| l2 < l) {
-                    continue; // the same kernel, already applied
-                }
-                if quad.iter().all(|k| k[l][c] == 0.0) {
-                    continue; // at the surface some kernels vanish
-                }
-                wrap_kernel(&fft, &quad, l, c, &mut field);
-                fft.forward_padded(&field, &mut kspec);
-                for ((a, k), p) in acc[c].iter_mut().zip(&kspec).zip(&loads[l]) {
-                    *a += k * p;
-                }
-                if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
-                    for ((a, k), p) in acc[c2].iter_mut().zip(&kspec).zip(&loads[l2]) {
-                        *a += k * p;
-                    }
-                }
-            }
+    let threads = threads.clamp(1, depths_m.len().max(1));
+    let mut stress_pa: Vec<Vec<Stress6>> = vec![Vec::new(); depths_m.len()];
+    if threads == 1 {
+        let mut w = Layers::new(fft);
+        for (k, &z) in depths_m.iter().enumerate() {
+            stress_pa[k] = w.layer(grid, &loads, z, poisson);
         }
-        let mut layer = vec![[0.0; 6]; nx * ny];
-        for (c, a) in acc.iter_mut().enumerate() {
-            fft.inverse(a, &mut out);
-            for (s, v) in layer.iter_mut().zip(&out) {
-                s[c] = v * norm;
-            }
+    } else {
+        // depth k on thread k mod threads, each with its own transforms and buffers
+        let loads = &loads;
+        let parts: Vec<Vec<(usize, Vec<Stress6>)>> = std::thread::scope(|sc| {
+            let handles: Vec<_> = (0..threads)
+                .map(|t| {
+                    sc.spawn(move || {
+                        let mut w = Layers::new(Fft2::new(nx, ny));
+                        (t..depths_m.len())
+                            .step_by(threads)
+                            .map(|k| (k, w.layer(grid, loads, depths_m[k], poisson)))
+                            .collect()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_default())
+                .collect()
+        });
+        for (k, layer) in parts.into_iter().flatten() {
+            stress_pa[k] = layer;
         }
-        stress_pa.push(layer);
+        if stress_pa.iter().any(|l| l.len() != nx * ny) {
+            return Err(SubsurfaceError::Invalid {
+                what: "a worker thread failed at depth index",
+                value: stress_pa
+                    .iter()
+                    .position(|l| l.len() != nx * ny)
+                    .unwrap_or(0) as f64,
+            });
+        }
     }
     Ok(StressField {
         nx,
@@ -237,6 +254,66 @@ pub fn stress_field(
         depths_m: depths_m.to_vec(),
         stress_pa,
     })
+}
+
+/// One thread's transforms and buffers for the field's depths.
+struct Layers {
+    fft: Fft2,
+    field: Vec<f64>,
+    kspec: Vec<Complex64>,
+    acc: Vec<Vec<Complex64>>,
+    out: Vec<f64>,
+}
+
+impl Layers {
+    fn new(fft: Fft2) -> Self {
+        let len = fft.spectrum_len();
+        let zero = Complex64::new(0.0, 0.0);
+        Self {
+            field: vec![0.0; fft.mx * fft.my],
+            kspec: vec![zero; len],
+            acc: vec![vec![zero; len]; 6],
+            out: vec![0.0; fft.nx * fft.ny],
+            fft,
+        }
+    }
+
+    /// The stresses at depth `z` under the loads' spectra `loads` (pressure, then the
+    /// tractions along x and y if given).
+    fn layer(&mut self, grid: &GapGrid, loads: &[Vec<Complex64>], z: f64, nu: f64) -> Vec<Stress6> {
+        let quad = quadrant_kernels(grid, z, nu);
+        let zero = Complex64::new(0.0, 0.0);
+        self.acc.iter_mut().for_each(|a| a.fill(zero));
+        for l in 0..loads.len() {
+            for c in 0..6 {
+                if twin_of(l, c).is_some_and(|(l2, _)| l2 < l) {
+                    continue; // the same kernel, already applied
+                }
+                if quad.iter().all(|k| k[l][c] == 0.0) {
+                    continue; // at the surface some kernels vanish
+                }
+                wrap_kernel(&self.fft, &quad, l, c, &mut self.field);
+                self.fft.forward_padded(&self.field, &mut self.kspec);
+                for ((a, k), p) in self.acc[c].iter_mut().zip(&self.kspec).zip(&loads[l]) {
+                    *a += k * p;
+                }
+                if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
+                    for ((a, k), p) in self.acc[c2].iter_mut().zip(&self.kspec).zip(&loads[l2]) {
+                        *a += k * p;
+                    }
+                }
+            }
+        }
+        let norm = 1.0 / (self.fft.mx * self.fft.my) as f64;
+        let mut layer = vec![[0.0; 6]; self.fft.nx * self.fft.ny];
+        for (c, a) in self.acc.iter_mut().enumerate() {
+            self.fft.inverse(a, &mut self.out);
+            for (s, v) in layer.iter_mut().zip(&self.out) {
+                s[c] = v * norm;
+            }
+        }
+        layer
+    }
 }
 
 fn check(
@@ -402,7 +479,10 @@ mod tests {
             })
             .collect();
         let depths = [0.0, 0.3e-3, 1.1e-3];
-        let f = stress_field(&grid, &p, Some(&t), 0.3, &depths).expect("field");
+        let f = stress_field_threads(&grid, &p, Some(&t), 0.3, &depths, 1).expect("field");
+        // the threads share the depths: the same field to the bit
+        let f2 = stress_field_threads(&grid, &p, Some(&t), 0.3, &depths, 2).expect("field");
+        assert_eq!(f, f2);
         for (k, &z) in depths.iter().enumerate() {
             for i in 0..nx * ny {
                 let (x, y) = grid.centre(i / ny, i % ny);

@@ -115,7 +115,6 @@ impl Fft2 {
         out: &mut [Complex64],
     ) {
         let (mx, my, cy) = (self.mx, self.my, self.cy);
-        self.spec.fill(Complex64::new(0.0, 0.0));
         for ix in 0..rows {
             self.row[..width].copy_from_slice(&field[ix * width..(ix + 1) * width]);
             self.row[width..my].fill(0.0);
@@ -126,7 +125,8 @@ impl Fft2 {
                 &mut self.scratch,
             );
         }
-        transpose(&self.spec, out, mx, cy);
+        // the rows beyond `rows` are zero: transposed as zeros without reading them
+        transpose_rows(&self.spec, out, rows, mx, cy);
         self.col.process_with_scratch(out, &mut self.scratch);
     }
 
@@ -141,7 +141,8 @@ impl Fft2 {
     pub(crate) fn inverse(&mut self, spec: &mut [Complex64], out: &mut [f64]) {
         let (nx, ny, mx, cy) = (self.nx, self.ny, self.mx, self.cy);
         self.col_inv.process_with_scratch(spec, &mut self.scratch);
-        transpose(spec, &mut self.spec, cy, mx);
+        // only the grid's nx rows are wanted back
+        transpose_cols(spec, &mut self.spec, cy, mx, nx);
         for ix in 0..nx {
             let row = &mut self.spec[ix * cy..(ix + 1) * cy];
             // a real signal's transform: the first and the last (Nyquist) terms are real
@@ -163,13 +164,33 @@ impl Fft2 {
     }
 }
 
-/// `dst[c * rows + r] = src[r * cols + c]`.
-fn transpose(src: &[Complex64], dst: &mut [Complex64], rows: usize, cols: usize) {
+/// `dst[c * rows + r] = src[r * cols + c]` for the first `used` of `rows` rows of `src`, zero
+/// for the rest.
+fn transpose_rows(src: &[Complex64], dst: &mut [Complex64], used: usize, rows: usize, cols: usize) {
+    const B: usize = 16;
+    for r0 in (0..used).step_by(B) {
+        for c0 in (0..cols).step_by(B) {
+            for r in r0..(r0 + B).min(used) {
+                for c in c0..(c0 + B).min(cols) {
+                    dst[c * rows + r] = src[r * cols + c];
+                }
+            }
+        }
+    }
+    let zero = Complex64::new(0.0, 0.0);
+    for c in 0..cols {
+        dst[c * rows + used..(c + 1) * rows].fill(zero);
+    }
+}
+
+/// `dst[c * rows + r] = src[r * cols + c]` for the first `used` of the `cols` columns of `src`
+/// (`rows × cols`), i.e. the first `used` rows of `dst`.
+fn transpose_cols(src: &[Complex64], dst: &mut [Complex64], rows: usize, cols: usize, used: usize) {
     const B: usize = 16;
     for r0 in (0..rows).step_by(B) {
-        for c0 in (0..cols).step_by(B) {
+        for c0 in (0..used).step_by(B) {
             for r in r0..(r0 + B).min(rows) {
-                for c in c0..(c0 + B).min(cols) {
+                for c in c0..(c0 + B).min(used) {
                     dst[c * rows + r] = src[r * cols + c];
                 }
             }
@@ -180,6 +201,33 @@ fn transpose(src: &[Complex64], dst: &mut [Complex64], rows: usize, cols: usize)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn partial_transposes_are_transposes() {
+        let (rows, cols) = (5, 7);
+        let src: Vec<Complex64> = (0..rows * cols)
+            .map(|i| Complex64::new(i as f64, -(i as f64)))
+            .collect();
+        let mut a = vec![Complex64::new(9.0, 9.0); rows * cols];
+        transpose_rows(&src, &mut a, 3, rows, cols);
+        for r in 0..rows {
+            for c in 0..cols {
+                let want = if r < 3 {
+                    src[r * cols + c]
+                } else {
+                    Complex64::new(0.0, 0.0)
+                };
+                assert_eq!(a[c * rows + r], want);
+            }
+        }
+        let mut b = vec![Complex64::new(9.0, 9.0); rows * cols];
+        transpose_cols(&src, &mut b, rows, cols, 4);
+        for r in 0..rows {
+            for c in 0..4 {
+                assert_eq!(b[c * rows + r], src[r * cols + c]);
+            }
+        }
+    }
 
     #[test]
     fn smooth_sizes() {

@@ -148,6 +148,11 @@ fn initial_pressure(h: &[f64], area: f64, load_n: f64, initial: Option<Vec<f64>>
     p
 }
 
+/// The sum of four partial sums.
+fn lanes(s: [f64; 4]) -> f64 {
+    (s[0] + s[1]) + (s[2] + s[3])
+}
+
 /// Steps the surface displacements are carried (updated linearly) before they are convolved
 /// afresh, bounding the rounding they gather.
 const REFRESH_EVERY: usize = 12;
@@ -227,14 +232,16 @@ impl Iteration {
     fn deformed_gap(&mut self) -> f64 {
         let (p, g, u, h, cap) = (&self.p, &mut self.g, &self.u, &self.h, self.cap);
         let mut nc = 0usize;
-        let mut s = 0.0;
+        // four partial sums: independent chains of additions
+        let mut s4 = [0.0; 4];
         for i in 0..p.len() {
             g[i] = u[i] + h[i];
             if p[i] > 0.0 && p[i] < cap {
-                s += g[i];
+                s4[i & 3] += g[i];
                 nc += 1;
             }
         }
+        let s = lanes(s4);
         self.gbar = match self.prescribed {
             Prescribed::Load(_) => {
                 if nc > 0 {
@@ -245,40 +252,42 @@ impl Iteration {
             }
             Prescribed::Approach(d) => self.hmin + d,
         };
-        let mut gg = 0.0;
+        let mut gg = [0.0; 4];
         for i in 0..p.len() {
             g[i] -= self.gbar;
             // active: elastic elements, and those at the bound whose gap opens
             self.active[i] = (p[i] > 0.0 && p[i] < cap) || (p[i] >= cap && g[i] > 0.0);
             if self.active[i] {
-                gg += g[i] * g[i];
+                gg[i & 3] += g[i] * g[i];
             }
         }
-        gg
+        lanes(gg)
     }
 
     /// The step length τ along the search direction (its displacements `r` made mean-free on
     /// the contact set under a prescribed load).
     fn step_length(&mut self) -> f64 {
         let (active, r, g, t) = (&self.active, &self.r, &self.g, &self.t);
-        let (mut rs, mut rc) = (0.0, 0usize);
+        let (mut rs, mut rc) = ([0.0; 4], 0usize);
         for i in 0..active.len() {
             if active[i] {
-                rs += r[i];
+                rs[i & 3] += r[i];
                 rc += 1;
             }
         }
+        let rs = lanes(rs);
         let rbar = match self.prescribed {
             Prescribed::Load(_) if rc > 0 => rs / rc as f64,
             _ => 0.0,
         };
-        let (mut num, mut den) = (0.0, 0.0);
+        let (mut num, mut den) = ([0.0; 4], [0.0; 4]);
         for i in 0..active.len() {
             if active[i] {
-                num += g[i] * t[i];
-                den += (r[i] - rbar) * t[i];
+                num[i & 3] += g[i] * t[i];
+                den[i & 3] += (r[i] - rbar) * t[i];
             }
         }
+        let (num, den) = (lanes(num), lanes(den));
         if den > 0.0 {
             num / den
         } else {
@@ -314,11 +323,11 @@ impl Iteration {
         // the step, clipped to [0, cap]; free elements that penetrate join the contact set
         // (active elements carry pressure, so the two never meet); δ where an element left
         // p − τ t, for the displacements below
-        let (mut p_prev_sum, mut total, mut overlap) = (0.0, 0.0, false);
+        let (mut p_prev_sum, mut total, mut overlap) = ([0.0; 4], [0.0; 4], false);
         self.moved.clear();
         for i in 0..n {
             let pi = p[i];
-            p_prev_sum += pi;
+            p_prev_sum[i & 3] += pi;
             old[i] = pi;
             let lin = pi - tau * t[i];
             let new = if self.active[i] {
@@ -333,9 +342,9 @@ impl Iteration {
                 self.moved.push((i, new - lin));
             }
             p[i] = new;
-            total += new;
+            total[i & 3] += new;
         }
-        let total = total * self.area;
+        let (p_prev_sum, total) = (lanes(p_prev_sum), lanes(total) * self.area);
         self.delta = if overlap { 0.0 } else { 1.0 };
         // u follows p linearly: u ← s (u − τ K t + K δ), s the load's scale (δ: few elements,
         // none once the contact set settles)
@@ -351,7 +360,7 @@ impl Iteration {
             _ if total <= 0.0 || cap.is_finite() => f64::NAN,
             _ => self.load_n / total,
         };
-        let mut change = 0.0;
+        let mut change = [0.0; 4];
         if scale.is_nan() {
             if total <= 0.0 {
                 p.fill((self.load_n / (n as f64 * self.area)).min(cap));
@@ -360,18 +369,18 @@ impl Iteration {
                 rescale_capped(p, self.load_n / self.area, cap);
             }
             for i in 0..n {
-                change += (p[i] - old[i]).abs();
+                change[i & 3] += (p[i] - old[i]).abs();
             }
         } else {
             let (u, r) = (&mut self.u, &self.r);
             for i in 0..n {
                 p[i] *= scale;
                 u[i] = scale * (u[i] - tau * r[i]);
-                change += (p[i] - old[i]).abs();
+                change[i & 3] += (p[i] - old[i]).abs();
             }
         }
         self.carried += 1;
-        change / p_prev_sum.max(1e-300)
+        lanes(change) / p_prev_sum.max(1e-300)
     }
 
     /// The solution: the approach (the deformed gap's level on the contact set), the force,
