@@ -1,5 +1,7 @@
 //! `rapier-rail pressure --subsurface`: the contract's fields, their consistency with each
-//! other and with Hertz's scaling, the material options.
+//! other and with Hertz's scaling, the material options, and the study's switch-blade
+//! contacts below the surface.
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 
@@ -156,4 +158,35 @@ fn a_soft_steel_yields_and_its_pressure_is_bounded() {
         "--yield-stress=-1",
     ]);
     assert!(!ok && err.contains("--yield-stress"), "{err}");
+}
+
+#[test]
+fn the_switch_blade_patch_yields_below_the_seeds_smallest_load() {
+    // the seed's Figs 12–13: S1002 on a 24 mm switch blade at 12 kN. Its pressure exceeds
+    // Hertz's by a third, and the patch yields below the load (the seed's conclusion: designs
+    // on Hertz are unsafe there)
+    use rapier_rail::app::scenario::study::{switch_pressure, SwitchPressureSpec};
+    let dir = std::env::temp_dir().join(format!("rapier-rail-blade-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let spec = SwitchPressureSpec {
+        loads_n: vec![12_000.0],
+        top_width_m: 0.024,
+        shift_m: 0.003,
+        grid_m: 2e-4,
+    };
+    let points = switch_pressure(&spec, &dir).expect("blade");
+    let p = &points[0];
+    let s = p.subsurface.as_ref().expect("assessed below the surface");
+    assert!(
+        p.p_max_pa > 1.3 * p.hertz_p0_pa,
+        "{} vs {}",
+        p.p_max_pa,
+        p.hertz_p0_pa
+    );
+    assert!(s.first_yield_load_n < 12_000.0, "{}", s.first_yield_load_n);
+    assert!(s.max_von_mises_pa > s.yield_stress_pa);
+    assert_ne!(s.shakedown_region, "elastic");
+    let png = dir.join("switch_von_mises_12kN.png");
+    assert!(png.exists(), "{}", png.display());
+    let _ = std::fs::remove_dir_all(&dir);
 }

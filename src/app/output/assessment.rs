@@ -77,7 +77,7 @@ pub fn subsurface_output(
             super::subsurface_plot::von_mises_section(
                 path,
                 &format!(
-                    "von Mises stress, N = {:.1} kN: max {:.0} MPa at {:.2} mm deep (yield {:.0} MPa)",
+                    "von Mises through the centre of pressure, N = {:.1} kN (patch max {:.0} MPa at {:.2} mm deep; yield {:.0} MPa)",
                     sol.normal_force_n / 1e3,
                     a.max_von_mises.value_pa / 1e6,
                     a.max_von_mises.depth_m * 1e3,
