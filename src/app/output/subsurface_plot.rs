@@ -12,8 +12,36 @@ use crate::contact::subsurface::fatigue::map_limits;
 use crate::contact::subsurface::plastic::half_extent_m;
 use crate::contact::subsurface::{default_depths, stress_field, von_mises};
 
+/// A section's cells (x, depth, von Mises) \[m, m, Pa\].
+type Cells = Vec<(f64, f64, f64)>;
+/// A map region: its polygon, colour and name.
+type Region = (Vec<(f64, f64)>, RGBColor, &'static str);
+
 /// Depths of the section's field.
 const SECTION_DEPTHS: usize = 40;
+
+/// The section's cells (x, depth, von Mises) in the x–z plane through the centre of pressure,
+/// the depth step and the section's depth \[m\].
+fn section_cells(
+    s: &PressureSolution,
+    traction: Option<&[(f64, f64)]>,
+    poisson: f64,
+) -> Result<(Cells, f64, f64), String> {
+    let g = &s.grid;
+    let depths = default_depths(half_extent_m(s), SECTION_DEPTHS);
+    let field =
+        stress_field(g, &s.pressure_pa, traction, poisson, &depths).map_err(|e| e.to_string())?;
+    let iy = (((s.centre_m.1 - g.y0) / g.dy).round().max(0.0) as usize).min(g.ny - 1);
+    let dz = depths[1] - depths[0];
+    let cells = (0..g.nx)
+        .flat_map(|ix| depths.iter().enumerate().map(move |(k, &z)| (ix, k, z)))
+        .map(|(ix, k, z)| {
+            let v = von_mises(&field.stress_pa[k][ix * g.ny + iy]);
+            (g.x0 + ix as f64 * g.dx, z, v)
+        })
+        .collect();
+    Ok((cells, dz, depths[SECTION_DEPTHS - 1] + 0.5 * dz))
+}
 
 /// Writes the von Mises stress of `s` (with `traction` on the body) in the x–z plane through
 /// its centre of pressure, on 40 depths to 1.5 × its smaller half-extent; the cells above
@@ -31,24 +59,9 @@ pub fn von_mises_section(
         message: e,
     };
     let g = &s.grid;
-    let depths = default_depths(half_extent_m(s), SECTION_DEPTHS);
-    let field = stress_field(g, &s.pressure_pa, traction, poisson, &depths)
-        .map_err(|e| fail(e.to_string()))?;
-    let iy = (((s.centre_m.1 - g.y0) / g.dy).round().max(0.0) as usize).min(g.ny - 1);
-    let dz = depths[1] - depths[0];
-    let cells: Vec<(f64, f64, f64)> = (0..g.nx)
-        .flat_map(|ix| depths.iter().enumerate().map(move |(k, &z)| (ix, k, z)))
-        .map(|(ix, k, z)| {
-            (
-                g.x0 + ix as f64 * g.dx,
-                z,
-                von_mises(&field.stress_pa[k][ix * g.ny + iy]),
-            )
-        })
-        .collect();
+    let (cells, dz, z1) = section_cells(s, traction, poisson).map_err(fail)?;
     let top = cells.iter().map(|c| c.2).fold(1e-9, f64::max);
     let (x0, x1) = (g.x0 - 0.5 * g.dx, g.x0 + (g.nx as f64 - 0.5) * g.dx);
-    let z1 = depths[SECTION_DEPTHS - 1] + 0.5 * dz;
     register_font();
     let tmp = temporary_path(path);
     {
@@ -103,15 +116,8 @@ pub fn von_mises_section(
     })
 }
 
-/// Writes the shakedown map (traction coefficient against load factor p0/k: elastic,
-/// elastic shakedown, plastic shakedown, ratchetting) with `points` (μ_t, p0/k) over it.
-pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<(), OutputError> {
-    let fail = |e: String| OutputError::Plot {
-        file: path.display().to_string(),
-        message: e,
-    };
-    let mu_top = points.iter().map(|p| p.0).fold(0.6f64, f64::max).min(1.0);
-    let lf_top = points.iter().map(|p| p.1).fold(7.0f64, f64::max).min(20.0);
+/// The shakedown map's four regions up to `mu_top` and `lf_top`: polygons, colours, names.
+fn map_regions(mu_top: f64, lf_top: f64) -> [Region; 4] {
     let steps = 120;
     let mus: Vec<f64> = (0..=steps)
         .map(|i| mu_top * i as f64 / steps as f64)
@@ -145,12 +151,24 @@ pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<
         poly.extend(limits.iter().rev().map(|l| (l[0], at(l, lo))));
         poly
     };
-    let regions = [
+    [
         (band(0, 1), RGBColor(190, 230, 190), "elastic"),
         (band(1, 2), RGBColor(250, 240, 170), "elastic shakedown"),
         (band(2, 3), RGBColor(250, 200, 140), "plastic shakedown"),
         (band(3, 4), RGBColor(240, 150, 150), "ratchetting"),
-    ];
+    ]
+}
+
+/// Writes the shakedown map (traction coefficient against load factor p0/k: elastic,
+/// elastic shakedown, plastic shakedown, ratchetting) with `points` (μ_t, p0/k) over it.
+pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<(), OutputError> {
+    let fail = |e: String| OutputError::Plot {
+        file: path.display().to_string(),
+        message: e,
+    };
+    let mu_top = points.iter().map(|p| p.0).fold(0.6f64, f64::max).min(1.0);
+    let lf_top = points.iter().map(|p| p.1).fold(7.0f64, f64::max).min(20.0);
+    let regions = map_regions(mu_top, lf_top);
     register_font();
     let tmp = temporary_path(path);
     {

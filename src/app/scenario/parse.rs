@@ -108,6 +108,21 @@ fn check_spec(
             s.friction.to_string(),
         ));
     }
+    if !(2..=100).contains(&s.fastsim_points) {
+        return Err(invalid(
+            "fastsim_points",
+            "fastsim_points must be 2 … 100",
+            s.fastsim_points.to_string(),
+        ));
+    }
+    check_output(s, invalid)
+}
+
+/// The `[output]`, `[wear]` and `[rail_steel]` tables.
+fn check_output(
+    s: &ScenarioSpec,
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
     if let Err(e) = s.rail_steel.steel() {
         let bad_k = s
             .rail_steel
@@ -126,21 +141,7 @@ fn check_spec(
             value.to_string(),
         ));
     }
-    if !(2..=100).contains(&s.fastsim_points) {
-        return Err(invalid(
-            "fastsim_points",
-            "fastsim_points must be 2 … 100",
-            s.fastsim_points.to_string(),
-        ));
-    }
-    check_output(s, invalid)
-}
 
-/// The `[output]` and `[wear]` tables.
-fn check_output(
-    s: &ScenarioSpec,
-    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
-) -> Result<(), ScenarioError> {
     let positive = |v: f64| v.is_finite() && v > 0.0;
     let o = &s.output;
     if !(positive(o.sample_interval_s)) {

@@ -186,27 +186,8 @@ pub fn switch_pressure(
             ),
             &s.solution,
         )?;
-        // below the surface: the rail's stresses under the pressure and FASTSIM's traction
-        let p = &c.patches[0][s.patches[0]];
-        let traction = crate::contact::tangential::fastsim::on_half_space(
-            &p.hertz,
-            &p.creepage,
-            &s.solution,
-            ws.model.shear_pa(),
-            ws.model.material().poisson,
-            ws.model.material().friction,
-        );
-        let vm_name = format!("switch_von_mises_{:.0}kN.png", load / 1e3);
-        let mut sub = crate::app::output::assessment::subsurface_output(
-            s,
-            &traction,
-            ws.model.e_star_pa(),
-            ws.model.material().poisson,
-            &crate::contact::subsurface::Steel::default(),
-            Some(&dir.join(&vm_name)),
-        )
-        .map_err(|e| bad(format!("subsurface stresses at {load} N: {e}")))?;
-        sub.von_mises_map = Some(format!("contact_ellipse/{vm_name}"));
+        let sub = blade_subsurface(&ws, &c.patches[0], s, dir, load)
+            .map_err(|e| bad(format!("subsurface stresses at {load} N: {e}")))?;
         out.push(SwitchPressurePoint {
             load_n: load,
             normal_force_n: s.solution.normal_force_n,
@@ -219,4 +200,36 @@ pub fn switch_pressure(
         });
     }
     Ok(out)
+}
+
+/// The blade's patch `s` (of the Hertz patches `hertz`) below the surface: R260 rail steel,
+/// FASTSIM's traction on the half-space pressure; writes `switch_von_mises_<load>kN.png`.
+fn blade_subsurface(
+    ws: &WheelsetOnRails,
+    hertz: &[crate::contact::Patch],
+    s: &crate::contact::normal::half_space::PatchPressure,
+    dir: &Path,
+    load: f64,
+) -> Result<crate::app::output::assessment::SubsurfacePatchOutput, Box<dyn std::error::Error>> {
+    let p = &hertz[s.patches[0]];
+    let m = ws.model.material();
+    let traction = crate::contact::tangential::fastsim::on_half_space(
+        &p.hertz,
+        &p.creepage,
+        &s.solution,
+        ws.model.shear_pa(),
+        m.poisson,
+        m.friction,
+    );
+    let vm_name = format!("switch_von_mises_{:.0}kN.png", load / 1e3);
+    let mut sub = crate::app::output::assessment::subsurface_output(
+        s,
+        &traction,
+        ws.model.e_star_pa(),
+        m.poisson,
+        &crate::contact::subsurface::Steel::default(),
+        Some(&dir.join(&vm_name)),
+    )?;
+    sub.von_mises_map = Some(format!("contact_ellipse/{vm_name}"));
+    Ok(sub)
 }

@@ -295,6 +295,37 @@ impl Iteration {
         }
     }
 
+    /// The step τ along the search direction, clipped to [0, cap]; free elements that
+    /// penetrate join the contact set (active elements carry pressure, so the two never meet);
+    /// records in `moved` where an element left p − τ t. Returns Σp before, the load after
+    /// \[N\] and whether elements joined.
+    fn advance(&mut self, tau: f64) -> (f64, f64, bool) {
+        let n = self.p.len();
+        let (p, old, t, g, cap) = (&mut self.p, &mut self.old, &self.t, &self.g, self.cap);
+        let (mut p_prev_sum, mut total, mut overlap) = ([0.0; 4], [0.0; 4], false);
+        self.moved.clear();
+        for i in 0..n {
+            let pi = p[i];
+            p_prev_sum[i & 3] += pi;
+            old[i] = pi;
+            let lin = pi - tau * t[i];
+            let new = if self.active[i] {
+                lin.max(0.0).min(cap)
+            } else if pi <= 0.0 && g[i] < 0.0 {
+                overlap = true;
+                (-tau * g[i]).min(cap)
+            } else {
+                pi
+            };
+            if new != lin {
+                self.moved.push((i, new - lin));
+            }
+            p[i] = new;
+            total[i & 3] += new;
+        }
+        (lanes(p_prev_sum), lanes(total) * self.area, overlap)
+    }
+
     /// One iteration; returns the relative change of the pressure (Σ|Δp| / Σp).
     fn step(&mut self, first: bool) -> f64 {
         let n = self.p.len();
@@ -319,32 +350,8 @@ impl Iteration {
         self.g_old = gg.max(1e-300);
         self.conv.apply(&self.t, &mut self.r);
         let tau = self.step_length();
-        let (p, old, t, g, cap) = (&mut self.p, &mut self.old, &self.t, &self.g, self.cap);
-        // the step, clipped to [0, cap]; free elements that penetrate join the contact set
-        // (active elements carry pressure, so the two never meet); δ where an element left
-        // p − τ t, for the displacements below
-        let (mut p_prev_sum, mut total, mut overlap) = ([0.0; 4], [0.0; 4], false);
-        self.moved.clear();
-        for i in 0..n {
-            let pi = p[i];
-            p_prev_sum[i & 3] += pi;
-            old[i] = pi;
-            let lin = pi - tau * t[i];
-            let new = if self.active[i] {
-                lin.max(0.0).min(cap)
-            } else if pi <= 0.0 && g[i] < 0.0 {
-                overlap = true;
-                (-tau * g[i]).min(cap)
-            } else {
-                pi
-            };
-            if new != lin {
-                self.moved.push((i, new - lin));
-            }
-            p[i] = new;
-            total[i & 3] += new;
-        }
-        let (p_prev_sum, total) = (lanes(p_prev_sum), lanes(total) * self.area);
+        let (p_prev_sum, total, overlap) = self.advance(tau);
+        let (p, old, cap) = (&mut self.p, &self.old, self.cap);
         self.delta = if overlap { 0.0 } else { 1.0 };
         // u follows p linearly: u ← s (u − τ K t + K δ), s the load's scale (δ: few elements,
         // none once the contact set settles)
