@@ -40,7 +40,8 @@ pub fn patch_rcf(p: &Patch, shear_yield_pa: f64) -> Option<(f64, f64, f64, Shake
     if !(n > 0.0 && p0 > 0.0) {
         return None;
     }
-    let mu = p.creep.fx_n.hypot(p.creep.fy_n) / n;
+    let (fx, fy) = (p.creep.fx_n, p.creep.fy_n);
+    let mu = (fx * fx + fy * fy).sqrt() / n;
     let lf = p0 / shear_yield_pa;
     Some((
         mu,

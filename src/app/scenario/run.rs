@@ -374,6 +374,8 @@ impl Scenario {
         Ok(Recorder {
             order: front_first.iter().map(|&(i, _)| i).collect(),
             stats: {
+                // the shakedown map's table, before the loop's clock starts
+                crate::contact::subsurface::fatigue::prepare_map();
                 let mut w = WheelStats::default();
                 // validated with the scenario
                 w.rcf.shear_yield_pa = s.rail_steel.steel().map_or(0.0, |t| t.shear_yield_pa);

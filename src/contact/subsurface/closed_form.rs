@@ -23,12 +23,17 @@ pub fn circular_axis_von_mises(z_over_a: f64, poisson: f64) -> f64 {
 
 /// The largest of `f` on `[lo, hi]` (one maximum) by golden sections: `(x, f(x))`.
 pub fn golden_max(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    golden_max_to(f, lo, hi, 1e-12)
+}
+
+/// [`golden_max`] until the bracket is narrower than `tol` (relative to 1 + |x|).
+pub fn golden_max_to(f: impl Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> (f64, f64) {
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (lo, hi);
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fd) = (f(c), f(d));
     for _ in 0..200 {
-        if (b - a).abs() < 1e-12 * (1.0 + a.abs()) {
+        if (b - a).abs() < tol * (1.0 + a.abs()) {
             break;
         }
         if fc > fd {

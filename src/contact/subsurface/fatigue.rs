@@ -26,7 +26,7 @@
 
 use std::sync::OnceLock;
 
-use super::closed_form::{golden_max, line_contact};
+use super::closed_form::{golden_max, golden_max_to, line_contact};
 use super::von_mises;
 
 /// A steel's yield data.
@@ -137,15 +137,23 @@ pub fn shakedown_region(load_factor: f64, traction_coefficient: f64) -> Shakedow
     }
 }
 
+static TABLE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+
+/// Computes the map's table now if it is not yet (so that the first [`map_limits`] in a timed
+/// loop does not).
+pub fn prepare_map() {
+    let _ = map_limits(0.0);
+}
+
 /// The poisson ratio the map's boundaries are computed for (steel).
 pub const MAP_POISSON: f64 = 0.3;
-/// Traction coefficients of the tabulated boundaries: 0 … 1 in steps of 0.02.
-const MAP_STEPS: usize = 50;
+/// Traction coefficients of the tabulated boundaries: 0 … 1 in steps of 0.04.
+const MAP_STEPS: usize = 25;
 
 /// The map's elastic limit and elastic shakedown limit (`p₀/k`) at `μ_t`, interpolated in
-/// the table computed on first use; beyond μ_t = 1 both follow the surface.
+/// the table computed on first use (a few milliseconds: [`prepare_map`] to have it done
+/// before a time loop starts); beyond μ_t = 1 both follow the surface.
 pub fn map_limits(traction_coefficient: f64) -> (f64, f64) {
-    static TABLE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
     let t = TABLE.get_or_init(|| {
         (0..=MAP_STEPS)
             .map(|i| {
@@ -199,7 +207,7 @@ pub fn elastic_limit(mu: f64, poisson: f64) -> f64 {
 /// traction `mu` (Melan, residual σx_r(z), Tresca in the x–z plane; see the module notes).
 pub fn shakedown_limit(mu: f64) -> f64 {
     // the residual σx_r does not enter σyy's plane: plane strain's σy drops out of Tresca in x–z
-    let xs: Vec<f64> = (0..=160).map(|i| -2.0 + 4.0 * i as f64 / 160.0).collect();
+    let xs: Vec<f64> = (0..=100).map(|i| -1.6 + 3.2 * i as f64 / 100.0).collect();
     let worst_at = |z: f64| -> f64 {
         let pts: Vec<(f64, f64)> = xs
             .iter()
@@ -214,7 +222,8 @@ pub fn shakedown_limit(mu: f64) -> f64 {
                 .map(|&(d, t)| ((d + c).powi(2) + t * t).sqrt())
                 .fold(0.0, f64::max)
         };
-        let (c, _) = golden_max(|c| -radius(c), -2.0, 2.0);
+        // the radius is flat at its minimum: c to 1e-6 gives it to 1e-12
+        let (c, _) = golden_max_to(|c| -radius(c), -2.0, 2.0, 1e-6);
         radius(c)
     };
     let mut best: f64 = 0.0;
@@ -227,7 +236,7 @@ pub fn shakedown_limit(mu: f64) -> f64 {
             at = z;
         }
     }
-    let (_, w) = golden_max(worst_at, (at - 0.04).max(0.0), at + 0.04);
+    let (_, w) = golden_max_to(worst_at, (at - 0.04).max(0.0), at + 0.04, 1e-6);
     1.0 / w.max(best)
 }
 
