@@ -91,6 +91,15 @@ fn fatigue_outputs_follow_the_static_hertz_contact() {
         // between −k/p0 of the most pressed patch and μ_t,max − k/p0,max
         assert_eq!(r["worst_region"], "elastic", "{r}");
         assert_eq!(f(&r["region_fractions"]["elastic"]), 1.0);
+        // the wheel's steel (ER7: k = 520 MPa/√3): the same pressures over its k
+        let wr = &w["wheel_rcf"];
+        let kw = 520e6 / 3f64.sqrt();
+        assert!((f(&wr["shear_yield_pa"]) - kw).abs() < 1e-3, "{wr}");
+        assert!(
+            (f(&wr["load_factor_max"]) * kw / (lf * k) - 1.0).abs() < 1e-12,
+            "{wr}"
+        );
+        assert_eq!(wr["worst_region"], "elastic");
         let fi = f(&r["fi_surf_max"]);
         let mu = f(&r["traction_coefficient_max"]);
         assert!(
@@ -101,12 +110,16 @@ fn fatigue_outputs_follow_the_static_hertz_contact() {
     assert!(out.join("shakedown_map.png").exists());
     // a soft rail steel: the same contact beyond the shakedown limit (p0/k ≈ 7.7 > 4)
     let dir = scratch("soft");
-    let (ok, err, out) = run(&dir, "[rail_steel]\nyield_stress_pa = 150e6\n");
+    let (ok, err, out) = run(
+        &dir,
+        "[rail_steel]\nyield_stress_pa = 150e6\n[wheel_steel]\nshear_yield_pa = 1e8\n",
+    );
     assert!(ok, "{err}");
     for w in summary(&out)["wheels"].as_array().expect("wheels") {
         let r = &w["rcf"];
         assert!(f(&r["load_factor_max"]) > 7.0, "{r}");
         assert_eq!(r["worst_region"], "plastic_shakedown", "{r}");
+        assert_eq!(f(&w["wheel_rcf"]["shear_yield_pa"]), 1e8);
     }
     // a bad value names the file, the key and its line
     let dir = scratch("bad");
@@ -116,4 +129,9 @@ fn fatigue_outputs_follow_the_static_hertz_contact() {
         "{err}"
     );
     assert!(err.contains("rcf.toml:7:"), "{err}");
+    let (ok, err, _) = run(&dir, "[wheel_steel]\nshear_yield_pa = 0.0\n");
+    assert!(
+        !ok && err.contains("wheel_steel") && err.contains("shear_yield_pa"),
+        "{err}"
+    );
 }

@@ -1,16 +1,17 @@
 //! Rolling contact fatigue in the time loop: each step's patches on Johnson's shakedown map
 //! and Ekberg's surface fatigue index ([`crate::contact::subsurface::fatigue`]), per wheel.
 
-use crate::contact::subsurface::fatigue::{shakedown_region, surface_fatigue_index};
+use crate::contact::subsurface::fatigue::{map_limits, region_within, surface_fatigue_index};
 use crate::contact::subsurface::{ShakedownRegion, Steel};
 use crate::contact::Patch;
 
-/// The `[rail_steel]` table of a scenario: the rail's yield data for the fatigue outputs
-/// (default R260: σ_y = 480 MPa, k = σ_y/√3).
+/// The `[rail_steel]` and `[wheel_steel]` tables of a scenario: yield data for the fatigue
+/// outputs (defaults R260 and ER7: σ_y = 480 and 520 MPa, k = σ_y/√3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SteelSpec {
-    /// Yield stress in tension \[Pa\] (default 480e6, R260).
+    /// Yield stress in tension \[Pa\] (default 480e6 for the rail, R260; 520e6 for the wheel,
+    /// ER7).
     #[serde(default)]
     pub yield_stress_pa: Option<f64>,
     /// Shear yield stress k \[Pa\] (default yield_stress_pa / √3).
@@ -19,12 +20,9 @@ pub struct SteelSpec {
 }
 
 impl SteelSpec {
-    /// The steel, or what is wrong with it.
-    pub fn steel(&self) -> Result<Steel, String> {
-        let mut s = self
-            .yield_stress_pa
-            .map(Steel::from_yield)
-            .unwrap_or_default();
+    /// The steel (`default` where no key is given), or what is wrong with it.
+    pub fn steel_or(&self, default: Steel) -> Result<Steel, String> {
+        let mut s = self.yield_stress_pa.map_or(default, Steel::from_yield);
         if let Some(k) = self.shear_yield_pa {
             s.shear_yield_pa = k;
         }
@@ -33,28 +31,49 @@ impl SteelSpec {
     }
 }
 
-/// One patch on the map: traction coefficient √(Fx² + Fy²)/N, load factor p₀/k, FI_surf and
-/// the region; `None` without load.
-pub fn patch_rcf(p: &Patch, shear_yield_pa: f64) -> Option<(f64, f64, f64, ShakedownRegion)> {
-    let (n, p0) = (p.normal_force_n, p.hertz.p0_pa);
-    if !(n > 0.0 && p0 > 0.0) {
-        return None;
+/// One patch on the map, the part that does not depend on the steel: traction coefficient
+/// √(Fx² + Fy²)/N, Hertz peak pressure \[Pa\] and the map's limits at that traction.
+#[derive(Clone, Copy, Debug)]
+pub struct MapPoint {
+    /// Traction coefficient.
+    pub traction_coefficient: f64,
+    /// Peak pressure \[Pa\].
+    pub p0_pa: f64,
+    /// The map's elastic and shakedown limits at the traction (p₀/k).
+    pub limits: (f64, f64),
+}
+
+impl MapPoint {
+    /// The patch's point; `None` without load.
+    pub fn of(p: &Patch) -> Option<Self> {
+        let (n, p0) = (p.normal_force_n, p.hertz.p0_pa);
+        if !(n > 0.0 && p0 > 0.0) {
+            return None;
+        }
+        let (fx, fy) = (p.creep.fx_n, p.creep.fy_n);
+        let mu = (fx * fx + fy * fy).sqrt() / n;
+        Some(Self {
+            traction_coefficient: mu,
+            p0_pa: p0,
+            limits: map_limits(mu),
+        })
     }
-    let (fx, fy) = (p.creep.fx_n, p.creep.fy_n);
-    let mu = (fx * fx + fy * fy).sqrt() / n;
-    let lf = p0 / shear_yield_pa;
-    Some((
-        mu,
-        lf,
-        surface_fatigue_index(mu, p0, shear_yield_pa),
-        shakedown_region(lf, mu),
-    ))
+
+    /// For a steel of shear yield `k_pa`: load factor p₀/k, FI_surf and the region.
+    pub fn with(&self, k_pa: f64) -> (f64, f64, ShakedownRegion) {
+        let (mu, lf) = (self.traction_coefficient, self.p0_pa / k_pa);
+        (
+            lf,
+            surface_fatigue_index(mu, self.p0_pa, k_pa),
+            region_within(lf, mu, self.limits),
+        )
+    }
 }
 
 /// One wheel's fatigue statistics over a run.
 #[derive(Clone, Debug, Default)]
 pub struct RcfStats {
-    /// Shear yield stress k of the rail \[Pa\] (0: not set, nothing recorded).
+    /// Shear yield stress k of the steel \[Pa\] (0: not set, nothing recorded).
     pub shear_yield_pa: f64,
     /// The largest FI_surf of the wheel's patches.
     pub fi_surf_max: f64,
@@ -67,19 +86,18 @@ pub struct RcfStats {
 }
 
 impl RcfStats {
-    /// Adds one step's patches.
-    pub fn push<'a>(&mut self, patches: impl Iterator<Item = &'a Patch>) {
+    /// Adds one step's patches on the map.
+    pub fn push(&mut self, points: &[MapPoint]) {
         if self.shear_yield_pa <= 0.0 {
             return;
         }
         let (mut fi, mut lf, mut mu, mut worst) = (f64::NEG_INFINITY, 0.0f64, 0.0f64, None);
-        for p in patches {
-            if let Some((m, l, f, r)) = patch_rcf(p, self.shear_yield_pa) {
-                fi = fi.max(f);
-                lf = lf.max(l);
-                mu = mu.max(m);
-                worst = worst.max(Some(r));
-            }
+        for p in points {
+            let (l, f, r) = p.with(self.shear_yield_pa);
+            fi = fi.max(f);
+            lf = lf.max(l);
+            mu = mu.max(p.traction_coefficient);
+            worst = worst.max(Some(r));
         }
         if let Some(r) = worst {
             let first = self.region_steps.iter().all(|&n| n == 0);
@@ -134,7 +152,8 @@ pub struct RegionFractions {
     pub ratchetting: f64,
 }
 
-/// One wheel's fatigue entry in `summary.json` (`rcf`).
+/// One wheel's fatigue entry in `summary.json` (`rcf`: the rail's steel; `wheel_rcf`: the
+/// wheel's).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RcfSummary {
     /// The largest surface fatigue index FI_surf (positive: surface-initiated RCF expected).
@@ -148,6 +167,6 @@ pub struct RcfSummary {
     pub worst_region: String,
     /// How often each region was the worst.
     pub region_fractions: RegionFractions,
-    /// The rail steel's shear yield stress k used \[Pa\].
+    /// The steel's shear yield stress k used \[Pa\].
     pub shear_yield_pa: f64,
 }

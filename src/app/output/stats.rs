@@ -137,8 +137,11 @@ pub struct WheelStats {
     pub track_shift_force: SignalStats,
     /// Prud'homme's limit of ΣY \[N\].
     pub prud_homme_limit_n: f64,
-    /// Rolling contact fatigue (set its shear yield stress to record it).
+    /// Rolling contact fatigue of the rail under this wheel (set its shear yield stress to
+    /// record it).
     pub rcf: super::rcf::RcfStats,
+    /// Rolling contact fatigue of the wheel.
+    pub wheel_rcf: super::rcf::RcfStats,
 }
 
 /// The mean of a signal over the last `window_m` metres of track, and its largest value once
@@ -220,7 +223,15 @@ impl WheelStats {
         self.angle_of_attack.push(s.angle_of_attack_mrad);
         self.track_shift_force.push(s.track_shift_force_n);
         self.prud_homme_limit_n = s.prud_homme_limit_n;
-        self.rcf.push(s.patches.iter().map(|p| p.patch));
+        if self.rcf.shear_yield_pa > 0.0 || self.wheel_rcf.shear_yield_pa > 0.0 {
+            let points: smallvec::SmallVec<[super::rcf::MapPoint; 4]> = s
+                .patches
+                .iter()
+                .filter_map(|p| super::rcf::MapPoint::of(p.patch))
+                .collect();
+            self.rcf.push(&points);
+            self.wheel_rcf.push(&points);
+        }
     }
 }
 
@@ -275,9 +286,12 @@ pub struct WheelSummary {
     #[serde(default)]
     pub prud_homme_limit_n: f64,
     /// Rolling contact fatigue: Ekberg's surface fatigue index and Johnson's shakedown map,
-    /// the largest over the run (the rail's steel of `[rail_steel]`).
+    /// the largest over the run, for the rail's steel (`[rail_steel]`, default R260).
     #[serde(default)]
     pub rcf: super::rcf::RcfSummary,
+    /// The same for the wheel's steel (`[wheel_steel]`, default ER7).
+    #[serde(default)]
+    pub wheel_rcf: super::rcf::RcfSummary,
 }
 
 impl WheelSummary {
@@ -307,6 +321,7 @@ impl WheelSummary {
             track_shift_force_n: s.track_shift_force.stats(),
             prud_homme_limit_n: s.prud_homme_limit_n,
             rcf: s.rcf.summary(),
+            wheel_rcf: s.wheel_rcf.summary(),
         }
     }
 }

@@ -41,6 +41,9 @@
 //! yield_stress_pa = 480e6
 //! shear_yield_pa = 277e6             # default yield_stress_pa / √3
 //!
+//! [wheel_steel]                      # the same for the wheel (default ER7, 520e6)
+//! yield_stress_pa = 520e6
+//!
 //! [[loads]]                          # optional, any number: a force on a vehicle body
 //! body = "wheelset_1"                # link name in the vehicle file
 //! force_n = [0.0, 1.5e5, 0.0]        # local track frame at the body [N] (y to the left)

@@ -123,47 +123,19 @@ fn check_output(
     s: &ScenarioSpec,
     invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
 ) -> Result<(), ScenarioError> {
-    if let Err(e) = s.rail_steel.steel() {
-        let bad_k = s
-            .rail_steel
-            .shear_yield_pa
-            .filter(|k| !(k.is_finite() && *k > 0.0));
-        let (key, value) = match bad_k {
-            Some(k) => ("shear_yield_pa", k),
-            None => (
-                "yield_stress_pa",
-                s.rail_steel.yield_stress_pa.unwrap_or(f64::NAN),
-            ),
-        };
-        return Err(invalid(
-            key,
-            &format!("[rail_steel] {e}"),
-            value.to_string(),
-        ));
-    }
-
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    let o = &s.output;
-    if !(positive(o.sample_interval_s)) {
-        return Err(invalid(
-            "sample_interval_s",
-            "sample_interval_s must be positive",
-            o.sample_interval_s.to_string(),
-        ));
-    }
-    if !(o.record_from_m.is_finite() && o.record_from_m >= 0.0) {
-        return Err(invalid(
-            "record_from_m",
-            "record_from_m must be ≥ 0",
-            o.record_from_m.to_string(),
-        ));
-    }
-    if !(positive(s.wear.archard_k) && positive(s.wear.hardness_pa)) {
-        return Err(invalid(
-            "archard_k",
-            "archard_k and hardness_pa must be positive",
-            format!("{} / {}", s.wear.archard_k, s.wear.hardness_pa),
-        ));
+    use crate::contact::subsurface::Steel;
+    for (table, spec, default) in [
+        ("rail_steel", &s.rail_steel, Steel::r260()),
+        ("wheel_steel", &s.wheel_steel, Steel::er7()),
+    ] {
+        if let Err(e) = spec.steel_or(default) {
+            let bad_k = spec.shear_yield_pa.filter(|k| !(k.is_finite() && *k > 0.0));
+            let (key, value) = match bad_k {
+                Some(k) => ("shear_yield_pa", k),
+                None => ("yield_stress_pa", spec.yield_stress_pa.unwrap_or(f64::NAN)),
+            };
+            return Err(invalid(key, &format!("[{table}] {e}"), value.to_string()));
+        }
     }
     Ok(())
 }

@@ -19,6 +19,8 @@ use crate::track::irregularity::Irregularity;
 use crate::track::{Level, Track, TrackFile};
 use rapier3d_f64::math::Vector;
 
+use crate::contact::subsurface::Steel;
+
 /// Plot points of one wheel: distance \[m\], normal force \[N\], a, b \[m\], p₀ \[Pa\].
 type PlotRow = [f64; 5];
 
@@ -102,7 +104,8 @@ impl Recorder {
                 let k_pa = self.stats[j][k].rcf.shear_yield_pa;
                 self.rcf_points
                     .extend(ws_sample.patches.iter().filter_map(|p| {
-                        crate::app::output::rcf::patch_rcf(p.patch, k_pa).map(|r| (r.0, r.1))
+                        crate::app::output::rcf::MapPoint::of(p.patch)
+                            .map(|m| (m.traction_coefficient, m.p0_pa / k_pa))
                     }));
                 if j == self.plot_wheelset {
                     let (a, b, p0) = ws_sample.main_patch();
@@ -297,7 +300,7 @@ impl Scenario {
             crate::app::output::subsurface_plot::shakedown_map(
                 &out_dir.join("shakedown_map.png"),
                 &format!(
-                    "{}: every wheel's patches on the shakedown map, {:.0} km/h",
+                    "{}: every wheel's patches on the shakedown map (rail steel), {:.0} km/h",
                     self.name, s.speed_kmh
                 ),
                 &rcf_points,
@@ -378,7 +381,11 @@ impl Scenario {
                 crate::contact::subsurface::fatigue::prepare_map();
                 let mut w = WheelStats::default();
                 // validated with the scenario
-                w.rcf.shear_yield_pa = s.rail_steel.steel().map_or(0.0, |t| t.shear_yield_pa);
+                let k = |spec: &crate::app::output::rcf::SteelSpec, d| {
+                    spec.steel_or(d).map_or(0.0, |t| t.shear_yield_pa)
+                };
+                w.rcf.shear_yield_pa = k(&s.rail_steel, Steel::r260());
+                w.wheel_rcf.shear_yield_pa = k(&s.wheel_steel, Steel::er7());
                 vec![[w.clone(), w]; names.len()]
             },
             names,

@@ -143,6 +143,9 @@ pub struct ScenarioSpec {
     /// `shear_yield_pa`; default R260).
     #[serde(default)]
     pub rail_steel: crate::app::output::rcf::SteelSpec,
+    /// The wheel's steel for the fatigue outputs (`[wheel_steel]`, the same keys; default ER7).
+    #[serde(default)]
+    pub wheel_steel: crate::app::output::rcf::SteelSpec,
 }
 
 /// One `[[loads]]` table: a force on a body of the vehicle over a time window.
@@ -206,6 +209,7 @@ impl Default for ScenarioSpec {
             wear: WearModel::default(),
             loads: Vec::new(),
             rail_steel: Default::default(),
+            wheel_steel: Default::default(),
         }
     }
 }

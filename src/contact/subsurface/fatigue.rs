@@ -125,7 +125,20 @@ pub fn surface_fatigue_index(traction_coefficient: f64, p0_pa: f64, shear_yield_
 
 /// The map's region of a contact of load factor `p₀/k` and traction coefficient `μ_t`.
 pub fn shakedown_region(load_factor: f64, traction_coefficient: f64) -> ShakedownRegion {
-    let (e, s) = map_limits(traction_coefficient);
+    region_within(
+        load_factor,
+        traction_coefficient,
+        map_limits(traction_coefficient),
+    )
+}
+
+/// [`shakedown_region`] with the map's limits at that traction given (`map_limits`), to place
+/// several load factors at one traction with one lookup.
+pub fn region_within(
+    load_factor: f64,
+    traction_coefficient: f64,
+    (e, s): (f64, f64),
+) -> ShakedownRegion {
     if load_factor <= e {
         ShakedownRegion::Elastic
     } else if load_factor <= s {
