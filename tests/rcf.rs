@@ -79,9 +79,11 @@ fn fatigue_outputs_follow_the_static_hertz_contact() {
     for w in s["wheels"].as_array().expect("wheels") {
         let r = &w["rcf"];
         assert!((f(&r["shear_yield_pa"]) - k).abs() < 1e-3, "{r}");
-        // the largest load factor is the largest Hertz peak pressure over k
+        // the largest load factor is the largest Hertz peak pressure over k (at the samples:
+        // at most the every-step maximum, and on rigid straight track within 1e-3 of it)
         let lf = f(&r["load_factor_max"]);
-        assert!((lf * k / f(&w["p0_pa"]["max"]) - 1.0).abs() < 1e-9, "{r}");
+        let ratio = lf * k / f(&w["p0_pa"]["max"]);
+        assert!(ratio <= 1.0 + 1e-12 && ratio > 0.999, "{ratio}: {r}");
         assert!(
             (lf * k / p0_static - 1.0).abs() < 0.01,
             "{lf} vs {}",

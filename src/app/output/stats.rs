@@ -197,6 +197,20 @@ impl SlidingMean {
 }
 
 impl WheelStats {
+    /// Adds one sample's patches to the fatigue statistics (at the output's samples: the map
+    /// lookups cost 7 % of a rigid run when made every step).
+    pub fn push_rcf(&mut self, s: &WheelSample<'_>) {
+        if self.rcf.shear_yield_pa > 0.0 || self.wheel_rcf.shear_yield_pa > 0.0 {
+            let points: smallvec::SmallVec<[super::rcf::MapPoint; 4]> = s
+                .patches
+                .iter()
+                .filter_map(|p| super::rcf::MapPoint::of(p.patch))
+                .collect();
+            self.rcf.push(&points);
+            self.wheel_rcf.push(&points);
+        }
+    }
+
     /// Adds one sample.
     pub fn push(&mut self, s: &WheelSample<'_>) {
         self.normal_force.push(s.normal_force_n);
@@ -223,15 +237,6 @@ impl WheelStats {
         self.angle_of_attack.push(s.angle_of_attack_mrad);
         self.track_shift_force.push(s.track_shift_force_n);
         self.prud_homme_limit_n = s.prud_homme_limit_n;
-        if self.rcf.shear_yield_pa > 0.0 || self.wheel_rcf.shear_yield_pa > 0.0 {
-            let points: smallvec::SmallVec<[super::rcf::MapPoint; 4]> = s
-                .patches
-                .iter()
-                .filter_map(|p| super::rcf::MapPoint::of(p.patch))
-                .collect();
-            self.rcf.push(&points);
-            self.wheel_rcf.push(&points);
-        }
     }
 }
 

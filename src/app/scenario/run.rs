@@ -101,6 +101,7 @@ impl Recorder {
                     self.shift[j].push((dist, ws_sample.track_shift_force_n));
                     self.prud_homme_n = ws_sample.prud_homme_limit_n;
                 }
+                self.stats[j][k].push_rcf(&ws_sample);
                 let k_pa = self.stats[j][k].rcf.shear_yield_pa;
                 self.rcf_points
                     .extend(ws_sample.patches.iter().filter_map(|p| {
