@@ -1,4 +1,4 @@
-//! Rolling contact fatigue in the time loop: each step's patches on Johnson's shakedown map
+//! Rolling contact fatigue in the time loop: each sample's patches on Johnson's shakedown map
 //! and Ekberg's surface fatigue index ([`crate::contact::subsurface::fatigue`]), per wheel.
 
 use crate::contact::subsurface::fatigue::{map_limits, region_within, surface_fatigue_index};
@@ -81,12 +81,12 @@ pub struct RcfStats {
     pub load_factor_max: f64,
     /// The largest traction coefficient.
     pub traction_coefficient_max: f64,
-    /// Steps whose worst patch lies in each region (elastic … ratchetting).
+    /// Samples whose worst patch lies in each region (elastic … ratchetting).
     pub region_steps: [u64; 4],
 }
 
 impl RcfStats {
-    /// Adds one step's patches on the map.
+    /// Adds one sample's patches on the map.
     pub fn push(&mut self, points: &[MapPoint]) {
         if self.shear_yield_pa <= 0.0 {
             return;
@@ -139,7 +139,7 @@ impl RcfStats {
     }
 }
 
-/// Fractions of the loaded steps whose worst patch lies in each region.
+/// Fractions of the loaded samples whose worst patch lies in each region.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RegionFractions {
     /// Below the elastic limit.
