@@ -198,17 +198,19 @@ impl SlidingMean {
 
 impl WheelStats {
     /// Adds one sample's patches to the fatigue statistics (at the output's samples: the map
-    /// lookups cost 7 % of a rigid run when made every step).
-    pub fn push_rcf(&mut self, s: &WheelSample<'_>) {
-        if self.rcf.shear_yield_pa > 0.0 || self.wheel_rcf.shear_yield_pa > 0.0 {
-            let points: smallvec::SmallVec<[super::rcf::MapPoint; 4]> = s
-                .patches
-                .iter()
-                .filter_map(|p| super::rcf::MapPoint::of(p.patch))
-                .collect();
-            self.rcf.push(&points);
-            self.wheel_rcf.push(&points);
-        }
+    /// lookups cost 7 % of a rigid run when made every step); returns them on the map.
+    pub fn push_rcf(
+        &mut self,
+        s: &WheelSample<'_>,
+    ) -> smallvec::SmallVec<[super::rcf::MapPoint; 4]> {
+        let points: smallvec::SmallVec<[super::rcf::MapPoint; 4]> = s
+            .patches
+            .iter()
+            .filter_map(|p| super::rcf::MapPoint::of(p.patch))
+            .collect();
+        self.rcf.push(&points);
+        self.wheel_rcf.push(&points);
+        points
     }
 
     /// Adds one sample.

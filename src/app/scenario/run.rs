@@ -101,13 +101,13 @@ impl Recorder {
                     self.shift[j].push((dist, ws_sample.track_shift_force_n));
                     self.prud_homme_n = ws_sample.prud_homme_limit_n;
                 }
-                self.stats[j][k].push_rcf(&ws_sample);
+                let on_map = self.stats[j][k].push_rcf(&ws_sample);
                 let k_pa = self.stats[j][k].rcf.shear_yield_pa;
-                self.rcf_points
-                    .extend(ws_sample.patches.iter().filter_map(|p| {
-                        crate::app::output::rcf::MapPoint::of(p.patch)
-                            .map(|m| (m.traction_coefficient, m.p0_pa / k_pa))
-                    }));
+                self.rcf_points.extend(
+                    on_map
+                        .iter()
+                        .map(|m| (m.traction_coefficient, m.p0_pa / k_pa)),
+                );
                 if j == self.plot_wheelset {
                     let (a, b, p0) = ws_sample.main_patch();
                     self.plot[k].push([dist, ws_sample.normal_force_n, a, b, p0]);
