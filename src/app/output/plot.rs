@@ -20,6 +20,14 @@ pub(super) fn register_font() {
     });
 }
 
+/// Moves the finished PNG `tmp` to `path` (the atomic write's last step).
+pub(super) fn publish(tmp: &Path, path: &Path) -> Result<(), OutputError> {
+    std::fs::rename(tmp, path).map_err(|source| OutputError::Io {
+        file: path.display().to_string(),
+        source,
+    })
+}
+
 /// One line of a chart.
 pub struct Series<'a> {
     /// Legend label.
@@ -116,10 +124,7 @@ pub fn line_chart(
             .map_err(|e| fail(e.to_string()))?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| OutputError::Io {
-        file: path.display().to_string(),
-        source,
-    })
+    publish(&tmp, path)
 }
 
 /// Draws the pressure of a solved patch as a colour map into the PNG file `path`: lateral
@@ -191,10 +196,7 @@ pub fn pressure_map(
         colour_scale(&bar, pmax * 1e-6).map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| OutputError::Io {
-        file: path.display().to_string(),
-        source,
-    })
+    publish(&tmp, path)
 }
 
 /// The colour scale of a pressure map, 0 … `top` MPa, into `bar`.

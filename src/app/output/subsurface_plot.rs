@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot::{labelled_scale, register_font};
+use super::plot::{labelled_scale, publish, register_font};
 use super::{temporary_path, OutputError};
 use crate::contact::normal::half_space::PressureSolution;
 use crate::contact::subsurface::fatigue::map_limits;
@@ -110,10 +110,7 @@ pub fn von_mises_section(
         labelled_scale(&bar, top * 1e-6, "von Mises [MPa]").map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| OutputError::Io {
-        file: path.display().to_string(),
-        source,
-    })
+    publish(&tmp, path)
 }
 
 /// The shakedown map's four regions up to `mu_top` and `lf_top`: polygons, colours, names.
@@ -215,8 +212,5 @@ pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<
             .map_err(|e| fail(e.to_string()))?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| OutputError::Io {
-        file: path.display().to_string(),
-        source,
-    })
+    publish(&tmp, path)
 }
