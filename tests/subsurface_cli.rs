@@ -3,19 +3,9 @@
 //! contacts below the surface.
 #![cfg(feature = "cli")]
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::run_cli as run;
 
 fn patches(out: &str) -> Vec<serde_json::Value> {
     let json: serde_json::Value = serde_json::from_str(out).expect("json");
