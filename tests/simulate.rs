@@ -206,7 +206,7 @@ fn bad_scenarios_name_file_line_and_value() {
         ("distance_m = 10.0\nduration_s = 2.0\n", "not both"),
         ("[irregularities]\nspectrum = \"ore_b176_medium\"\n", ":4:"),
         ("[output]\nplot_wheelset = 9\n", "plot_wheelset"),
-        ("distance_m = 1e9\n", "beyond the track"),
+        ("distance_m = 1e5\n", "beyond the track"),
         ("tangential = \"magic\"\n", ":3:"),
         ("fastsim_points = 1\n", "fastsim_points"),
     ] {

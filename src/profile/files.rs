@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use super::{Curve, CurveError, ProfileError};
+use crate::limits::MAX_PROFILE_POINTS;
 
 /// What a profile file holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,7 +19,7 @@ pub enum FileKind {
 /// extension, otherwise the plain format (see the module documentation).
 pub fn read_points(path: &Path, kind: FileKind) -> Result<Vec<(f64, f64)>, ProfileError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| ProfileError::Io {
+    let text = crate::limits::read_text(path).map_err(|source| ProfileError::Io {
         file: file.clone(),
         source,
     })?;
@@ -80,6 +81,9 @@ pub fn parse_plain(text: &str, file: &str) -> Result<Vec<(f64, f64)>, ProfileErr
             Some(v) if v.len() == 2 => {
                 if !(v[0].is_finite() && v[1].is_finite()) {
                     return Err(err("coordinates must be finite"));
+                }
+                if pts.len() >= MAX_PROFILE_POINTS {
+                    return Err(err(&format!("more than {MAX_PROFILE_POINTS} points")));
                 }
                 pts.push((v[0] * scale, z_sign * v[1] * scale));
             }
@@ -200,6 +204,9 @@ fn simpack_blocks(
                 .map_err(|_| err("expected numbers in the point block"))?;
             if v.len() < 2 || !(v[0].is_finite() && v[1].is_finite()) {
                 return Err(err("expected two finite numbers in the point block"));
+            }
+            if raw.len() >= MAX_PROFILE_POINTS {
+                return Err(err(&format!("more than {MAX_PROFILE_POINTS} points")));
             }
             raw.push((v[0], v[1]));
         } else if let Some((k, v)) = line.split_once('=') {

@@ -196,6 +196,14 @@ impl Alignment {
 
     /// An alignment from segments, starting at the origin heading +x.
     pub fn new(segments: &[Segment]) -> Result<Self, AlignmentError> {
+        use crate::limits::{MAX_SEGMENTS, MAX_TRACK_LENGTH_M};
+        if segments.len() > MAX_SEGMENTS {
+            return Err(AlignmentError {
+                index: MAX_SEGMENTS,
+                problem: format!("more than {MAX_SEGMENTS} segments"),
+                value: segments.len() as f64,
+            });
+        }
         let mut pieces = Vec::new();
         let (mut s, mut k, mut c, mut theta) = (0.0, 0.0, 0.0, 0.0);
         for (index, seg) in segments.iter().enumerate() {
@@ -207,6 +215,12 @@ impl Alignment {
             };
             if !(len.is_finite() && len > 0.0) {
                 return Err(bad("length must be positive", len));
+            }
+            if s + len > MAX_TRACK_LENGTH_M {
+                return Err(bad(
+                    &format!("the track would be longer than {MAX_TRACK_LENGTH_M} m"),
+                    len,
+                ));
             }
             let (k0, k1, c0, c1) = seg
                 .ends(k, c)

@@ -71,11 +71,12 @@ pub enum TrackError {
         message: String,
     },
     /// A value is out of range.
-    #[error("{file}:{line}: {problem} (value: {value})")]
+    #[error("{}: {problem} (value: {value})", at(file, *line))]
     Invalid {
         /// File name.
         file: String,
-        /// 1-based line of the offending table or key (0 if unknown).
+        /// 1-based line of the offending table or key (0: no key set it, the default was
+        /// used; the message then names the file alone).
         line: usize,
         /// What is wrong.
         problem: String,
@@ -176,6 +177,14 @@ pub(crate) fn toml_error_message(text: &str, e: &toml::de::Error) -> String {
     format!("{line}: {msg}")
 }
 
+/// `file:line`, or `file` alone for line 0 (a value no key of the file set).
+pub(crate) fn at(file: &str, line: usize) -> String {
+    match line {
+        0 => file.to_string(),
+        l => format!("{file}:{l}"),
+    }
+}
+
 /// 1-based line of the n-th occurrence of `needle` at a line start, for messages.
 pub(crate) fn line_of(text: &str, needle: &str, nth: usize) -> usize {
     text.lines()
@@ -227,7 +236,7 @@ impl TrackFile {
             src.invalid(
                 line_of(text, "[[segment]]", e.index),
                 &e.problem,
-                e.value.to_string(),
+                format!("{:?}", e.value),
             )
         })?;
         let vertical = src.vertical(&spec)?;
@@ -239,7 +248,7 @@ impl TrackFile {
                 src.invalid(
                     line,
                     &format!("[turnout] {}: {}", e.name, e.problem),
-                    e.value.to_string(),
+                    format!("{:?}", e.value),
                 )
             })?),
         };
@@ -250,7 +259,7 @@ impl TrackFile {
                 src.invalid(
                     line,
                     &format!("[flexible] {}: {}", e.name, e.problem),
-                    e.value.to_string(),
+                    format!("{:?}", e.value),
                 )
             })?;
         }
@@ -280,7 +289,7 @@ impl TrackFile {
     /// [`TrackFile::parse_route`]).
     pub fn read_route(path: impl AsRef<Path>, route: Option<Route>) -> Result<Track, TrackError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| TrackError::Io {
+        let text = crate::limits::read_text(path).map_err(|source| TrackError::Io {
             file: path.display().to_string(),
             source,
         })?;

@@ -195,13 +195,16 @@ impl Default for IrregularitySpec {
 #[derive(Debug, thiserror::Error)]
 pub enum IrregularityError {
     /// A parameter is out of range.
-    #[error("irregularities: {what} out of range: {value}")]
+    #[error("irregularities: {what} out of range: {value:?}")]
     Invalid {
         /// Which parameter.
         what: &'static str,
         /// The value.
         value: f64,
     },
+    /// The random profiles would need more memory than the budget (the message says why).
+    #[error("irregularities: {0}")]
+    Budget(String),
     /// A measured file could not be read.
     #[error("{file}: cannot read the irregularity file: {source}")]
     Io {
@@ -211,11 +214,11 @@ pub enum IrregularityError {
         source: std::io::Error,
     },
     /// A measured file has a bad line.
-    #[error("{file}:{line}: {problem}")]
+    #[error("{}: {problem}", crate::track::file::at(file, *line))]
     Format {
         /// File.
         file: String,
-        /// 1-based line.
+        /// 1-based line (0: the file as a whole).
         line: usize,
         /// What is wrong.
         problem: String,
@@ -293,11 +296,7 @@ impl Profile1d {
         let (w1, w2) = band;
         let (x0, x1) = range;
         let two_pi = 2.0 * std::f64::consts::PI;
-        let dx = (two_pi / w2 / 20.0).min(0.05);
-        let n = ((x1 - x0) / dx).ceil() as usize + 1;
-        let nfft = n
-            .next_power_of_two()
-            .max(((2.0 * two_pi / w1 / dx).ceil() as usize).next_power_of_two());
+        let (dx, n, nfft) = random_grid(two_pi / w2, two_pi / w1, x1 - x0);
         let dw = two_pi / (nfft as f64 * dx);
         let mut z = vec![Complex64::new(0.0, 0.0); nfft];
         let mut dz = z.clone();
@@ -375,6 +374,21 @@ pub struct Irregularity {
     pub cross_level: Profile1d,
 }
 
+/// The grid of a random profile between wavelengths `lambda_min_m` and `lambda_max_m` over
+/// `length_m`: the spacing \[m\] (20 per shortest wavelength, at most 5 cm), the samples, and
+/// the FFT's length (a power of two covering the range and twice the longest wavelength).
+fn random_grid(lambda_min_m: f64, lambda_max_m: f64, length_m: f64) -> (f64, usize, usize) {
+    let dx = (lambda_min_m / 20.0).min(0.05);
+    // saturating casts: an absurd size is caught by the budget, never wrapped
+    let n = ((length_m / dx).ceil() as usize).saturating_add(1);
+    let nfft = n.checked_next_power_of_two().unwrap_or(usize::MAX).max(
+        ((2.0 * lambda_max_m / dx).ceil() as usize)
+            .checked_next_power_of_two()
+            .unwrap_or(usize::MAX),
+    );
+    (dx, n, nfft)
+}
+
 impl Irregularity {
     /// Builds the irregularities of `spec` on stations `from_m … to_m`; measured files are
     /// resolved relative to `base_dir`.
@@ -388,8 +402,11 @@ impl Irregularity {
         if !(spec.wavelength_min_m > 0.0 && spec.wavelength_min_m.is_finite()) {
             return Err(bad("wavelength_min_m", spec.wavelength_min_m));
         }
-        if !(spec.wavelength_max_m > spec.wavelength_min_m && spec.wavelength_max_m.is_finite()) {
-            return Err(bad("wavelength_max_m", spec.wavelength_max_m));
+        if !(spec.wavelength_max_m > spec.wavelength_min_m && spec.wavelength_max_m <= 1e4) {
+            return Err(bad(
+                "wavelength_max_m (above wavelength_min_m, at most 10 km)",
+                spec.wavelength_max_m,
+            ));
         }
         if !(spec.fade_in_m >= 0.0 && spec.fade_in_m.is_finite()) {
             return Err(bad("fade_in_m", spec.fade_in_m));
@@ -406,6 +423,16 @@ impl Irregularity {
                 "generated length (at most 100 km; split the run) [m]",
                 to_m - from_m,
             ));
+        }
+        if spec.spectrum.is_some() {
+            let (dx, n, nfft) =
+                random_grid(spec.wavelength_min_m, spec.wavelength_max_m, to_m - from_m);
+            crate::limits::check_budget(
+                "the random irregularities",
+                (3 * n) as f64 * 8.0 * 3.0 + 2.0 * nfft as f64 * 16.0,
+                &format!("the generated length / (wavelength_min_m / 20 = {dx} m) too large"),
+            )
+            .map_err(IrregularityError::Budget)?;
         }
         let two_pi = 2.0 * std::f64::consts::PI;
         let band = (
@@ -461,7 +488,7 @@ impl Irregularity {
 /// comments and one header line allowed, distances strictly ascending.
 pub fn read_profile(path: &Path, scale: f64) -> Result<Profile1d, IrregularityError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| IrregularityError::Io {
+    let text = crate::limits::read_text(path).map_err(|source| IrregularityError::Io {
         file: file.clone(),
         source,
     })?;
@@ -503,6 +530,12 @@ pub fn read_profile(path: &Path, scale: f64) -> Result<Profile1d, IrregularityEr
                     "distance {d} m does not increase (previous {last} m)"
                 )));
             }
+        }
+        if x.len() >= crate::limits::MAX_IRREGULARITY_ROWS {
+            return Err(fail(format!(
+                "more than {} rows",
+                crate::limits::MAX_IRREGULARITY_ROWS
+            )));
         }
         x.push(d);
         v.push(val);

@@ -138,11 +138,11 @@ impl TurnoutSpec {
                 "must be positive",
             );
         }
-        if self.blade.is_empty() {
+        if self.blade.is_empty() || self.blade.len() > 10_000 {
             return err(
                 "blade".into(),
-                0.0,
-                "needs at least one [[turnout.blade]] row",
+                self.blade.len() as f64,
+                "needs 1 to 10 000 [[turnout.blade]] rows",
             );
         }
         let mut last = f64::NEG_INFINITY;

@@ -55,6 +55,7 @@
 //! Unknown keys and out-of-range values are errors naming the file and line.
 
 mod parse;
+pub(crate) use parse::check_speed;
 mod run;
 mod spec;
 pub mod study;
@@ -92,11 +93,12 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value is out of range.
-    #[error("{file}:{line}: {problem} (value: {value})")]
+    #[error("{}: {problem} (value: {value})", crate::track::file::at(file, *line))]
     Invalid {
         /// File.
         file: String,
-        /// 1-based line (0 if unknown).
+        /// 1-based line of the key that set the value (0: no key did, the default was used;
+        /// the message then names the file alone).
         line: usize,
         /// What is wrong.
         problem: String,
@@ -158,6 +160,29 @@ pub struct Scenario {
     pub file: PathBuf,
     /// The vehicle.
     pub vehicle: VehicleModel,
+    /// The file's text, for the lines of its keys in later messages.
+    pub(crate) key_lines: KeyLines,
+}
+
+/// The lines of a scenario file's keys, for messages about values derived after parsing.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct KeyLines {
+    text: std::sync::Arc<str>,
+}
+
+impl KeyLines {
+    /// Of this file's text.
+    pub(crate) fn of(text: &str) -> Self {
+        Self { text: text.into() }
+    }
+
+    /// The line of the first of `keys` the file sets (0 if none: all defaults).
+    pub(crate) fn line(&self, keys: &[&str]) -> usize {
+        keys.iter()
+            .map(|k| crate::track::file::line_of(&self.text, k, 0))
+            .find(|&l| l > 0)
+            .unwrap_or(0)
+    }
 }
 
 /// Progress of a run, reported every few hundred steps.
@@ -175,7 +200,7 @@ impl Scenario {
     /// Reads a scenario file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = crate::limits::read_text(path).map_err(|source| ScenarioError::Io {
             file: path.display().to_string(),
             source,
         })?;
@@ -184,11 +209,11 @@ impl Scenario {
 
     /// Sets the speed [km/h] (the `--speed-kmh` override).
     pub fn with_speed_kmh(mut self, v: f64) -> Result<Self, ScenarioError> {
-        if !(v.is_finite() && v > 0.0) {
+        if let Err(problem) = parse::check_speed(v) {
             return Err(ScenarioError::Invalid {
-                file: self.file.display().to_string(),
+                file: format!("{} (--speed-kmh)", self.file.display()),
                 line: 0,
-                problem: "the speed must be positive".into(),
+                problem,
                 value: v.to_string(),
             });
         }

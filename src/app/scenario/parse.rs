@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::{file_stem, Scenario, ScenarioError, ScenarioSpec, COACH_URDF};
+use super::{file_stem, KeyLines, Scenario, ScenarioError, ScenarioSpec, COACH_URDF};
 use crate::track::file::{line_of, toml_error_message};
 use crate::vehicle::VehicleModel;
 
@@ -44,13 +44,56 @@ impl Scenario {
             .name
             .clone()
             .unwrap_or_else(|| file_stem(file, "scenario"));
-        Ok(Self {
+        let sc = Self {
             spec,
             name,
             file: file.to_path_buf(),
             vehicle,
-        })
+            key_lines: KeyLines::of(text),
+        };
+        check_samples(&sc, &invalid)?;
+        Ok(sc)
     }
+}
+
+/// The speed is positive and at most [`crate::limits::MAX_SPEED_KMH`] \[km/h\].
+pub(crate) fn check_speed(v_kmh: f64) -> Result<(), String> {
+    use crate::limits::MAX_SPEED_KMH;
+    if v_kmh.is_finite() && v_kmh > 0.0 && v_kmh <= MAX_SPEED_KMH {
+        Ok(())
+    } else {
+        Err(format!(
+            "speed_kmh must be positive and at most {MAX_SPEED_KMH} km/h (above the rail speed record, 574.8 km/h)"
+        ))
+    }
+}
+
+/// Memory the run's samples keep for the plots and statistics \[bytes per sample\]: two
+/// plot rows of 5 numbers, and per wheelset its track shift force and its wheels' patches on
+/// the shakedown map (up to 2 per wheel).
+fn bytes_per_sample(wheelsets: usize) -> f64 {
+    80.0 + 80.0 * wheelsets as f64
+}
+
+/// The run's samples fit in the memory budget.
+fn check_samples(
+    sc: &Scenario,
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    let o = &sc.spec.output;
+    let samples = sc.duration_s() / o.sample_interval_s.max(sc.spec.dt_s);
+    crate::limits::check_budget(
+        "the run's samples",
+        samples * bytes_per_sample(sc.vehicle.wheelsets.len()),
+        "distance / (speed × sample_interval_s) too large: run less far or sample less often",
+    )
+    .map_err(|problem| {
+        let key = match sc.spec.duration_s {
+            Some(_) => "duration_s",
+            None => "distance_m",
+        };
+        invalid(key, &problem, format!("{} samples", samples))
+    })
 }
 
 /// Checks every value of the spec; `invalid(key, problem, value)` makes the error.
@@ -59,11 +102,22 @@ fn check_spec(
     invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
 ) -> Result<(), ScenarioError> {
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !positive(s.speed_kmh) {
+    if let Err(problem) = check_speed(s.speed_kmh) {
+        return Err(invalid("speed_kmh", &problem, s.speed_kmh.to_string()));
+    }
+    let o = &s.output;
+    if !(positive(o.sample_interval_s) && o.sample_interval_s <= 10.0) {
         return Err(invalid(
-            "speed_kmh",
-            "speed_kmh must be positive",
-            s.speed_kmh.to_string(),
+            "sample_interval_s",
+            "sample_interval_s must be in (0, 10] s",
+            o.sample_interval_s.to_string(),
+        ));
+    }
+    if !(o.record_from_m.is_finite() && o.record_from_m >= 0.0) {
+        return Err(invalid(
+            "record_from_m",
+            "record_from_m must be zero or positive",
+            o.record_from_m.to_string(),
         ));
     }
     if !s.start_m.is_finite() {

@@ -15,7 +15,7 @@ use crate::contact::geometry::Side;
 use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
 use crate::sim::{BodyLoad, RailSystem, RailWorld, SimError, VehicleHandle, VehiclePlacement};
 use crate::track::flexible::FlexibleTrackConfig;
-use crate::track::irregularity::Irregularity;
+use crate::track::irregularity::{Irregularity, IrregularityError};
 use crate::track::{Level, Track, TrackFile};
 use rapier3d_f64::math::Vector;
 
@@ -164,7 +164,9 @@ impl Scenario {
         if end > track.alignment.length_m() - 40.0 {
             return Err(ScenarioError::Invalid {
                 file: scen,
-                line: 0,
+                line: self
+                    .key_lines
+                    .line(&["distance_m", "duration_s", "start_m", "track"]),
                 problem: format!(
                     "the run ends at {end:.1} m, beyond the track (length {:.1} m, less 40 m for the vehicle and the rail window)",
                     track.alignment.length_m()
@@ -182,15 +184,32 @@ impl Scenario {
                 .fold(0.0f64, f64::max);
             let from = s.start_m + front;
             let to = end + front + 20.0;
-            let built = Irregularity::build(irr, from, to, self.base_dir()).map_err(|source| {
-                ScenarioError::Irregularity {
-                    scenario: scen.clone(),
-                    source,
-                }
-            })?;
+            let built = Irregularity::build(irr, from, to, self.base_dir())
+                .map_err(|source| self.irregularity_error(source))?;
             track = track.with_irregularity(built);
         }
         Ok(track)
+    }
+
+    /// An irregularity error: a parameter's at the line of its key.
+    fn irregularity_error(&self, source: IrregularityError) -> ScenarioError {
+        let scenario = self.file.display().to_string();
+        let (key, value) = match &source {
+            IrregularityError::Invalid { what, value } => {
+                (what.split_whitespace().next(), format!("{value:?}"))
+            }
+            IrregularityError::Budget(_) => (Some("wavelength_min_m"), "see above".into()),
+            _ => (None, String::new()),
+        };
+        match key {
+            Some(k) => ScenarioError::Invalid {
+                file: scenario,
+                line: self.key_lines.line(&[k, "[irregularities]"]),
+                problem: source.to_string(),
+                value,
+            },
+            None => ScenarioError::Irregularity { scenario, source },
+        }
     }
 
     /// Runs the scenario and writes its results into `out_dir` (created if needed):

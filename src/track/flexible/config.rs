@@ -117,6 +117,11 @@ impl Default for FlexibleTrackConfig {
     }
 }
 
+/// Memory of one beam element of the rail window, its layers and caches \[bytes\]: measured
+/// 4.3 kB per vertical element (resident size of `rapier-rail track` with windows of 60 and
+/// 3 000 m), rounded up.
+const BYTES_PER_ELEMENT: f64 = 5_000.0;
+
 /// A parameter out of range: its name and value.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("flexible track: {name} = {value} ({problem})")]
@@ -126,21 +131,17 @@ pub struct ConfigError {
     /// Its value.
     pub value: f64,
     /// What is wrong.
-    pub problem: &'static str,
+    pub problem: String,
 }
 
 /// Checks that every named value is finite and passes `ok`.
-fn check(
-    values: &[(&str, f64)],
-    ok: fn(f64) -> bool,
-    problem: &'static str,
-) -> Result<(), ConfigError> {
+fn check(values: &[(&str, f64)], ok: fn(f64) -> bool, problem: &str) -> Result<(), ConfigError> {
     for &(name, value) in values {
         if !(value.is_finite() && ok(value)) {
             return Err(ConfigError {
                 name: name.into(),
                 value,
-                problem,
+                problem: problem.into(),
             });
         }
     }
@@ -203,28 +204,60 @@ impl FlexibleTrackConfig {
 
     /// The mesh and the integrator.
     fn validate_mesh(&self) -> Result<(), ConfigError> {
+        let bounded = [
+            ("sleeper_spacing_m", self.sleeper_spacing_m, 0.1, 5.0),
+            ("window_m", self.window_m, 1.0, 5000.0),
+        ];
+        for (name, value, lo, hi) in bounded {
+            if !(lo..=hi).contains(&value) {
+                return Err(ConfigError {
+                    name: name.into(),
+                    value,
+                    problem: format!("must be {lo} to {hi}"),
+                });
+            }
+        }
         if !(1..=32).contains(&self.lateral_elements_per_bay) {
             return Err(ConfigError {
                 name: "lateral_elements_per_bay".into(),
                 value: self.lateral_elements_per_bay as f64,
-                problem: "must be 1 to 32",
+                problem: "must be 1 to 32".into(),
             });
         }
         if !(1..=32).contains(&self.elements_per_bay) {
             return Err(ConfigError {
                 name: "elements_per_bay".into(),
                 value: self.elements_per_bay as f64,
-                problem: "must be 1 to 32",
+                problem: "must be 1 to 32".into(),
             });
         }
+        self.check_window_budget(self.window_m)?;
         if !(self.rho_inf.is_finite() && (0.5..=1.0).contains(&self.rho_inf)) {
             return Err(ConfigError {
                 name: "rho_inf".into(),
                 value: self.rho_inf,
-                problem: "must be between 0.5 and 1",
+                problem: "must be between 0.5 and 1".into(),
             });
         }
         Ok(())
+    }
+
+    /// Checks the memory a rail window of `length_m` needs against
+    /// [`crate::limits::MEMORY_BUDGET_BYTES`].
+    pub fn check_window_budget(&self, length_m: f64) -> Result<(), ConfigError> {
+        let elements = 2.0
+            * (length_m / self.sleeper_spacing_m)
+            * (self.elements_per_bay + self.lateral_elements_per_bay) as f64;
+        crate::limits::check_budget(
+            "the rail window",
+            elements * BYTES_PER_ELEMENT,
+            "window_m × elements_per_bay / sleeper_spacing_m too large",
+        )
+        .map_err(|problem| ConfigError {
+            name: "window_m".into(),
+            value: length_m,
+            problem,
+        })
     }
 
     /// The section table: stations increasing, properties positive.
@@ -235,7 +268,7 @@ impl FlexibleTrackConfig {
                 return Err(ConfigError {
                     name: format!("section[{i}].x_m"),
                     value: s.x_m,
-                    problem: "stations must increase",
+                    problem: "stations must increase".into(),
                 });
             }
             last = s.x_m;
@@ -248,7 +281,7 @@ impl FlexibleTrackConfig {
                     return Err(ConfigError {
                         name: format!("section[{i}].{name}"),
                         value,
-                        problem: "must be positive",
+                        problem: "must be positive".into(),
                     });
                 }
             }

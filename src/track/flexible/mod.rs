@@ -110,6 +110,7 @@ impl FlexibleTrack {
         let length = config
             .window_m
             .max(front_m - rear_m + 2.0 * WINDOW_MARGIN_M);
+        config.check_window_budget(length)?;
         let bays = (length / spacing).ceil() as usize;
         let centre = 0.5 * (rear_m + front_m);
         // sleepers at whole multiples of the spacing

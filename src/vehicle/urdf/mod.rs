@@ -59,7 +59,7 @@ pub const RAIL_NS: &str = "https://rapier-rail.org/urdf/1";
 /// Reads a vehicle file.
 pub fn read_file(path: &Path) -> Result<VehicleModel, VehicleError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Io {
+    let text = crate::limits::read_text(path).map_err(|source| VehicleError::Io {
         file: file.clone(),
         source,
     })?;
@@ -70,7 +70,32 @@ pub fn read_file(path: &Path) -> Result<VehicleModel, VehicleError> {
 
 /// Reads a vehicle from URDF text; `file` names it in error messages.
 pub fn read_str(text: &str, file: &str) -> Result<VehicleModel, VehicleError> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| {
+    use crate::limits::{MAX_TEXT_BYTES, MAX_XML_NODES};
+    if text.len() as u64 > MAX_TEXT_BYTES {
+        return Err(VehicleError::Urdf {
+            file: file.to_string(),
+            message: format!(
+                "{} bytes, more than the {MAX_TEXT_BYTES} bytes any input may have",
+                text.len()
+            ),
+        });
+    }
+    if let Some((line, depth)) = too_deep(text, crate::limits::MAX_XML_DEPTH) {
+        return Err(VehicleError::Xml {
+            file: file.to_string(),
+            line,
+            column: 1,
+            message: format!(
+                "elements nested {depth} deep, more than the {} levels allowed",
+                crate::limits::MAX_XML_DEPTH
+            ),
+        });
+    }
+    let options = roxmltree::ParsingOptions {
+        nodes_limit: MAX_XML_NODES,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
         let pos = e.pos();
         VehicleError::Xml {
             file: file.to_string(),
@@ -86,6 +111,59 @@ pub fn read_str(text: &str, file: &str) -> Result<VehicleModel, VehicleError> {
         message: e.to_string(),
     })?;
     cx.build(&index, &robot)
+}
+
+/// The line and depth where elements in `text` first nest deeper than `max` (a lexical scan:
+/// the XML parsers recurse per level, so the depth is bounded before any of them runs).
+/// Comments, CDATA, processing instructions and quoted attribute values are skipped.
+fn too_deep(text: &str, max: usize) -> Option<(u32, usize)> {
+    let b = text.as_bytes();
+    let (mut i, mut depth) = (0usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |k| from + k + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            // a start tag (or a declaration): to its `>`, outside quotes
+            let (mut j, mut quote) = (i + 1, None);
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            let empty = j > i + 1 && b[j - 1] == b'/';
+            if !empty && !rest.starts_with(b"<!") {
+                depth += 1;
+                if depth > max {
+                    let line = 1 + b[..i].iter().filter(|&&c| c == b'\n').count();
+                    return Some((line as u32, depth));
+                }
+            }
+            i = j + 1;
+        }
+    }
+    None
 }
 
 /// Where things are in the file, and what urdf-rs does not keep.

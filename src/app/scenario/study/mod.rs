@@ -61,7 +61,7 @@ impl Study {
     /// Reads a study file (the scenarios are read when run, but checked here).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = crate::limits::read_text(path).map_err(|source| ScenarioError::Io {
             file: path.display().to_string(),
             source,
         })?;

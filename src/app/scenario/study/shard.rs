@@ -81,7 +81,7 @@ pub fn merge(
         let Some((_, p)) = shards.iter().find(|s| s.0.count == count && s.0.index == i) else {
             return Ok(None);
         };
-        let text = std::fs::read_to_string(p).map_err(|source| ScenarioError::Io {
+        let text = crate::limits::read_text(p).map_err(|source| ScenarioError::Io {
             file: p.display().to_string(),
             source,
         })?;

@@ -121,34 +121,52 @@ pub(super) fn check(spec: &StudySpec, path: &Path, text: &str) -> Result<(), Sce
 
 /// The cases: names unique and plain, overrides positive.
 fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), ScenarioError> {
+    if cases.len() > MAX_CASES {
+        return Err(invalid(
+            path,
+            text,
+            "[[case]]",
+            format!("at most {MAX_CASES} cases"),
+            cases.len().to_string(),
+        ));
+    }
     let mut seen = std::collections::HashSet::new();
-    for c in cases {
+    for (i, c) in cases.iter().enumerate() {
+        // the line of the case's key, else of its table
+        let key_line = |key: &str| {
+            let table = line_of(text, "[[case]]", i);
+            let next = line_of(text, "[[case]]", i + 1);
+            text.lines()
+                .enumerate()
+                .skip(table)
+                .take_while(|(l, _)| next == 0 || *l + 1 < next)
+                .find(|(_, l)| l.trim_start().starts_with(key))
+                .map_or(table, |(l, _)| l + 1)
+        };
+        let invalid = |key: &str, problem: String, value: String| ScenarioError::Invalid {
+            file: path.display().to_string(),
+            line: key_line(key),
+            problem,
+            value,
+        };
         let ok = !c.name.is_empty()
             && c.name
                 .chars()
                 .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
         if !ok || !seen.insert(c.name.clone()) {
             return Err(invalid(
-                path,
-                text,
                 "name",
                 "case names must be unique and made of letters, digits, _ and -".into(),
                 c.name.clone(),
             ));
         }
-        if let Some(v) = c.speed_kmh.filter(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(invalid(
-                path,
-                text,
-                "speed_kmh",
-                "speed_kmh must be positive".into(),
-                v.to_string(),
-            ));
+        if let Some(v) = c.speed_kmh {
+            if let Err(problem) = crate::app::scenario::check_speed(v) {
+                return Err(invalid("speed_kmh", problem, v.to_string()));
+            }
         }
         if let Some(v) = c.distance_m.filter(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(invalid(
-                path,
-                text,
                 "distance_m",
                 "distance_m must be positive".into(),
                 v.to_string(),
@@ -158,8 +176,29 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
     Ok(())
 }
 
+/// The most cases of a study.
+const MAX_CASES: usize = 10_000;
+
+/// The most loads of a sweep.
+const MAX_LOADS: usize = 100;
+
+/// A sweep has 1 … [`MAX_LOADS`] loads.
+fn check_load_count(loads: &[f64], path: &Path, text: &str) -> Result<(), ScenarioError> {
+    if (1..=MAX_LOADS).contains(&loads.len()) {
+        return Ok(());
+    }
+    Err(invalid(
+        path,
+        text,
+        "loads_n",
+        format!("give 1 to {MAX_LOADS} loads"),
+        loads.len().to_string(),
+    ))
+}
+
 /// The `[ellipse]` table.
 fn check_ellipse(e: &EllipseSpec, path: &Path, text: &str) -> Result<(), ScenarioError> {
+    check_load_count(&e.loads_n, path, text)?;
     if let Some(&l) = e.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
         return Err(invalid(
             path,
@@ -196,6 +235,7 @@ fn check_switch_pressure(
     path: &Path,
     text: &str,
 ) -> Result<(), ScenarioError> {
+    check_load_count(&sp.loads_n, path, text)?;
     if let Some(&l) = sp.loads_n.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
         return Err(invalid(
             path,

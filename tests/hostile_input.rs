@@ -1,0 +1,213 @@
+//! Issue 16's table, reproduced through the release command line: each hostile input once
+//! aborted the process (stack overflow, failed allocation) or ran absurdly; now each ends
+//! with an error naming the file, the line of the key and the value, in well under a second.
+#![cfg(feature = "cli")]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use common::{repo, run_cli};
+
+/// A scratch directory of this test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rr-hostile-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `text` with `from` (once) replaced by `to`, and the 1-based line of the replacement.
+fn edit(text: &str, from: &str, to: &str) -> (String, usize) {
+    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once");
+    let line = text[..text.find(from).unwrap()].matches('\n').count() + 1;
+    (text.replacen(from, to, 1), line)
+}
+
+/// Runs the binary; it must fail cleanly (an exit code, not a signal), quickly, and say
+/// every one of `needles`.
+fn rejects(args: &[&str], needles: &[&str]) -> String {
+    let t = Instant::now();
+    let (ok, out, err) = run_cli(args);
+    let took = t.elapsed();
+    println!("{args:?} → {err}");
+    assert!(!ok, "must be rejected, got: {out}");
+    assert!(
+        err.starts_with("rapier-rail: error:"),
+        "a clean error, not a crash: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "`{n}` missing from: {err}");
+    }
+    assert!(took < Duration::from_secs(5), "took {took:?}");
+    err
+}
+
+/// A track file edited from tracks/straight.toml, written to `dir`; returns its path and the
+/// edited line.
+fn track_with(dir: &Path, from: &str, to: &str) -> (String, usize) {
+    let text = std::fs::read_to_string(repo("tracks/straight.toml")).unwrap();
+    let (text, line) = edit(&text, from, to);
+    let p = dir.join("track.toml");
+    std::fs::write(&p, text).unwrap();
+    (p.display().to_string(), line)
+}
+
+/// A scenario edited from tracks/scenarios/straight_rigid.toml, its paths made absolute.
+fn scenario_with(dir: &Path, from: &str, to: &str) -> (String, usize) {
+    let text = std::fs::read_to_string(repo("tracks/scenarios/straight_rigid.toml")).unwrap();
+    let text = text
+        .replace("\"../../urdf/", &format!("\"{}/urdf/", repo("").display()))
+        .replace(
+            "\"../straight",
+            &format!("\"{}/tracks/straight", repo("").display()),
+        );
+    let (text, line) = edit(&text, from, to);
+    let p = dir.join("scenario.toml");
+    std::fs::write(&p, text).unwrap();
+    (p.display().to_string(), line)
+}
+
+#[test]
+fn a_urdf_nested_100000_deep_is_rejected_before_parsing() {
+    let d = scratch("deep");
+    let p = d.join("deep.urdf");
+    let deep = format!(
+        "<robot name=\"x\">{}{}</robot>",
+        "<a>".repeat(100_000),
+        "</a>".repeat(100_000)
+    );
+    std::fs::write(&p, deep).unwrap();
+    let f = p.display().to_string();
+    rejects(&["modes", &f], &[&format!("{f}:1:"), "nested", "64 levels"]);
+}
+
+#[test]
+fn a_huge_rail_window_is_rejected_before_allocation() {
+    let d = scratch("window");
+    let (f, line) = track_with(&d, "window_m = 60.0", "window_m = 1e9");
+    rejects(
+        &["track", "--track", &f, "--load", "80000"],
+        &[&format!("{f}:{line}:"), "window_m", "1000000000"],
+    );
+    // within each bound but too large together: the memory budget says why
+    let text = std::fs::read_to_string(&f)
+        .unwrap()
+        .replace("window_m = 1e9", "window_m = 5000")
+        .replace("sleeper_spacing_m = 0.6", "sleeper_spacing_m = 0.1")
+        .replace("elements_per_bay = 3 ", "elements_per_bay = 32 ");
+    std::fs::write(&f, text).unwrap();
+    rejects(
+        &["track", "--track", &f, "--load", "80000"],
+        &[
+            &format!("{f}:{line}:"),
+            "the rail window would need",
+            "GB",
+            "window_m × elements_per_bay / sleeper_spacing_m too large",
+        ],
+    );
+}
+
+#[test]
+fn a_micrometre_sleeper_spacing_is_rejected() {
+    let d = scratch("spacing");
+    let (f, line) = track_with(&d, "sleeper_spacing_m = 0.6", "sleeper_spacing_m = 1e-6");
+    rejects(
+        &["track", "--track", &f, "--load", "80000"],
+        &[&format!("{f}:{line}:"), "sleeper_spacing_m", "1e-6"],
+    );
+}
+
+#[test]
+fn a_speed_beyond_the_physical_maximum_is_rejected() {
+    let d = scratch("speed");
+    let (f, line) = scenario_with(&d, "speed_kmh = 100.0", "speed_kmh = 1e6");
+    let out = d.join("out").display().to_string();
+    rejects(
+        &["simulate", &f, "--out", &out],
+        &[&format!("{f}:{line}:"), "600 km/h", "1000000"],
+    );
+    // the command line's override too, named as such
+    let (f, _) = scenario_with(&d, "speed_kmh = 100.0", "speed_kmh = 100.0");
+    rejects(
+        &["simulate", &f, "--out", &out, "--speed-kmh", "1e6"],
+        &["--speed-kmh", "600 km/h"],
+    );
+    assert!(!Path::new(&out).join("summary.json").exists());
+}
+
+#[test]
+fn a_derived_value_names_the_line_of_its_key() {
+    let d = scratch("derived");
+    let (f, line) = scenario_with(&d, "distance_m = 300.0", "distance_m = 30000.0");
+    let out = d.join("out").display().to_string();
+    let err = rejects(
+        &["simulate", &f, "--out", &out],
+        &[&format!("{f}:{line}:"), "beyond the track"],
+    );
+    assert!(!err.contains(":0:"), "{err}");
+}
+
+#[test]
+fn a_run_whose_samples_exceed_the_memory_budget_is_rejected() {
+    let d = scratch("samples");
+    let (f, _) = scenario_with(&d, "distance_m = 300.0", "distance_m = 4000.0");
+    let text = std::fs::read_to_string(&f)
+        .unwrap()
+        .replace("sample_interval_s = 2e-3", "sample_interval_s = 1e-9")
+        .replace("speed_kmh = 100.0", "speed_kmh = 1.0");
+    std::fs::write(&f, text).unwrap();
+    let out = d.join("out").display().to_string();
+    rejects(
+        &["simulate", &f, "--out", &out],
+        &["the run's samples would need", "GB", "sample less often"],
+    );
+}
+
+#[test]
+fn random_irregularities_finer_than_the_budget_are_rejected() {
+    let d = scratch("irr");
+    let text = std::fs::read_to_string(repo("tracks/scenarios/straight_irregular.toml")).unwrap();
+    let text = text
+        .replace("\"../../urdf/", &format!("\"{}/urdf/", repo("").display()))
+        .replace(
+            "\"../straight",
+            &format!("\"{}/tracks/straight", repo("").display()),
+        );
+    let (text, line) = edit(&text, "wavelength_min_m = 1.0", "wavelength_min_m = 1e-7");
+    let f = d.join("irr.toml");
+    std::fs::write(&f, text).unwrap();
+    let f = f.display().to_string();
+    let out = d.join("out").display().to_string();
+    rejects(
+        &["simulate", &f, "--out", &out],
+        &[&format!("{f}:{line}:"), "random irregularities would need"],
+    );
+}
+
+#[test]
+fn what_worked_still_works_entity_bomb_and_garbage() {
+    let d = scratch("bomb");
+    let bomb = d.join("bomb.urdf");
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<!DOCTYPE lolz [\n<!ENTITY lol \"lol\">\n");
+    for i in 1..10 {
+        let prev = if i == 1 {
+            "lol".to_string()
+        } else {
+            format!("lol{}", i - 1)
+        };
+        s += &format!("<!ENTITY lol{i} \"{}\">\n", format!("&{prev};").repeat(10));
+    }
+    s += "]>\n<robot name=\"x\">&lol9;</robot>\n";
+    std::fs::write(&bomb, s).unwrap();
+    let f = bomb.display().to_string();
+    rejects(&["modes", &f], &[&f]);
+    let garbage = d.join("garbage.urdf");
+    let bytes: Vec<u8> = (0..100u32 << 20)
+        .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
+        .collect();
+    std::fs::write(&garbage, bytes).unwrap();
+    let g = garbage.display().to_string();
+    rejects(&["modes", &g], &[&g]);
+    let _ = std::fs::remove_dir_all(&d);
+}
