@@ -24,6 +24,10 @@ pub const MAX_XML_NODES: u32 = 1_000_000;
 /// The most points of a wheel or rail profile file (measured profiles have 100 to 2 000).
 pub const MAX_PROFILE_POINTS: usize = 200_000;
 
+/// The widest wheel or rail profile \[m\] (real ones span about 0.15 m; they are tabulated
+/// at 0.05 mm).
+pub const MAX_PROFILE_WIDTH_M: f64 = 1.0;
+
 /// The most rows of a measured irregularity file.
 pub const MAX_IRREGULARITY_ROWS: usize = 10_000_000;
 

@@ -55,6 +55,9 @@ pub enum CurveError {
     /// The domain is empty or reversed.
     #[error("empty domain [{0}, {1}]")]
     EmptyDomain(f64, f64),
+    /// The domain is wider than any wheel or rail profile (a unit error?).
+    #[error("the profile spans {0} m laterally, more than {max} m (a unit error?)", max = crate::limits::MAX_PROFILE_WIDTH_M)]
+    TooWide(f64),
 }
 
 impl Curve {
@@ -69,6 +72,12 @@ impl Curve {
         f: impl Fn(f64) -> CurvePoint,
     ) -> Result<Self, CurveError> {
         if !(y_max > y_min) || !y_min.is_finite() || !y_max.is_finite() {
+            return Err(CurveError::EmptyDomain(y_min, y_max));
+        }
+        if y_max - y_min > crate::limits::MAX_PROFILE_WIDTH_M {
+            return Err(CurveError::TooWide(y_max - y_min));
+        }
+        if !(step.is_finite() && step >= 1e-7) {
             return Err(CurveError::EmptyDomain(y_min, y_max));
         }
         let n = ((y_max - y_min) / step).ceil().max(1.0) as usize;

@@ -123,9 +123,17 @@ pub fn parse_simpack(
     );
     let len_f = get("units.len.f", 1.0);
     if !(len_f.is_finite() && len_f > 0.0) {
+        let line = text
+            .lines()
+            .position(|l| {
+                l.trim_start()
+                    .to_ascii_lowercase()
+                    .starts_with("units.len.f")
+            })
+            .map_or(0, |i| i + 1);
         return Err(ProfileError::Parse {
             file: file.into(),
-            line: 0,
+            line,
             text: format!("units.len.f = {len_f}"),
             problem: "the length unit factor must be positive".into(),
         });

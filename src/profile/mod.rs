@@ -50,11 +50,11 @@ pub enum ProfileError {
         source: std::io::Error,
     },
     /// A line could not be parsed.
-    #[error("{file}:{line}: {problem} (text: `{text}`)")]
+    #[error("{}: {problem} (text: `{text}`)", crate::track::file::at(file, *line))]
     Parse {
         /// File name.
         file: String,
-        /// 1-based line.
+        /// 1-based line (0: the file as a whole).
         line: usize,
         /// Offending text.
         text: String,
