@@ -74,6 +74,10 @@ const SNIPPETS: &[&str] = &[
     "<![CDATA[",
 ];
 
+/// The largest mutated file \[bytes\]: just over the readers' limit of 64 MiB, so that the
+/// limit is hit, without repeats compounding into gigabytes.
+const CAP_BYTES: usize = (64 << 20) + (1 << 20);
+
 /// One mutation.
 #[derive(Clone, Debug)]
 pub enum Mutation {
@@ -205,7 +209,9 @@ pub fn apply(b: &[u8], m: &Mutation) -> Vec<u8> {
             let j = (i + k).min(ls.len()) - 1;
             let (s, e) = (ls[i].0, ls[j].1);
             let mut v = b[..e].to_vec();
-            for _ in 0..times {
+            // at most a little beyond the readers' size limit: repeats compound over mutations
+            let cap = (CAP_BYTES.saturating_sub(n) / (e - s).max(1)).min(times);
+            for _ in 0..cap {
                 v.extend_from_slice(&b[s..e]);
             }
             v.extend_from_slice(&b[e..]);

@@ -361,6 +361,10 @@ pub struct Summary {
     /// run up to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub derailed: Option<Derailed>,
+    /// Present when the run stopped early (a derailment or a numerical instability): the
+    /// error's message, saying when and where; everything above covers the steps before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
     /// Every suspension element: its largest deflection and force over the run.
     #[serde(default)]
     pub elements: Vec<super::ElementSummary>,

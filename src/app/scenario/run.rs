@@ -254,10 +254,11 @@ impl Scenario {
         let ran = world.run_until(self.duration_s(), |w| {
             rec.observe(w, h, &wall, &mut progress)
         });
-        // a derailment ends the run: what was recorded up to it is written, flagged
+        // a derailment or an instability ends the run: what was recorded up to it (every
+        // step before the one that failed) is written, flagged
         let derailed = match ran {
             Ok(()) => None,
-            Err(e @ SimError::Derailed(_)) => Some(e),
+            Err(e @ (SimError::Derailed(_) | SimError::Unstable { .. })) => Some(e),
             Err(e) => return Err(self.sim_error(e)),
         };
         std::mem::replace(&mut rec.result, Ok(()))?;
@@ -311,6 +312,7 @@ impl Scenario {
                 Some(SimError::Derailed(d)) => Some((**d).clone()),
                 _ => None,
             },
+            stopped: derailed.as_ref().map(|e| e.to_string()),
             elements: element_maxima,
             anti_roll_bars: bar_maxima,
         };

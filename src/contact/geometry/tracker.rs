@@ -51,9 +51,13 @@ impl ContactTracker {
         let here = lateral_key(wheel, rail, pose);
         let (dy, dz) = (here[0], here[1] - rail.height_m);
         let shape = rail.shape_key();
-        let moved = self.scan_position.is_none_or(|(y, z)| {
-            (dy - y).abs() > opts.rescan_shift_m || (dz - z).abs() > opts.rescan_shift_m
-        }) || shape != self.scan_shape;
+        // no candidate: the wheel was clear of the rail at the last scan (lifted off); it may
+        // come down vertically, which moves no minimum, so it is scanned until it lands
+        let moved = self.candidates.is_empty()
+            || self.scan_position.is_none_or(|(y, z)| {
+                (dy - y).abs() > opts.rescan_shift_m || (dz - z).abs() > opts.rescan_shift_m
+            })
+            || shape != self.scan_shape;
         if moved || self.evaluations_since_scan >= opts.rescan_every {
             let cands = scan(wheel, rail, pose, opts);
             self.candidates = cands.iter().map(|c| c.0).collect();

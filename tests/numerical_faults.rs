@@ -1,0 +1,270 @@
+//! Numerical faults in the time loop (issue 16, part 3): each either simulates physically or
+//! stops with a named `SimError`, and the outputs written so far stay valid (no NaN, the
+//! summary parses and says why the run stopped).
+#![cfg(feature = "cli")]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{coach, repo, run_cli};
+use rapier3d_f64::math::Vector;
+use rapier_rail::prelude::*;
+use rapier_rail::vehicle::BodyRole;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rr-faults-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A scenario on rigid straight track: `body` appended to the common keys.
+fn scenario(dir: &Path, vehicle: &str, body: &str) -> String {
+    let text = format!(
+        "name = \"fault\"\nvehicle = \"{}\"\ntrack = \"{}\"\nrails = \"rigid\"\nstart_m = 50.0\n{body}",
+        repo(vehicle).display(),
+        repo("tracks/straight.toml").display()
+    );
+    let p = dir.join("fault.toml");
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// The dip file at `scale` of its 30 mm, at 350 km/h over 120 m.
+fn dip_body(scale: f64) -> String {
+    format!(
+        "speed_kmh = 350.0\ndistance_m = 120.0\ndt_s = 2.5e-4\n[irregularities]\nvertical = false\nlateral = false\ncross_level = false\nvertical_file = \"{}\"\nscale = {scale}\n[output]\nsample_interval_s = 1e-3\n",
+        repo("tracks/irregularities/dip_30mm.csv").display()
+    )
+}
+
+/// The outputs of a run are valid: summary.json parses, wheels.csv has rows and no NaN or
+/// infinity anywhere.
+fn outputs_valid(out: &Path) -> serde_json::Value {
+    let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
+    assert!(
+        !summary.contains("NaN") && !summary.contains("inf"),
+        "summary"
+    );
+    let v: serde_json::Value = serde_json::from_str(&summary).expect("summary parses");
+    let csv = std::fs::read_to_string(out.join("wheels.csv")).expect("wheels.csv");
+    assert!(csv.lines().count() >= 2, "wheels.csv has a header and rows");
+    for (i, line) in csv.lines().enumerate().skip(1) {
+        assert!(
+            !line.contains("NaN") && !line.contains("inf"),
+            "wheels.csv line {}: {line}",
+            i + 1
+        );
+    }
+    v
+}
+
+fn stat(w: &serde_json::Value, key: &str, s: &str) -> f64 {
+    w[key][s].as_f64().unwrap_or_else(|| panic!("{key}.{s}"))
+}
+
+#[test]
+fn wheels_lift_off_over_a_9_mm_dip_at_350_kmh_and_land() {
+    let d = scratch("dip9");
+    let f = scenario(&d, "urdf/coach.urdf", &dip_body(0.3));
+    let out = d.join("out");
+    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    assert!(ok, "{err}");
+    let v = outputs_valid(&out);
+    for w in v["wheels"].as_array().unwrap() {
+        let (lift_max, lift_min) = (
+            stat(w, "wheel_lift_m", "max"),
+            stat(w, "wheel_lift_m", "min"),
+        );
+        let (n_min, n_mean) = (
+            stat(w, "normal_force_n", "min"),
+            stat(w, "normal_force_n", "mean"),
+        );
+        println!(
+            "{}: lift {:.2} … {:.2} mm, N min {n_min:.0} N, mean {n_mean:.0} N, lifted {:.1} % of the run",
+            w["id"],
+            lift_min * 1e3,
+            lift_max * 1e3,
+            100.0 * w["lifted_fraction"].as_f64().unwrap()
+        );
+        // lifted off (no force, the wheel mm above the rail) and landed again: it never sinks
+        // into the rail by more than a Hertz approach (the wheel found on its way down)
+        assert!(n_min == 0.0 && lift_max > 2e-3, "lift-off");
+        assert!(lift_min > -1e-3, "sank {lift_min} m into the rail");
+        // vertical momentum: over the run the rails carry the wheel's static load on average
+        assert!((n_mean / 68_670.0 - 1.0).abs() < 0.01, "mean load {n_mean}");
+    }
+}
+
+#[test]
+fn a_30_mm_dip_at_350_kmh_stops_as_a_derailment_with_valid_outputs() {
+    let d = scratch("dip30");
+    let f = scenario(&d, "urdf/coach.urdf", &dip_body(1.0));
+    let out = d.join("out");
+    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    assert!(!ok, "a 30 mm dip at 350 km/h lifts a wheel past its flange");
+    assert!(
+        err.contains("derailment at t =") && err.contains("lifted past its flange"),
+        "{err}"
+    );
+    let v = outputs_valid(&out);
+    assert!(v["derailed"]["wheel_lift_m"].as_f64().unwrap() > 0.028);
+}
+
+#[test]
+fn a_wheelset_dropped_from_5_mm_falls_lands_and_settles() {
+    let model = coach();
+    let dt = 1e-4;
+    let mut world = RailWorld::new(Level, dt).unwrap();
+    let h = world
+        .add_vehicle(&model, VehiclePlacement::at_m(0.0).speed_m_s(10.0))
+        .unwrap();
+    world.step().unwrap();
+    let total = |w: &RailWorld| -> f64 {
+        let cw = &w.rail.vehicle(h).unwrap().contact_wheelsets()[0];
+        (0..2)
+            .flat_map(|k| cw.patches(k))
+            .map(|p| p.force_n.z)
+            .sum()
+    };
+    let static_n = total(&world);
+    let ws = {
+        let v = world.rail.vehicle(h).unwrap();
+        let i = (0..model.bodies.len())
+            .find(|&i| model.bodies[i].role == BodyRole::Wheelset)
+            .unwrap();
+        v.bodies()[i]
+    };
+    let rb = &mut world.physics.bodies[ws];
+    let t = rb.translation();
+    rb.set_translation(t + Vector::new(0.0, 0.0, 0.005), false);
+    let (mut peak, mut landed, mut airborne_steps, mut lowest) = (0.0f64, false, 0, 0.0f64);
+    let mut last = Vec::new();
+    world
+        .run_until(1.5, |w| {
+            let n = total(w);
+            if n == 0.0 {
+                airborne_steps += 1;
+            } else {
+                landed = true;
+            }
+            let cw = &w.rail.vehicle(h).unwrap().contact_wheelsets()[0];
+            lowest = lowest.min(cw.wheel_lift_m(0)).min(cw.wheel_lift_m(1));
+            peak = peak.max(n);
+            if w.time_s() > 1.4 {
+                last.push(n);
+            }
+        })
+        .expect("lands and rolls on");
+    let settled = last.iter().sum::<f64>() / last.len() as f64;
+    println!(
+        "airborne {:.1} ms in all, peak {:.0} kN, deepest {:.2} mm into the rail, settled {:.2} kN (static {:.2} kN)",
+        airborne_steps as f64 * dt * 1e3,
+        peak / 1e3,
+        -lowest * 1e3,
+        settled / 1e3,
+        static_n / 1e3
+    );
+    // it fell (5 mm under its weight and the springs' preload take about 12 ms), landed
+    // without sinking into the rail beyond a Hertz approach, and came back to its static load
+    assert!(
+        landed && airborne_steps as f64 * dt > 5e-3,
+        "it fell and landed"
+    );
+    assert!(
+        peak.is_finite() && peak > 2.0 * static_n,
+        "an impact: {peak}"
+    );
+    assert!(lowest > -1e-3, "sank {lowest} m");
+    assert!(
+        (settled / static_n - 1.0).abs() < 0.01,
+        "settled {settled} vs {static_n}"
+    );
+}
+
+/// A run that must stop: a named `SimError` on the command line, and the outputs up to it
+/// valid.
+fn stops_named(dir: &Path, vehicle: &str, body: &str) -> (String, serde_json::Value) {
+    let f = scenario(dir, vehicle, body);
+    let out = dir.join("out");
+    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    assert!(!ok, "must stop");
+    assert!(err.contains("at t ="), "a named error saying when: {err}");
+    (err, outputs_valid(&out))
+}
+
+#[test]
+fn an_extreme_stiffness_ratio_stops_named_with_valid_outputs() {
+    // primary springs 1e13 N/m on 1.85 t wheelsets: ω dt ≈ 18 at 250 µs, far beyond the
+    // explicit step's stability limit of 2
+    let d = scratch("stiff");
+    let urdf = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
+    let stiff = regex_free_replace(&urdf, "kz=\"1.48e5\"", "kz=\"1e13\"");
+    std::fs::write(d.join("stiff.urdf"), stiff).unwrap();
+    let v = d.join("stiff.urdf").display().to_string();
+    let body = "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2.5e-4\n";
+    let f = format!(
+        "name = \"fault\"\nvehicle = \"{v}\"\ntrack = \"{}\"\nrails = \"rigid\"\nstart_m = 50.0\n{body}",
+        repo("tracks/straight.toml").display()
+    );
+    std::fs::write(d.join("fault.toml"), f).unwrap();
+    let out = d.join("out");
+    let (ok, _, err) = run_cli(&[
+        "simulate",
+        &d.join("fault.toml").display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(!ok && err.contains("unstable at t ="), "{err}");
+    let v = outputs_valid(&out);
+    assert!(v["stopped"].as_str().unwrap().contains("unstable at t ="));
+}
+
+fn regex_free_replace(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from}");
+    text.replace(from, to)
+}
+
+#[test]
+fn a_time_step_at_the_upper_limit_stops_named_with_valid_outputs() {
+    // 2 ms, the largest dt_s a scenario accepts: the Hertz contact (≈ 1.4e3 rad/s on a
+    // wheelset) is beyond the explicit step's limit, and the run stops, saying when
+    let d = scratch("dt");
+    let (err, _) = stops_named(
+        &d,
+        "urdf/coach.urdf",
+        "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2e-3\n",
+    );
+    println!("{err}");
+}
+
+#[test]
+fn a_vehicle_started_off_the_rails_stops_with_a_named_error() {
+    let model = coach();
+    let mut world = RailWorld::new(Level, 2.5e-4).unwrap();
+    let h = world
+        .add_vehicle(&model, VehiclePlacement::at_m(0.0).speed_kmh(100.0))
+        .unwrap();
+    let bodies: Vec<_> = world.rail.vehicle(h).unwrap().bodies().to_vec();
+    for b in bodies {
+        let rb = &mut world.physics.bodies[b];
+        let t = rb.translation();
+        rb.set_translation(t + Vector::new(0.0, 0.3, 0.0), false);
+    }
+    let err = world
+        .run_until(3.0, |w| {
+            for b in w.rail.vehicle(h).unwrap().bodies() {
+                let p = w.physics.bodies[*b].translation();
+                assert!(p.is_finite(), "non-finite state while running");
+            }
+        })
+        .expect_err("a vehicle beside the rails cannot run on");
+    let msg = err.to_string();
+    println!("{msg}");
+    assert!(
+        matches!(err, SimError::Derailed(_) | SimError::Unstable { .. }),
+        "{msg}"
+    );
+    assert!(msg.contains("at t ="), "{msg}");
+}
