@@ -222,22 +222,6 @@ fn bad_scenarios_name_file_line_and_value() {
     assert!(!ok && err.contains("missing.toml"), "{err}");
 }
 
-/// Case summaries without the timings (which differ from run to run).
-fn untimed(study: &serde_json::Value) -> Vec<serde_json::Value> {
-    study["cases"]
-        .as_array()
-        .expect("cases")
-        .iter()
-        .map(|c| {
-            let mut c = c.clone();
-            for k in ["realtime_factor", "wall_s"] {
-                c["summary"].as_object_mut().expect("summary").remove(k);
-            }
-            c
-        })
-        .collect()
-}
-
 #[test]
 fn shards_join_to_the_unsharded_study() {
     let dir = scratch("shards");
@@ -283,7 +267,7 @@ fn shards_join_to_the_unsharded_study() {
         read_json(&whole.join("study.json")),
         read_json(&sharded.join("study.json")),
     );
-    assert_eq!(untimed(&a), untimed(&b));
+    assert_eq!(common::untimed(&a), common::untimed(&b));
     assert_eq!(a["ellipse"], b["ellipse"]);
     assert_eq!(a["cases"].as_array().map(Vec::len), Some(3));
     assert!(!a["ellipse"].as_array().expect("ellipse").is_empty());
@@ -299,8 +283,8 @@ fn shards_join_to_the_unsharded_study() {
         .expect("merge");
     assert!(o.status.success());
     assert_eq!(
-        untimed(&read_json(&sharded.join("study.json"))),
-        untimed(&b)
+        common::untimed(&read_json(&sharded.join("study.json"))),
+        common::untimed(&b)
     );
     // a bad shard
     let o = bin()

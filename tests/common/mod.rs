@@ -48,3 +48,20 @@ pub fn run_cli(args: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// A study's case summaries without the timings (which differ from run to run).
+#[cfg(feature = "cli")]
+pub fn untimed(study: &serde_json::Value) -> Vec<serde_json::Value> {
+    study["cases"]
+        .as_array()
+        .expect("cases")
+        .iter()
+        .map(|c| {
+            let mut c = c.clone();
+            for k in ["realtime_factor", "wall_s"] {
+                c["summary"].as_object_mut().expect("summary").remove(k);
+            }
+            c
+        })
+        .collect()
+}

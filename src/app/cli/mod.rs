@@ -95,6 +95,8 @@ pub enum StudyAction {
     Run,
     /// Only joins the shards' results already in the output directory (`--merge`).
     Merge,
+    /// Runs the cases whose results are missing or stale (`--resume`).
+    Resume,
 }
 
 /// Railway vehicle–track dynamics on rapier.
@@ -268,6 +270,11 @@ pub enum Command {
         /// Only join the shards' results already in the output directory.
         #[arg(long)]
         merge: bool,
+        /// Skip the cases whose complete results are already in the output directory for the
+        /// same inputs (the `input_hash` of their summary.json): a killed study, restarted
+        /// with `--resume`, ends as if it had not been killed.
+        #[arg(long)]
+        resume: bool,
     },
     /// Flange climb: one wheelset at an angle of attack, pushed sideways by a slowly growing
     /// force at its axle until the flange climbs (Y/Q against Nadal's limit).
@@ -373,11 +380,12 @@ fn execute(cli: Cli) -> CliResult {
             out,
             shard,
             merge,
+            resume,
         } => {
-            let action = if merge {
-                StudyAction::Merge
-            } else {
-                StudyAction::Run
+            let action = match (merge, resume) {
+                (true, _) => StudyAction::Merge,
+                (false, true) => StudyAction::Resume,
+                (false, false) => StudyAction::Run,
             };
             study::study(study.as_deref(), &out, shard.as_deref(), action)
         }

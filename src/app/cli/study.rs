@@ -6,7 +6,7 @@ use std::path::Path;
 use super::{progress_bar, CliResult, StudyAction};
 use crate::app::output::create_dir;
 use crate::app::scenario::study::{
-    default_study_file, merge, write_study, Shard, Study, StudyResult,
+    default_study_file, merge, merge_once, write_study, Shard, Study, StudyResult,
 };
 use crate::app::scenario::Progress;
 
@@ -54,7 +54,8 @@ pub fn study(
         )),
         out_dir.display()
     );
-    let result = study.run(out_dir, shard, &progress)?;
+    let resume = action == StudyAction::Resume;
+    let result = study.run_resuming(out_dir, shard, resume, &progress)?;
     if let Ok(bars) = bars.lock() {
         for b in bars.values() {
             b.finish_and_clear();
@@ -83,7 +84,7 @@ pub fn study(
                 result.wall_s,
                 out_dir.display()
             ));
-            if merge(out_dir, Some(&result.study))?.is_some() {
+            if merge_once(out_dir, Some(&result.study))?.is_some() {
                 report.push_str(&format!(
                     "\nall {} shards present: joined into {}",
                     s.count,

@@ -365,6 +365,10 @@ pub struct Summary {
     /// error's message, saying when and where; everything above covers the steps before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stopped: Option<String>,
+    /// The fingerprint of the run's inputs (code version, resolved scenario, the bytes of its
+    /// files): `study --resume` reuses results whose fingerprint matches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input_hash: Option<String>,
     /// Every suspension element: its largest deflection and force over the run.
     #[serde(default)]
     pub elements: Vec<super::ElementSummary>,

@@ -52,6 +52,8 @@ struct Recorder {
     friction: f64,
     wear: WearModel,
     record_from_m: f64,
+    /// The fingerprint of the inputs, taken before the run.
+    input_hash: String,
 }
 
 impl Recorder {
@@ -293,6 +295,7 @@ impl Scenario {
             shift,
             prud_homme_n,
             rcf_points,
+            input_hash,
             ..
         } = rec;
         csv.finish()?;
@@ -313,6 +316,7 @@ impl Scenario {
                 _ => None,
             },
             stopped: derailed.as_ref().map(|e| e.to_string()),
+            input_hash: Some(input_hash),
             elements: element_maxima,
             anti_roll_bars: bar_maxima,
         };
@@ -432,6 +436,7 @@ impl Scenario {
             friction: s.friction,
             wear: s.wear,
             record_from_m: s.output.record_from_m,
+            input_hash: self.input_hash()?,
         })
     }
 

@@ -39,10 +39,11 @@ mod spec;
 
 pub use figures::{ellipse_sweep, switch_pressure};
 pub use results::{CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
-pub use shard::{merge, write_study, Shard};
+pub use shard::{merge, merge_once, write_study, Shard};
 pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
 
 use super::{Scenario, ScenarioError};
+use crate::app::output::Summary;
 use crate::track::file::toml_error_message;
 use spec::check;
 
@@ -111,6 +112,19 @@ impl Study {
         shard: Option<Shard>,
         progress: &(dyn Fn(&str, super::Progress) + Sync),
     ) -> Result<StudyResult, ScenarioError> {
+        self.run_resuming(out_dir, shard, false, progress)
+    }
+
+    /// [`Study::run`]; with `resume`, a case whose complete results are already in its
+    /// directory for the same inputs (the `input_hash` of its `summary.json`, written last
+    /// and atomically, equals the case's) is not run again: its summary is reused.
+    pub fn run_resuming(
+        &self,
+        out_dir: &Path,
+        shard: Option<Shard>,
+        resume: bool,
+        progress: &(dyn Fn(&str, super::Progress) + Sync),
+    ) -> Result<StudyResult, ScenarioError> {
         let wall = Instant::now();
         let jobs: Vec<usize> = (0..self.job_count())
             .filter(|i| shard.is_none_or(|s| i % s.count == s.index - 1))
@@ -127,7 +141,12 @@ impl Study {
                 scenarios
                     .par_iter()
                     .map(|(i, s)| {
-                        let summary = s.run(&out_dir.join(&s.name), |p| progress(&s.name, p))?;
+                        let dir = out_dir.join(&s.name);
+                        let done = if resume { reusable(&dir, s)? } else { None };
+                        let summary = match done {
+                            Some(summary) => summary,
+                            None => s.run(&dir, |p| progress(&s.name, p))?,
+                        };
                         Ok(CaseResult {
                             name: s.name.clone(),
                             index: *i,
@@ -167,6 +186,18 @@ impl Study {
             switch_pressure,
         })
     }
+}
+
+/// The summary in `dir` if it is the complete result of `scenario` with its present inputs.
+fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, ScenarioError> {
+    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
+        return Ok(None);
+    };
+    let Ok(summary) = serde_json::from_str::<Summary>(&text) else {
+        return Ok(None);
+    };
+    let here = scenario.input_hash()?;
+    Ok((summary.input_hash.as_deref() == Some(here.as_str())).then_some(summary))
 }
 
 /// The default study file: `tracks/scenarios/seed_study.toml` under the current directory, or

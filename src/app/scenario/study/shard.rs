@@ -47,6 +47,25 @@ pub fn merge(
     out_dir: &Path,
     study_name: Option<&str>,
 ) -> Result<Option<StudyResult>, ScenarioError> {
+    merge_with(out_dir, study_name, false)
+}
+
+/// [`merge`] by a shard that has just finished: when two shards finish at the same moment
+/// and both find every shard there, only the one that first claims this set of shard results
+/// (a claim file named by their fingerprint, created exclusively) joins them; the other
+/// returns `None`.
+pub fn merge_once(
+    out_dir: &Path,
+    study_name: Option<&str>,
+) -> Result<Option<StudyResult>, ScenarioError> {
+    merge_with(out_dir, study_name, true)
+}
+
+fn merge_with(
+    out_dir: &Path,
+    study_name: Option<&str>,
+    once: bool,
+) -> Result<Option<StudyResult>, ScenarioError> {
     let read_err = |p: &Path, e: String| ScenarioError::Invalid {
         file: p.display().to_string(),
         line: 0,
@@ -77,6 +96,7 @@ pub fn merge(
         return Ok(None);
     };
     let mut parts: Vec<StudyResult> = Vec::new();
+    let mut fingerprint = 0xcbf2_9ce4_8422_2325u64;
     for i in 1..=count {
         let Some((_, p)) = shards.iter().find(|s| s.0.count == count && s.0.index == i) else {
             return Ok(None);
@@ -85,6 +105,9 @@ pub fn merge(
             file: p.display().to_string(),
             source,
         })?;
+        for b in text.bytes() {
+            fingerprint = (fingerprint ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
         let r: StudyResult = serde_json::from_str(&text).map_err(|e| read_err(p, e.to_string()))?;
         if let Some(name) = study_name.filter(|n| *n != r.study) {
             return Err(read_err(
@@ -93,6 +116,23 @@ pub fn merge(
             ));
         }
         parts.push(r);
+    }
+    if once {
+        let claim = out_dir.join(format!(".study_merge_{fingerprint:016x}.claim"));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&claim)
+        {
+            Ok(_) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => return Ok(None),
+            Err(source) => {
+                return Err(ScenarioError::Io {
+                    file: claim.display().to_string(),
+                    source,
+                })
+            }
+        }
     }
     let mut joined = StudyResult {
         study: parts[0].study.clone(),

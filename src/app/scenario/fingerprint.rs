@@ -1,0 +1,83 @@
+//! The fingerprint of a run's inputs, stored in its `summary.json` (`input_hash`): the code
+//! version, the resolved scenario (overrides applied) and the bytes of every file it reads
+//! (vehicle, track, measured irregularities). `study --resume` reuses a case's results only
+//! when the fingerprint of its complete results equals its own.
+
+use std::path::Path;
+
+use super::{Scenario, ScenarioError, COACH_URDF};
+
+/// FNV-1a, 64 bits: stable across builds and platforms (std's hasher is not promised to be).
+struct Fnv(u64);
+
+impl Fnv {
+    fn feed(&mut self, bytes: &[u8]) {
+        // the length first, so that the boundaries between the parts count
+        for b in (bytes.len() as u64).to_le_bytes().iter().chain(bytes) {
+            self.0 ^= u64::from(*b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+}
+
+impl Scenario {
+    /// The fingerprint of this run's inputs (hex).
+    pub fn input_hash(&self) -> Result<String, ScenarioError> {
+        let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+        h.feed(concat!("rapier-rail ", env!("CARGO_PKG_VERSION")).as_bytes());
+        h.feed(self.name.as_bytes());
+        let spec = serde_json::to_string(&self.spec).map_err(|e| ScenarioError::Invalid {
+            file: self.file.display().to_string(),
+            line: 0,
+            problem: format!("cannot fingerprint the scenario: {e}"),
+            value: String::new(),
+        })?;
+        h.feed(spec.as_bytes());
+        match &self.vehicle.source {
+            Some(p) => h.feed(&self.bytes(p)?),
+            None => h.feed(COACH_URDF.as_bytes()),
+        }
+        let base = self.base_dir();
+        let s = &self.spec;
+        let irr = s.irregularities.as_ref();
+        let files = [
+            s.track.as_ref(),
+            irr.and_then(|i| i.vertical_file.as_ref()),
+            irr.and_then(|i| i.lateral_file.as_ref()),
+        ];
+        for f in files.into_iter().flatten() {
+            h.feed(&self.bytes(&base.join(f))?);
+        }
+        Ok(format!("{:016x}", h.0))
+    }
+
+    fn bytes(&self, p: &Path) -> Result<Vec<u8>, ScenarioError> {
+        std::fs::read(p).map_err(|source| ScenarioError::Io {
+            file: p.display().to_string(),
+            source,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fingerprint_follows_every_input() {
+        let dir = std::env::temp_dir().join(format!("rr-fp-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let irr = dir.join("v.csv");
+        std::fs::write(&irr, "0,0\n10,0.001\n").unwrap();
+        let text = "speed_kmh = 100.0\n[irregularities]\nvertical_file = \"v.csv\"\n";
+        let f = dir.join("s.toml");
+        let a = Scenario::parse(text, &f).unwrap();
+        let h0 = a.input_hash().unwrap();
+        assert_eq!(h0, a.input_hash().unwrap(), "deterministic");
+        let faster = a.clone().with_speed_kmh(120.0).unwrap();
+        assert_ne!(h0, faster.input_hash().unwrap(), "an override");
+        std::fs::write(&irr, "0,0\n10,0.002\n").unwrap();
+        assert_ne!(h0, a.input_hash().unwrap(), "a file's bytes");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -1,0 +1,146 @@
+//! Long studies survive being killed (issue 16, part 4): `study --resume` reuses the cases
+//! whose complete results exist for the same inputs, so a study killed at random moments and
+//! restarted ends with the study.json of an uninterrupted one; two shards finishing together
+//! join the results exactly once; nothing else in `--out` is touched.
+#![cfg(feature = "cli")]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use common::{repo, untimed};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rr-resume-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A study of `cases` short rigid runs (speeds 100, 120, …) in `dir`.
+fn small_study(dir: &Path, cases: usize) -> PathBuf {
+    let scen = format!(
+        "vehicle = {:?}\ntrack = {:?}\nrails = \"rigid\"\nstart_m = 50.0\ndistance_m = 150.0\n[output]\nplots = false\n",
+        repo("urdf/coach.urdf").display().to_string(),
+        repo("tracks/straight.toml").display().to_string(),
+    );
+    std::fs::write(dir.join("short.toml"), scen).unwrap();
+    let mut study = String::from("name = \"resumable\"\n");
+    for i in 0..cases {
+        study += &format!(
+            "[[case]]\nname = \"c{i}\"\nscenario = \"short.toml\"\nspeed_kmh = {}\n",
+            100 + 20 * i
+        );
+    }
+    let p = dir.join("study.toml");
+    std::fs::write(&p, study).unwrap();
+    p
+}
+
+fn study_cmd(study: &Path, out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rapier-rail"));
+    c.arg("study")
+        .arg("--study")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null());
+    c
+}
+
+fn read_json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// A small deterministic generator of kill delays (xorshift).
+fn delays(seed: u64) -> impl Iterator<Item = Duration> {
+    let mut x = seed;
+    std::iter::from_fn(move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        Some(Duration::from_millis(30 + x % 900))
+    })
+}
+
+#[test]
+fn a_study_killed_at_random_moments_and_resumed_ends_as_an_uninterrupted_one() {
+    let dir = scratch("kill");
+    let study = small_study(&dir, 6);
+    let whole = dir.join("whole");
+    let o = study_cmd(&study, &whole, &[]).output().unwrap();
+    assert!(o.status.success());
+    let reference = read_json(&whole.join("study.json"));
+    let out = dir.join("killed");
+    std::fs::create_dir_all(out.join("mine")).unwrap();
+    std::fs::write(out.join("notes.txt"), "the user's").unwrap();
+    std::fs::write(out.join("mine").join("data.csv"), "1,2").unwrap();
+    let (mut kills, mut finished) = (0, false);
+    for delay in delays(0x5eed).take(30) {
+        let mut child = study_cmd(&study, &out, &["--resume"]).spawn().unwrap();
+        std::thread::sleep(delay);
+        if child.try_wait().unwrap().is_some_and(|s| s.success()) {
+            finished = true;
+            break;
+        }
+        let _ = child.kill();
+        let _ = child.wait();
+        kills += 1;
+    }
+    if !finished {
+        let o = study_cmd(&study, &out, &["--resume"]).output().unwrap();
+        assert!(o.status.success());
+    }
+    println!("killed {kills} times before the study ran through");
+    assert!(kills >= 2, "the test killed the study only {kills} times");
+    let resumed = read_json(&out.join("study.json"));
+    assert_eq!(untimed(&reference), untimed(&resumed));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "the user's"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("mine").join("data.csv")).unwrap(),
+        "1,2"
+    );
+    // resumed once more, nothing is run again: every case's summary is reused as it is
+    let before = std::fs::read_to_string(out.join("c0").join("summary.json")).unwrap();
+    let o = study_cmd(&study, &out, &["--resume"]).output().unwrap();
+    assert!(o.status.success());
+    let after = std::fs::read_to_string(out.join("c0").join("summary.json")).unwrap();
+    assert_eq!(before, after, "reused, not rerun");
+    // a changed input is run again
+    let text = std::fs::read_to_string(&study).unwrap();
+    std::fs::write(&study, text.replace("speed_kmh = 100", "speed_kmh = 110")).unwrap();
+    let o = study_cmd(&study, &out, &["--resume"]).output().unwrap();
+    assert!(o.status.success());
+    let rerun = read_json(&out.join("c0").join("summary.json"));
+    assert_eq!(rerun["speed_kmh"].as_f64(), Some(110.0));
+}
+
+#[test]
+fn two_shards_finishing_together_join_exactly_once() {
+    let dir = scratch("race");
+    let study = small_study(&dir, 2);
+    for round in 0..3 {
+        let out = dir.join(format!("out{round}"));
+        let a = study_cmd(&study, &out, &["--shard", "1/2"])
+            .spawn()
+            .unwrap();
+        let b = study_cmd(&study, &out, &["--shard", "2/2"])
+            .spawn()
+            .unwrap();
+        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+        assert!(a.status.success() && b.status.success());
+        let said =
+            |o: &std::process::Output| String::from_utf8_lossy(&o.stdout).contains("joined into");
+        let joins = usize::from(said(&a)) + usize::from(said(&b));
+        assert_eq!(joins, 1, "round {round}: joined {joins} times");
+        let s = read_json(&out.join("study.json"));
+        assert_eq!(s["cases"].as_array().map(Vec::len), Some(2));
+    }
+}
