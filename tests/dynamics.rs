@@ -428,8 +428,10 @@ fn two_axle_wagon_and_locomotive_stand_in_equilibrium() {
 }
 
 #[test]
-fn an_unstable_run_stops_with_time_place_and_body() {
-    // primary springs far too stiff for the step: ω·dt ≫ 2, explicit integration diverges
+fn a_step_too_long_for_the_springs_stops_at_once_naming_them() {
+    // primary springs far too stiff for the step: ω·dt ≫ 2, explicit integration would
+    // diverge; the first step's check stops it, naming the element and a step that would do
+    // (a run that goes unstable later: tests/numerical_faults.rs)
     let mut model = coach();
     for s in &mut model.suspensions {
         if s.name.starts_with("primary") {
@@ -437,37 +439,36 @@ fn an_unstable_run_stops_with_time_place_and_body() {
         }
     }
     let mut world = RailWorld::new(Level, 1e-3).unwrap();
-    let h = world
+    world
         .add_vehicle(
             &model,
             VehiclePlacement::at_m(100.0).speed_kmh(100.0).prescribed(),
         )
         .unwrap();
-    {
-        let b = world.rail.vehicle(h).unwrap().body("bogie_front").unwrap();
-        let rb = &mut world.physics.bodies[b];
-        let t = rb.translation();
-        rb.set_translation(t + Vector::new(0.0, 0.0, 1e-4), false);
-    }
-    let err = world.run_until(5.0, |_| {}).expect_err("must go unstable");
+    let err = world.run_until(5.0, |_| {}).expect_err("must stop");
     let msg = err.to_string();
     println!("{msg}");
-    let SimError::Unstable {
-        time_s,
-        x_m,
-        body,
+    let SimError::StepTooLong {
         what,
+        omega_rad_s,
+        dt_s,
+        limit_s,
         ..
     } = &err
     else {
         panic!("{msg}")
     };
-    assert!(*time_s > 0.0 && *time_s < 1.0, "{msg}");
-    assert!(*x_m > 100.0, "{msg}");
-    assert!(model.body_index(body).is_some(), "{msg}");
+    assert!(what.contains("`primary_"), "the element is named: {msg}");
+    // ω² = k (1/m_bogie + 1/m_wheelset) for the primary spring's z axis
+    let mass = |n: &str| model.bodies[model.body_index(n).unwrap()].mass_kg;
+    let omega = (1e12 * (1.0 / mass("bogie_front") + 1.0 / mass("wheelset_1"))).sqrt();
     assert!(
-        what.contains("`primary_"),
-        "the element that blew up is named: {msg}"
+        (omega_rad_s / omega - 1.0).abs() < 1e-9,
+        "{omega_rad_s} vs {omega}"
     );
-    assert!(msg.contains("t = ") && msg.contains("x = "), "{msg}");
+    assert!(
+        *dt_s == 1e-3 && (limit_s - 2.0 / omega).abs() < 1e-12,
+        "{msg}"
+    );
+    assert!(msg.contains("t = "), "{msg}");
 }

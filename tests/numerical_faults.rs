@@ -194,18 +194,16 @@ fn stops_named(dir: &Path, vehicle: &str, body: &str) -> (String, serde_json::Va
     (err, outputs_valid(&out))
 }
 
-#[test]
-fn an_extreme_stiffness_ratio_stops_named_with_valid_outputs() {
-    // primary springs 1e13 N/m on 1.85 t wheelsets: ω dt ≈ 18 at 250 µs, far beyond the
-    // explicit step's stability limit of 2
-    let d = scratch("stiff");
+/// Runs the coach with its URDF text edited (`from` → `to`, every occurrence) on a short
+/// scenario: (success, stderr, output directory).
+fn run_edited_coach(name: &str, from: &str, to: &str) -> (bool, String, PathBuf) {
+    let d = scratch(name);
     let urdf = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
-    let stiff = regex_free_replace(&urdf, "kz=\"1.48e5\"", "kz=\"1e13\"");
-    std::fs::write(d.join("stiff.urdf"), stiff).unwrap();
-    let v = d.join("stiff.urdf").display().to_string();
-    let body = "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2.5e-4\n";
+    assert!(urdf.contains(from), "{from}");
+    std::fs::write(d.join("edited.urdf"), urdf.replace(from, to)).unwrap();
     let f = format!(
-        "name = \"fault\"\nvehicle = \"{v}\"\ntrack = \"{}\"\nrails = \"rigid\"\nstart_m = 50.0\n{body}",
+        "name = \"fault\"\nvehicle = \"{}\"\ntrack = \"{}\"\nrails = \"rigid\"\nstart_m = 50.0\nspeed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2.5e-4\n",
+        d.join("edited.urdf").display(),
         repo("tracks/straight.toml").display()
     );
     std::fs::write(d.join("fault.toml"), f).unwrap();
@@ -216,27 +214,82 @@ fn an_extreme_stiffness_ratio_stops_named_with_valid_outputs() {
         "--out",
         &out.display().to_string(),
     ]);
-    assert!(!ok && err.contains("unstable at t ="), "{err}");
-    let v = outputs_valid(&out);
-    assert!(v["stopped"].as_str().unwrap().contains("unstable at t ="));
-}
-
-fn regex_free_replace(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "{from}");
-    text.replace(from, to)
+    (ok, err, out)
 }
 
 #[test]
-fn a_time_step_at_the_upper_limit_stops_named_with_valid_outputs() {
-    // 2 ms, the largest dt_s a scenario accepts: the Hertz contact (≈ 1.4e3 rad/s on a
-    // wheelset) is beyond the explicit step's limit, and the run stops, saying when
+fn an_extreme_stiffness_ratio_is_stopped_at_the_first_step_naming_the_element() {
+    // secondary springs 1e13 N/m on 3.1 t bogies: ω dt ≈ 15 at 250 µs, far beyond the
+    // explicit step's stability limit of 2
+    let (ok, err, out) = run_edited_coach("stiff", "kz=\"1.48e5\"", "kz=\"1e13\"");
+    println!("{err}");
+    assert!(!ok, "must stop");
+    for needle in [
+        "too long",
+        "suspension element `secondary_",
+        "ω·dt",
+        "use dt_s below",
+    ] {
+        assert!(err.contains(needle), "`{needle}` missing: {err}");
+    }
+    // nothing was simulated, so nothing is written
+    assert!(!out.join("summary.json").exists());
+}
+
+#[test]
+fn an_extreme_mass_ratio_simulates_or_stops_named_with_valid_outputs() {
+    // a carbody of 32 000 t on the coach's bogies (750 times its mass): 39 MN per wheel
+    let (ok, err, out) = run_edited_coach(
+        "heavy",
+        "<mass value=\"42400\"/>",
+        "<mass value=\"3.2e7\"/>",
+    );
+    println!("{err}");
+    if !ok {
+        assert!(err.contains("at t ="), "a named error saying when: {err}");
+    }
+    if out.join("summary.json").exists() {
+        let v = outputs_valid(&out);
+        assert_eq!(v["stopped"].is_string(), !ok);
+    }
+}
+
+#[test]
+fn a_runaway_load_stops_as_unstable_with_the_outputs_up_to_it() {
+    // 300 MN lifting the carbody from 50 ms: it flies off, and the monitor stops the run
+    let d = scratch("runaway");
+    let (err, v) = stops_named(
+        &d,
+        "urdf/coach.urdf",
+        "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2.5e-4\n[[loads]]\nbody = \"carbody\"\nforce_n = [0.0, 0.0, 3e8]\nfrom_s = 0.05\n",
+    );
+    assert!(err.contains("unstable at t ="), "{err}");
+    assert!(v["stopped"].as_str().unwrap().contains("unstable at t ="));
+    assert!(v["simulated_s"].as_f64().unwrap() > 0.05);
+}
+
+#[test]
+fn a_time_step_at_the_upper_limit_is_stopped_at_the_first_step_naming_the_contact() {
+    // 2 ms, the largest dt_s a scenario accepts: the wheelset on its Hertz contact
+    // (ω ≈ 1.7e3 rad/s) is beyond the explicit step's limit
     let d = scratch("dt");
-    let (err, _) = stops_named(
+    let f = scenario(
         &d,
         "urdf/coach.urdf",
         "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2e-3\n",
     );
+    let out = d.join("out");
+    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
     println!("{err}");
+    assert!(!ok);
+    for needle in [
+        "too long",
+        "wheel–rail contact of `wheelset_1`",
+        "use dt_s below",
+    ] {
+        assert!(err.contains(needle), "`{needle}` missing: {err}");
+    }
+    assert!(!out.join("summary.json").exists());
 }
 
 #[test]

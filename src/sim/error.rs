@@ -38,6 +38,21 @@ pub enum SimError {
     /// run stops here; what was recorded up to now is valid.
     #[error("{0}")]
     Derailed(Box<Derailed>),
+    /// The time step is beyond the explicit step's stability limit for one of the vehicle's
+    /// couplings (see [`step_limit`](super::step_limit)).
+    #[error("time step {dt_s:e} s too long at t = {dt_s:e} s for {what} of vehicle `{vehicle}`: ω = {omega_rad_s:.0} rad/s, ω·dt = {:.2} > 2, the explicit step's stability limit; use dt_s below {limit_s:.2e} s", omega_rad_s * dt_s)]
+    StepTooLong {
+        /// Vehicle name.
+        vehicle: String,
+        /// The coupling: a suspension element's axis or a wheelset's contact.
+        what: String,
+        /// Its angular frequency \[rad/s\].
+        omega_rad_s: f64,
+        /// The time step \[s\].
+        dt_s: f64,
+        /// The longest stable step for it \[s\].
+        limit_s: f64,
+    },
     /// The nonlinear static solve did not converge.
     #[error("vehicle `{vehicle}`: no static equilibrium found: the residual is still {residual_n:.3e} N after {iterations} Newton iterations (a load beyond what the suspension can carry, or a body held by nothing?)")]
     NoStaticEquilibrium {

@@ -41,6 +41,7 @@ pub mod monitor;
 pub mod placement;
 pub mod spawn;
 pub mod statics;
+pub mod step_limit;
 pub mod system;
 pub mod vehicle;
 pub mod wheelset;

@@ -30,6 +30,9 @@ impl RailSystem {
             update_station(veh, &self.track, bodies, t);
         }
         self.check_flexible_window()?;
+        if self.steps == 1 {
+            self.check_step_limit(bodies, dt_s)?;
+        }
         self.check_derailment(dt_s)?;
         let drift_check = self.steps % DRIFT_CHECK_EVERY == 0;
         for veh in &self.vehicles {
