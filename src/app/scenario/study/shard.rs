@@ -72,26 +72,7 @@ fn merge_with(
         problem: format!("not a shard result: {e}"),
         value: String::new(),
     };
-    let entries = std::fs::read_dir(out_dir).map_err(|source| ScenarioError::Io {
-        file: out_dir.display().to_string(),
-        source,
-    })?;
-    let mut shards: Vec<(Shard, PathBuf)> = Vec::new();
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = name
-            .strip_prefix("study_shard_")
-            .and_then(|r| r.strip_suffix(".json"))
-        else {
-            continue;
-        };
-        let Some((i, n)) = rest.split_once("_of_") else {
-            continue;
-        };
-        if let (Ok(index), Ok(count)) = (i.parse(), n.parse()) {
-            shards.push((Shard { index, count }, e.path()));
-        }
-    }
+    let shards = shard_files(out_dir)?;
     let Some(count) = shards.iter().map(|s| s.0.count).max() else {
         return Ok(None);
     };
@@ -117,22 +98,8 @@ fn merge_with(
         }
         parts.push(r);
     }
-    if once {
-        let claim = out_dir.join(format!(".study_merge_{fingerprint:016x}.claim"));
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&claim)
-        {
-            Ok(_) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => return Ok(None),
-            Err(source) => {
-                return Err(ScenarioError::Io {
-                    file: claim.display().to_string(),
-                    source,
-                })
-            }
-        }
+    if once && !claim(out_dir, fingerprint)? {
+        return Ok(None);
     }
     let mut joined = StudyResult {
         study: parts[0].study.clone(),
@@ -149,6 +116,49 @@ fn merge_with(
     joined.cases.sort_by_key(|c| c.index);
     write_study(out_dir, &joined, "study.json")?;
     Ok(Some(joined))
+}
+
+/// The shard result files in `out_dir`: `study_shard_I_of_N.json`.
+fn shard_files(out_dir: &Path) -> Result<Vec<(Shard, PathBuf)>, ScenarioError> {
+    let entries = std::fs::read_dir(out_dir).map_err(|source| ScenarioError::Io {
+        file: out_dir.display().to_string(),
+        source,
+    })?;
+    let mut shards: Vec<(Shard, PathBuf)> = Vec::new();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name
+            .strip_prefix("study_shard_")
+            .and_then(|r| r.strip_suffix(".json"))
+        else {
+            continue;
+        };
+        let Some((i, n)) = rest.split_once("_of_") else {
+            continue;
+        };
+        if let (Ok(index), Ok(count)) = (i.parse(), n.parse()) {
+            shards.push((Shard { index, count }, e.path()));
+        }
+    }
+    Ok(shards)
+}
+
+/// Claims the join of the shard files with `fingerprint` in `out_dir` (a claim file created
+/// exclusively); false when another process claimed it first.
+fn claim(out_dir: &Path, fingerprint: u64) -> Result<bool, ScenarioError> {
+    let claim = out_dir.join(format!(".study_merge_{fingerprint:016x}.claim"));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&claim)
+    {
+        Ok(_) => Ok(true),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
+        Err(source) => Err(ScenarioError::Io {
+            file: claim.display().to_string(),
+            source,
+        }),
+    }
 }
 
 /// Writes a study's (or a shard's) result as `name` in `out_dir`, atomically.
