@@ -274,35 +274,20 @@ pub fn apply_all(seed: &[u8], muts: &[Mutation]) -> Vec<u8> {
 #[test]
 fn mutations_do_what_they_say() {
     let t = b"a = 1\nb = 2.5\n";
-    assert_eq!(
-        apply(t, &Mutation::Truncate { at: 6.0 / 14.0 }),
-        b"a = 1\n".to_vec()
-    );
-    assert_eq!(
-        apply(t, &Mutation::SwapLines { a: 0.0, b: 0.99 }),
-        b"b = 2.5\na = 1\n".to_vec()
-    );
-    assert_eq!(
-        apply(t, &Mutation::Extreme { nth: 1, value: 0 }),
-        b"a = 1\nb = NaN\n".to_vec()
-    );
-    assert_eq!(
-        apply(
-            t,
-            &Mutation::Duplicate {
-                at: 0.0,
-                lines: 1,
-                times: 2
-            }
-        ),
-        b"a = 1\na = 1\na = 1\nb = 2.5\n".to_vec()
-    );
-    assert_eq!(
-        apply(t, &Mutation::Delete { at: 0.0, lines: 1 }),
-        b"b = 2.5\n".to_vec()
-    );
-    assert_eq!(
-        apply(t, &Mutation::SwapWords { a: 0.0, b: 0.99 }),
-        b"b = 1\na = 2.5\n".to_vec()
-    );
+    let dup = Mutation::Duplicate {
+        at: 0.0,
+        lines: 1,
+        times: 2,
+    };
+    let cases: [(Mutation, &[u8]); 6] = [
+        (Mutation::Truncate { at: 6.0 / 14.0 }, b"a = 1\n"),
+        (Mutation::SwapLines { a: 0.0, b: 0.99 }, b"b = 2.5\na = 1\n"),
+        (Mutation::Extreme { nth: 1, value: 0 }, b"a = 1\nb = NaN\n"),
+        (dup, b"a = 1\na = 1\na = 1\nb = 2.5\n"),
+        (Mutation::Delete { at: 0.0, lines: 1 }, b"b = 2.5\n"),
+        (Mutation::SwapWords { a: 0.0, b: 0.99 }, b"b = 1\na = 2.5\n"),
+    ];
+    for (m, want) in cases {
+        assert_eq!(apply(t, &m), want.to_vec(), "{m:?}");
+    }
 }
