@@ -66,6 +66,9 @@ pub mod vehicle;
 #[cfg(feature = "cli")]
 pub mod app;
 
+/// The crate's version (its Cargo.toml's).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// Standard gravitational acceleration used throughout [m/s²].
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;
 

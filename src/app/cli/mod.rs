@@ -54,7 +54,7 @@ mod vehicle;
 pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
 pub use climb::{ClimbArgs, ClimbOutput};
 pub use contact::{ContactOutput, PatchOutput, WheelOutput};
-pub use pressure::{PressureOutput, PressurePatchOutput, PressureWheelOutput};
+pub use pressure::{PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput};
 pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
 pub use statics::{BodyOutput, ElementOutput, StaticsOutput};
 pub use vehicle::{Coordinates, ModesOutput};
@@ -313,6 +313,33 @@ pub fn run(cli: Cli) -> i32 {
             eprintln!("rapier-rail: error: {e}");
             1
         }
+    }
+}
+
+/// What `rapier-rail ARGS…` prints on success (`argv[0]` the program name), or its error:
+/// the command line without a process, for embedding (the Python bindings call `contact`,
+/// `pressure`, `conicity` and `modes` with `--json` through it, so that their results are the
+/// command line's to the bit).
+pub fn output_of<I, T>(argv: I) -> CliResult
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    execute(Cli::try_parse_from(argv)?)
+}
+
+/// The pressure grids of `rapier-rail pressure ARGS…` (`argv` as for [`output_of`]): per
+/// wheel, left first, each patch's grid.
+pub fn pressure_grids_of<I, T>(
+    argv: I,
+) -> Result<Vec<Vec<PressureGrid>>, Box<dyn std::error::Error>>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    match Cli::try_parse_from(argv)?.command {
+        Some(Command::Pressure { args, grid, .. }) => pressure::pressure_grids(&args, grid),
+        _ => Err("not a pressure command line".into()),
     }
 }
 

@@ -86,6 +86,64 @@ pub struct PressureOutput {
     pub wheels: Vec<PressureWheelOutput>,
 }
 
+/// One patch's pressure on its grid (the half-space solution's, in the patch's tangent plane:
+/// x rolling, y lateral across the patch).
+#[derive(Clone, Debug)]
+pub struct PressureGrid {
+    /// Element centres along x \[m\] (`nx`).
+    pub x_m: Vec<f64>,
+    /// Element centres along y \[m\] (`ny`).
+    pub y_m: Vec<f64>,
+    /// Pressure, row-major `[ix * ny + iy]` \[Pa\].
+    pub pressure_pa: Vec<f64>,
+}
+
+/// The pressure grids of every patch of [`pressure`]'s solve: per wheel (left first).
+pub fn pressure_grids(
+    args: &ContactArgs,
+    grid: f64,
+) -> Result<Vec<Vec<PressureGrid>>, Box<dyn std::error::Error>> {
+    check_grid(grid)?;
+    let (ws, c) = args.solve(Patches::Points)?;
+    let pose = WheelsetPose::from_shift(args.shift, c.z_m, c.roll_rad, args.yaw);
+    let mut wheels = Vec::new();
+    for (k, side) in Side::BOTH.into_iter().enumerate() {
+        let solved = solve_wheel(
+            &ws.wheel(side),
+            &ws.rail(side),
+            &pose,
+            &c.patches[k],
+            ws.model.e_star_pa(),
+            grid,
+            &PressureOptions::default(),
+        )?;
+        wheels.push(
+            solved
+                .iter()
+                .map(|s| {
+                    let g = &s.solution.grid;
+                    PressureGrid {
+                        x_m: (0..g.nx).map(|i| g.centre(i, 0).0).collect(),
+                        y_m: (0..g.ny).map(|i| g.centre(0, i).1).collect(),
+                        pressure_pa: s.solution.pressure_pa.clone(),
+                    }
+                })
+                .collect(),
+        );
+    }
+    Ok(wheels)
+}
+
+fn check_grid(grid: f64) -> Result<(), String> {
+    if grid.is_finite() && (2e-5..=2e-3).contains(&grid) {
+        Ok(())
+    } else {
+        Err(format!(
+            "invalid --grid {grid}: give the element size in metres, 2e-5 … 2e-3"
+        ))
+    }
+}
+
 /// `rapier-rail pressure`: every patch of `contact` on elastic half-spaces; with `subsurface`
 /// (the body's steel) each patch's stresses below, plasticity and fatigue too.
 pub fn pressure(
@@ -95,11 +153,7 @@ pub fn pressure(
     subsurface: Option<&Steel>,
     format: Format,
 ) -> CliResult {
-    if !(grid.is_finite() && (2e-5..=2e-3).contains(&grid)) {
-        return Err(
-            format!("invalid --grid {grid}: give the element size in metres, 2e-5 … 2e-3").into(),
-        );
-    }
+    check_grid(grid)?;
     // the Hertz patches the half-space solution is compared with are the classic ones: one
     // point per minimum of the gap, with the curvatures there
     let (ws, c) = args.solve(Patches::Points)?;

@@ -1,0 +1,38 @@
+import os
+from typing import Any, Callable, Dict, List, Optional
+
+import numpy as np
+
+__version__: str
+
+def contact(
+    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
+    rail: str = "60E1", rail_inclination: float = 40, gauge_m: float = 1.435,
+    flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
+    poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
+) -> Dict[str, Any]: ...
+def pressure(
+    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
+    rail: str = "60E1", rail_inclination: float = 40, gauge_m: float = 1.435,
+    flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
+    poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
+    grid_m: float = 2e-4,
+) -> Dict[str, Any]: ...
+def conicity(
+    *, wheel: str = "S1002", rail: str = "60E1", rail_inclination: float = 40,
+    gauge_m: float = 1.435, flange_back_m: float = 1.360, radius_m: float = 0.46,
+) -> Dict[str, np.ndarray]: ...
+def modes(urdf_path: os.PathLike[str] | str, vertical: bool = False) -> List[Dict[str, Any]]: ...
+
+class Simulation:
+    summary: Dict[str, Any]
+    wheels: Dict[str, Any]
+    def __init__(self, summary: Dict[str, Any], wheels: Dict[str, Any]) -> None: ...
+    def to_pandas(self) -> Any: ...
+
+def simulate(
+    scenario_path: os.PathLike[str] | str,
+    speed_kmh: Optional[float] = None,
+    out_dir: os.PathLike[str] | str | None = None,
+    progress: Optional[Callable[[float, float], None]] = None,
+) -> Simulation: ...

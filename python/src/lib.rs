@@ -1,0 +1,165 @@
+//! The Python module `rapier_rail._rapier_rail`: the command line's JSON results, the
+//! half-space pressure grids and whole simulations, for the pure-Python API in
+//! `rapier_rail/__init__.py` (which builds the arguments and the result objects).
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+
+use rapier_rail::app::cli::{output_of, pressure_grids_of};
+use rapier_rail::app::scenario::{Progress, Scenario, ScenarioError};
+
+/// What `rapier-rail ARGV…` prints (JSON with `--json`), computed without a process and
+/// without the GIL; a bad argument or input raises ValueError with the command line's message.
+#[pyfunction]
+fn cli_output(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
+    py.allow_threads(|| {
+        let mut full = vec!["rapier-rail".to_string()];
+        full.extend(argv);
+        output_of(full).map_err(|e| e.to_string())
+    })
+    .map_err(PyValueError::new_err)
+}
+
+/// The pressure grids of `rapier-rail pressure ARGV…`: per wheel (left, right) a list of
+/// patches, each `(x_m, y_m, pressure_pa)` with `pressure_pa[ix, iy]`.
+#[pyfunction]
+fn pressure_grids(py: Python<'_>, argv: Vec<String>) -> PyResult<Py<PyList>> {
+    let grids = py
+        .allow_threads(|| {
+            let mut full = vec!["rapier-rail".to_string(), "pressure".to_string()];
+            full.extend(argv);
+            pressure_grids_of(full).map_err(|e| e.to_string())
+        })
+        .map_err(PyValueError::new_err)?;
+    let wheels = PyList::empty(py);
+    for wheel in grids {
+        let patches = PyList::empty(py);
+        for g in wheel {
+            let (nx, ny) = (g.x_m.len(), g.y_m.len());
+            let p = Array2::from_shape_vec((nx, ny), g.pressure_pa)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            let x = PyArray1::from_vec(py, g.x_m);
+            let y = PyArray1::from_vec(py, g.y_m);
+            patches.append((x, y, p.into_pyarray(py)))?;
+        }
+        wheels.append(patches)?;
+    }
+    Ok(wheels.unbind())
+}
+
+/// A unique scratch directory for a run without `out_dir`.
+fn scratch_dir() -> PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    std::env::temp_dir().join(format!(
+        "rapier-rail-py-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+/// A scenario error as Python's: a simulation's (a `SimError`) as RuntimeError, the rest
+/// (bad input) as ValueError.
+fn py_error(e: ScenarioError) -> PyErr {
+    match e {
+        ScenarioError::Sim { .. } => PyRuntimeError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// The columns of `wheels.csv`: numbers as float arrays, the rest (names, sides) as lists.
+fn read_columns(py: Python<'_>, file: &Path) -> PyResult<Vec<(String, PyObject)>> {
+    let mut r = csv::Reader::from_path(file)
+        .map_err(|e| PyRuntimeError::new_err(format!("{}: {e}", file.display())))?;
+    let names: Vec<String> = r
+        .headers()
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut cols: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+    for rec in r.records() {
+        let rec = rec.map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        for (c, v) in cols.iter_mut().zip(rec.iter()) {
+            c.push(v.to_string());
+        }
+    }
+    let mut out = Vec::with_capacity(names.len());
+    for (name, col) in names.into_iter().zip(cols) {
+        let nums: Option<Vec<f64>> = col.iter().map(|v| v.parse().ok()).collect();
+        let obj: PyObject = match nums {
+            Some(v) => PyArray1::from_vec(py, v).into_any().unbind(),
+            None => PyList::new(py, col)?.into_any().unbind(),
+        };
+        out.push((name, obj));
+    }
+    Ok(out)
+}
+
+/// Runs a scenario file (the GIL released while it runs; `progress(distance_m,
+/// realtime_factor)` called every few hundred steps with the GIL taken back); returns the
+/// summary.json text and the wheels.csv columns. Results stay in `out_dir` if given.
+#[pyfunction]
+#[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None))]
+fn simulate(
+    py: Python<'_>,
+    scenario_path: PathBuf,
+    speed_kmh: Option<f64>,
+    out_dir: Option<PathBuf>,
+    progress: Option<PyObject>,
+) -> PyResult<(String, Vec<(String, PyObject)>)> {
+    let mut sc = Scenario::from_file(&scenario_path).map_err(py_error)?;
+    if let Some(v) = speed_kmh {
+        sc = sc.with_speed_kmh(v).map_err(py_error)?;
+    }
+    let keep = out_dir.is_some();
+    let dir = out_dir.unwrap_or_else(scratch_dir);
+    let failed: Mutex<Option<PyErr>> = Mutex::new(None);
+    let ran = py.allow_threads(|| {
+        sc.run(&dir, |p: Progress| {
+            if let Some(cb) = &progress {
+                Python::with_gil(|py| {
+                    if let Err(e) = cb.call1(py, (p.distance_m, p.realtime_factor)) {
+                        if let Ok(mut f) = failed.lock() {
+                            f.get_or_insert(e);
+                        }
+                    }
+                });
+            }
+        })
+    });
+    let result = ran.map_err(py_error).and_then(|_| {
+        if let Some(e) = failed.lock().ok().and_then(|mut f| f.take()) {
+            return Err(e);
+        }
+        let summary = std::fs::read_to_string(dir.join("summary.json"))
+            .map_err(|e| PyRuntimeError::new_err(format!("summary.json: {e}")))?;
+        Ok((summary, read_columns(py, &dir.join("wheels.csv"))?))
+    });
+    if !keep {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    result
+}
+
+/// The library's version.
+#[pyfunction]
+fn version() -> &'static str {
+    rapier_rail::VERSION
+}
+
+/// The compiled part of `rapier_rail`.
+#[pymodule]
+fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(cli_output, m)?)?;
+    m.add_function(wrap_pyfunction!(pressure_grids, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,142 @@
+"""The Python API against the command line (the same JSON, to the bit where the code path is
+the same), its errors, a whole simulation and two of them in parallel threads."""
+
+import json
+import os
+import pathlib
+import subprocess
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import rapier_rail as rr
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+BIN = pathlib.Path(os.environ.get("RAPIER_RAIL_BIN", REPO / "target" / "release" / "rapier-rail"))
+needs_bin = pytest.mark.skipif(not BIN.exists(), reason=f"{BIN} not built (cargo build --release)")
+
+
+def cli(*args):
+    out = subprocess.run([str(BIN), *args], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def untimed(pressure_json):
+    for w in pressure_json["wheels"]:
+        for p in w["patches"]:
+            p.pop("solve_time_s", None)
+            for k in ("pressure_pa", "x_m", "y_m"):
+                p.pop(k, None)
+    return pressure_json
+
+
+def test_version():
+    assert rr.__version__.count(".") == 2
+
+
+@needs_bin
+def test_contact_equals_the_command_line_to_the_bit():
+    py = rr.contact(68_670.0, shift_m=0.004, yaw_rad=0.002, friction=0.35)
+    sh = cli("contact", "--load", "68670.0", "--shift", "0.004", "--yaw", "0.002",
+             "--friction", "0.35", "--json")
+    assert py == sh
+    zones = rr.contact(12_000.0, shift_m=0.003, zones=True)
+    assert zones == cli("contact", "--load", "12000", "--shift", "0.003", "--zones", "--json")
+
+
+@needs_bin
+def test_pressure_equals_the_command_line_and_carries_its_grid():
+    py = rr.pressure(12_000.0, shift_m=0.003, grid_m=2.5e-4)
+    patch = py["wheels"][0]["patches"][0]
+    p, x, y = patch["pressure_pa"], patch["x_m"], patch["y_m"]
+    assert p.shape == (x.size, y.size)
+    assert p.max() == patch["p_max_pa"]
+    # the load is the pressure's integral over the elements
+    area = (x[1] - x[0]) * (y[1] - y[0])
+    assert abs(p.sum() * area / patch["normal_force_n"] - 1.0) < 1e-9
+    sh = cli("pressure", "--load", "12000", "--shift", "0.003", "--grid", "0.00025", "--json")
+    assert untimed(py) == untimed(sh)
+
+
+@needs_bin
+def test_conicity_and_modes_equal_the_command_line():
+    c = rr.conicity(wheel="CONE1:20", rail_inclination=0)
+    sh = cli("conicity", "--wheel", "CONE1:20", "--rail-inclination", "0", "--json")
+    assert isinstance(c["conicity"], np.ndarray)
+    assert c["amplitude_m"].tolist() == sh["amplitude_m"]
+    assert c["conicity"].tolist() == sh["conicity"]
+    urdf = REPO / "urdf" / "coach.urdf"
+    assert rr.modes(urdf) == cli("modes", str(urdf), "--json")["modes"]
+    vertical = rr.modes(urdf, vertical=True)
+    assert vertical == cli("modes", str(urdf), "--vertical", "--json")["modes"]
+    assert {"frequency_hz", "damping_ratio", "label"} <= set(vertical[0])
+
+
+def test_a_bad_urdf_raises_value_error_naming_the_line(tmp_path):
+    text = (REPO / "urdf" / "coach.urdf").read_text()
+    lines = text.splitlines()
+    i = next(k for k, l in enumerate(lines) if '<mass value="42400"/>' in l)
+    lines[i] = lines[i].replace("42400", "-5")
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("\n".join(lines))
+    with pytest.raises(ValueError) as e:
+        rr.modes(bad)
+    assert f"bad.urdf:{i + 1}" in str(e.value) and "-5" in str(e.value)
+
+
+def scenario(tmp_path, body, name="s"):
+    text = (
+        f'name = "{name}"\nvehicle = "{REPO / "urdf" / "coach.urdf"}"\n'
+        f'track = "{REPO / "tracks" / "straight.toml"}"\nrails = "rigid"\nstart_m = 50.0\n{body}'
+    )
+    p = tmp_path / f"{name}.toml"
+    p.write_text(text)
+    return p
+
+
+def test_simulate_the_rigid_straight_run_gives_the_static_loads(tmp_path):
+    calls = []
+    out = tmp_path / "out"
+    s = rr.simulate(REPO / "tracks" / "scenarios" / "straight_rigid.toml", speed_kmh=160.0,
+                    out_dir=out, progress=lambda d, rt: calls.append((d, rt)))
+    assert s.summary["speed_kmh"] == 160.0
+    for w in s.summary["wheels"]:
+        assert abs(w["normal_force_n"]["mean"] / 68_670.0 - 1.0) < 2e-3
+    n = s.wheels["normal_force_n"]
+    assert isinstance(n, np.ndarray) and n.size == len(s.wheels["wheel"])
+    assert abs(n.mean() / 68_670.0 - 1.0) < 2e-3
+    assert calls and calls[-1][0] > 0.0
+    # the files are the ones written
+    assert json.loads((out / "summary.json").read_text())["wheels"] == s.summary["wheels"]
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        return
+    assert len(s.to_pandas()) == n.size
+
+
+def test_a_failing_simulation_raises_runtime_error_and_writes_nothing_unasked(tmp_path):
+    f = scenario(tmp_path, "speed_kmh = 100.0\ndistance_m = 20.0\ndt_s = 2e-3\n")
+    with pytest.raises(RuntimeError) as e:
+        rr.simulate(f)
+    assert "too long" in str(e.value)
+    with pytest.raises(ValueError):
+        rr.simulate(f, speed_kmh=1e6)
+
+
+def test_two_simulations_run_concurrently_in_threads(tmp_path):
+    f = scenario(tmp_path, "speed_kmh = 200.0\ndistance_m = 250.0\n[output]\nplots = false\n")
+    rr.simulate(f)  # warm: the first run builds the tables the others share
+    t = time.perf_counter()
+    one = rr.simulate(f)
+    single = time.perf_counter() - t
+    t = time.perf_counter()
+    with ThreadPoolExecutor(2) as ex:
+        both = list(ex.map(lambda _: rr.simulate(f), range(2)))
+    pair = time.perf_counter() - t
+    print(f"one run {single:.2f} s, two in threads {pair:.2f} s ({pair / single:.2f}×)")
+    assert pair < 1.6 * single, f"{pair:.2f} s for two against {single:.2f} s for one"
+    for b in both:
+        assert b.summary["wheels"] == one.summary["wheels"]
