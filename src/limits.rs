@@ -21,8 +21,9 @@ pub const MAX_XML_DEPTH: usize = 64;
 /// The most XML nodes (elements, attributes' text, comments) in a URDF file.
 pub const MAX_XML_NODES: u32 = 1_000_000;
 
-/// The most points of a wheel or rail profile file (measured profiles have 100 to 2 000).
-pub const MAX_PROFILE_POINTS: usize = 200_000;
+/// The most points of a wheel or rail profile file (measured profiles have 100 to 2 600;
+/// 130 000 zig-zagging points took 0.5 s to reject).
+pub const MAX_PROFILE_POINTS: usize = 50_000;
 
 /// The widest wheel or rail profile \[m\] (real ones span about 0.15 m; they are tabulated
 /// at 0.05 mm).

@@ -11,8 +11,9 @@ use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, Test
 use super::alloc::peak_of;
 use super::mutate::{apply_all, case};
 
-/// The longest one case may take (release build; the slowest valid input, a turnout track
-/// tabulating its blade sections, takes about 50 ms).
+/// The most CPU time one case may take (release build; the slowest valid input, a turnout
+/// track tabulating its blade sections, takes about 50 ms; the largest profile accepted,
+/// 50 000 points, about 0.2 s).
 pub const CASE_TIME: Duration = Duration::from_secs(3);
 
 /// The most heap one case may hold at once \[bytes\].
@@ -112,13 +113,31 @@ pub fn fuzz(
     total
 }
 
+/// The CPU time this thread has used (Linux: `/proc/thread-self/stat`, 10 ms ticks), so that
+/// a case is timed by its own work, not by what else loads the machine; None elsewhere.
+fn thread_cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // fields after the command's closing parenthesis: state is field 3, utime 14, stime 15
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: u64 = f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?;
+    Some(Duration::from_millis(ticks * 10))
+}
+
 /// One case: bounded in time and memory, an error naming the file.
 fn one_case(file: &Path, parse: &dyn Fn(&Path) -> Result<(), String>) -> Result<(), TestCaseError> {
-    let t = Instant::now();
+    let (t, cpu) = (Instant::now(), thread_cpu_time());
     let (r, peak) = peak_of(|| parse(file));
-    let took = t.elapsed();
-    if took > CASE_TIME {
-        return Err(TestCaseError::fail(format!("took {took:?}")));
+    let wall = t.elapsed();
+    // the case's own CPU time where the system tells it, and a generous wall-clock bound
+    let took = match (cpu, thread_cpu_time()) {
+        (Some(a), Some(b)) => b.saturating_sub(a),
+        _ => wall,
+    };
+    if took > CASE_TIME || wall > 10 * CASE_TIME {
+        return Err(TestCaseError::fail(format!(
+            "took {took:?} of CPU, {wall:?} of wall time"
+        )));
     }
     if peak > CASE_MEMORY {
         return Err(TestCaseError::fail(format!("held {peak} bytes")));
