@@ -117,6 +117,24 @@ def test_simulate_the_rigid_straight_run_gives_the_static_loads(tmp_path):
     assert len(s.to_pandas()) == n.size
 
 
+@needs_bin
+def test_simulate_equals_the_command_line_run(tmp_path):
+    f = scenario(tmp_path, "speed_kmh = 180.0\ndistance_m = 60.0\n[output]\nplots = false\n")
+    py = rr.simulate(f)
+    subprocess.run([str(BIN), "simulate", str(f), "--out", str(tmp_path / "cli")], check=True,
+                   capture_output=True)
+    sh = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    for k in ("realtime_factor", "wall_s"):
+        py.summary.pop(k)
+        sh.pop(k)
+    assert py.summary == sh
+    with open(tmp_path / "cli" / "wheels.csv") as fh:
+        header = fh.readline().strip().split(",")
+        first = fh.readline().strip().split(",")
+    assert list(py.wheels) == header
+    assert py.wheels["normal_force_n"][0] == float(first[header.index("normal_force_n")])
+
+
 def test_a_failing_simulation_raises_runtime_error_and_writes_nothing_unasked(tmp_path):
     f = scenario(tmp_path, "speed_kmh = 100.0\ndistance_m = 20.0\ndt_s = 2e-3\n")
     with pytest.raises(RuntimeError) as e:
