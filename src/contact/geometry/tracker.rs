@@ -22,6 +22,9 @@ pub struct ContactTracker {
     /// `zone::lateral_key`; the rail's height does not move the minima) when the candidates were
     /// last refined or scanned.
     refine_position: Option<(f64, f64, f64)>,
+    /// The wheel's height over the rail (axle centre plus the roll's lift, less the rail's
+    /// height) at the last scan \[m\].
+    scan_height_m: f64,
     /// Number of full scans done (for statistics).
     pub scans: u64,
     /// The zone search's memory (with [`PatchModel::Zones`](super::PatchModel::Zones)).
@@ -51,9 +54,13 @@ impl ContactTracker {
         let here = lateral_key(wheel, rail, pose);
         let (dy, dz) = (here[0], here[1] - rail.height_m);
         let shape = rail.shape_key();
-        // no candidate: the wheel was clear of the rail at the last scan (lifted off); it may
-        // come down vertically, which moves no minimum, so it is scanned until it lands
-        let moved = self.candidates.is_empty()
+        // no candidate: every minimum was more than `candidate_margin_m` clear of the rail at
+        // the last scan (a lifted wheel); coming down, which moves no minimum, it is scanned
+        // again after each half margin of descent, so it lands where it touches
+        let height = pose.centre_m.z + dz;
+        let landing = self.candidates.is_empty()
+            && height < self.scan_height_m - 0.5 * opts.candidate_margin_m;
+        let moved = landing
             || self.scan_position.is_none_or(|(y, z)| {
                 (dy - y).abs() > opts.rescan_shift_m || (dz - z).abs() > opts.rescan_shift_m
             })
@@ -63,6 +70,7 @@ impl ContactTracker {
             self.candidates = cands.iter().map(|c| c.0).collect();
             self.evaluations_since_scan = 0;
             self.scan_position = Some((dy, dz));
+            self.scan_height_m = height;
             self.scan_shape = shape;
             self.refine_position = Some((here[0], here[1], here[2]));
             self.scans += 1;
