@@ -8,10 +8,16 @@ use std::path::Path;
 use super::{Scenario, ScenarioError, COACH_URDF};
 
 /// FNV-1a, 64 bits: stable across builds and platforms (std's hasher is not promised to be).
-struct Fnv(u64);
+pub(crate) struct Fnv(pub(crate) u64);
 
 impl Fnv {
-    fn feed(&mut self, bytes: &[u8]) {
+    /// The empty hash.
+    pub(crate) fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+
+    /// Feeds `bytes`, their length first.
+    pub(crate) fn feed(&mut self, bytes: &[u8]) {
         // the length first, so that the boundaries between the parts count
         for b in (bytes.len() as u64).to_le_bytes().iter().chain(bytes) {
             self.0 ^= u64::from(*b);
@@ -23,7 +29,7 @@ impl Fnv {
 impl Scenario {
     /// The fingerprint of this run's inputs (hex).
     pub fn input_hash(&self) -> Result<String, ScenarioError> {
-        let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+        let mut h = Fnv::new();
         h.feed(concat!("rapier-rail ", env!("CARGO_PKG_VERSION")).as_bytes());
         h.feed(self.name.as_bytes());
         let spec = serde_json::to_string(&self.spec).map_err(|e| ScenarioError::Invalid {

@@ -54,7 +54,7 @@
 //!
 //! Unknown keys and out-of-range values are errors naming the file and line.
 
-mod fingerprint;
+pub(crate) mod fingerprint;
 mod parse;
 pub(crate) use parse::check_speed;
 mod run;

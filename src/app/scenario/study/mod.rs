@@ -196,6 +196,10 @@ fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, Scenario
     let Ok(summary) = serde_json::from_str::<Summary>(&text) else {
         return Ok(None);
     };
+    // a run that stopped (derailed, unstable) is run again: uninterrupted, it fails the study
+    if summary.stopped.is_some() {
+        return Ok(None);
+    }
     let here = scenario.input_hash()?;
     Ok((summary.input_hash.as_deref() == Some(here.as_str())).then_some(summary))
 }

@@ -77,7 +77,7 @@ fn merge_with(
         return Ok(None);
     };
     let mut parts: Vec<StudyResult> = Vec::new();
-    let mut fingerprint = 0xcbf2_9ce4_8422_2325u64;
+    let mut fingerprint = crate::app::scenario::fingerprint::Fnv::new();
     for i in 1..=count {
         let Some((_, p)) = shards.iter().find(|s| s.0.count == count && s.0.index == i) else {
             return Ok(None);
@@ -86,9 +86,7 @@ fn merge_with(
             file: p.display().to_string(),
             source,
         })?;
-        for b in text.bytes() {
-            fingerprint = (fingerprint ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        fingerprint.feed(text.as_bytes());
         let r: StudyResult = serde_json::from_str(&text).map_err(|e| read_err(p, e.to_string()))?;
         if let Some(name) = study_name.filter(|n| *n != r.study) {
             return Err(read_err(
@@ -98,7 +96,7 @@ fn merge_with(
         }
         parts.push(r);
     }
-    if once && !claim(out_dir, fingerprint)? {
+    if once && !claim(out_dir, fingerprint.0)? {
         return Ok(None);
     }
     let mut joined = StudyResult {
