@@ -31,6 +31,13 @@ fn scenario(dir: &Path, vehicle: &str, body: &str) -> String {
     p.display().to_string()
 }
 
+/// Runs `simulate` on scenario file `f` into `dir/out`: (success, stderr, output directory).
+fn simulate_in(dir: &Path, f: &str) -> (bool, String, PathBuf) {
+    let out = dir.join("out");
+    let (ok, _, err) = run_cli(&["simulate", f, "--out", &out.display().to_string()]);
+    (ok, err, out)
+}
+
 /// The dip file at `scale` of its 30 mm, at 350 km/h over 120 m.
 fn dip_body(scale: f64) -> String {
     format!(
@@ -68,8 +75,7 @@ fn stat(w: &serde_json::Value, key: &str, s: &str) -> f64 {
 fn wheels_lift_off_over_a_9_mm_dip_at_350_kmh_and_land() {
     let d = scratch("dip9");
     let f = scenario(&d, "urdf/coach.urdf", &dip_body(0.3));
-    let out = d.join("out");
-    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    let (ok, err, out) = simulate_in(&d, &f);
     assert!(ok, "{err}");
     let v = outputs_valid(&out);
     for w in v["wheels"].as_array().unwrap() {
@@ -101,8 +107,7 @@ fn wheels_lift_off_over_a_9_mm_dip_at_350_kmh_and_land() {
 fn a_30_mm_dip_at_350_kmh_stops_as_a_derailment_with_valid_outputs() {
     let d = scratch("dip30");
     let f = scenario(&d, "urdf/coach.urdf", &dip_body(1.0));
-    let out = d.join("out");
-    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    let (ok, err, out) = simulate_in(&d, &f);
     assert!(!ok, "a 30 mm dip at 350 km/h lifts a wheel past its flange");
     assert!(
         err.contains("derailment at t =") && err.contains("lifted past its flange"),
@@ -187,8 +192,7 @@ fn a_wheelset_dropped_from_5_mm_falls_lands_and_settles() {
 /// valid.
 fn stops_named(dir: &Path, vehicle: &str, body: &str) -> (String, serde_json::Value) {
     let f = scenario(dir, vehicle, body);
-    let out = dir.join("out");
-    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    let (ok, err, out) = simulate_in(dir, &f);
     assert!(!ok, "must stop");
     assert!(err.contains("at t ="), "a named error saying when: {err}");
     (err, outputs_valid(&out))
@@ -200,21 +204,11 @@ fn run_edited_coach(name: &str, from: &str, to: &str) -> (bool, String, PathBuf)
     let d = scratch(name);
     let urdf = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
     assert!(urdf.contains(from), "{from}");
-    std::fs::write(d.join("edited.urdf"), urdf.replace(from, to)).unwrap();
-    let f = format!(
-        "name = \"fault\"\nvehicle = \"{}\"\ntrack = \"{}\"\nrails = \"rigid\"\nstart_m = 50.0\nspeed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2.5e-4\n",
-        d.join("edited.urdf").display(),
-        repo("tracks/straight.toml").display()
-    );
-    std::fs::write(d.join("fault.toml"), f).unwrap();
-    let out = d.join("out");
-    let (ok, _, err) = run_cli(&[
-        "simulate",
-        &d.join("fault.toml").display().to_string(),
-        "--out",
-        &out.display().to_string(),
-    ]);
-    (ok, err, out)
+    let edited = d.join("edited.urdf");
+    std::fs::write(&edited, urdf.replace(from, to)).unwrap();
+    let body = "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2.5e-4\n";
+    let f = scenario(&d, &edited.display().to_string(), body);
+    simulate_in(&d, &f)
 }
 
 #[test]
@@ -278,8 +272,7 @@ fn a_time_step_at_the_upper_limit_is_stopped_at_the_first_step_naming_the_contac
         "urdf/coach.urdf",
         "speed_kmh = 100.0\ndistance_m = 50.0\ndt_s = 2e-3\n",
     );
-    let out = d.join("out");
-    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &out.display().to_string()]);
+    let (ok, err, out) = simulate_in(&d, &f);
     println!("{err}");
     assert!(!ok);
     for needle in [
