@@ -73,33 +73,49 @@ fn py_error(e: ScenarioError) -> PyErr {
     }
 }
 
-/// The columns of `wheels.csv`: numbers as float arrays, the rest (names, sides) as lists.
-fn read_columns(py: Python<'_>, file: &Path) -> PyResult<Vec<(String, PyObject)>> {
-    let mut r = csv::Reader::from_path(file)
-        .map_err(|e| PyRuntimeError::new_err(format!("{}: {e}", file.display())))?;
+/// One column of `wheels.csv`: numbers, or text (names, sides).
+enum Column {
+    Numbers(Vec<f64>),
+    Text(Vec<String>),
+}
+
+/// The columns of `wheels.csv`, read without the GIL (a long run's file is tens of MB).
+fn read_columns(file: &Path) -> Result<Vec<(String, Column)>, String> {
+    let mut r = csv::Reader::from_path(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let names: Vec<String> = r
         .headers()
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+        .map_err(|e| e.to_string())?
         .iter()
         .map(str::to_string)
         .collect();
     let mut cols: Vec<Vec<String>> = vec![Vec::new(); names.len()];
     for rec in r.records() {
-        let rec = rec.map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let rec = rec.map_err(|e| e.to_string())?;
         for (c, v) in cols.iter_mut().zip(rec.iter()) {
             c.push(v.to_string());
         }
     }
-    let mut out = Vec::with_capacity(names.len());
-    for (name, col) in names.into_iter().zip(cols) {
-        let nums: Option<Vec<f64>> = col.iter().map(|v| v.parse().ok()).collect();
-        let obj: PyObject = match nums {
-            Some(v) => PyArray1::from_vec(py, v).into_any().unbind(),
-            None => PyList::new(py, col)?.into_any().unbind(),
-        };
-        out.push((name, obj));
-    }
-    Ok(out)
+    Ok(names
+        .into_iter()
+        .zip(cols)
+        .map(|(name, col)| {
+            let nums: Option<Vec<f64>> = col.iter().map(|v| v.parse().ok()).collect();
+            (name, nums.map_or(Column::Text(col), Column::Numbers))
+        })
+        .collect())
+}
+
+/// The columns as Python objects: numbers as float arrays, text as lists.
+fn to_python(py: Python<'_>, cols: Vec<(String, Column)>) -> PyResult<Vec<(String, PyObject)>> {
+    cols.into_iter()
+        .map(|(name, col)| {
+            let obj: PyObject = match col {
+                Column::Numbers(v) => PyArray1::from_vec(py, v).into_any().unbind(),
+                Column::Text(v) => PyList::new(py, v)?.into_any().unbind(),
+            };
+            Ok((name, obj))
+        })
+        .collect()
 }
 
 /// Runs a scenario file (the GIL released while it runs; `progress(distance_m,
@@ -122,7 +138,7 @@ fn simulate(
     let dir = out_dir.unwrap_or_else(scratch_dir);
     let failed: Mutex<Option<PyErr>> = Mutex::new(None);
     let ran = py.allow_threads(|| {
-        sc.run(&dir, |p: Progress| {
+        let ran = sc.run(&dir, |p: Progress| {
             if let Some(cb) = &progress {
                 Python::with_gil(|py| {
                     if let Err(e) = cb.call1(py, (p.distance_m, p.realtime_factor)) {
@@ -132,20 +148,23 @@ fn simulate(
                     }
                 });
             }
-        })
-    });
-    let result = ran.map_err(py_error).and_then(|_| {
-        if let Some(e) = failed.lock().ok().and_then(|mut f| f.take()) {
-            return Err(e);
+        });
+        let read = || -> Result<(String, Vec<(String, Column)>), String> {
+            let summary = std::fs::read_to_string(dir.join("summary.json"))
+                .map_err(|e| format!("summary.json: {e}"))?;
+            Ok((summary, read_columns(&dir.join("wheels.csv"))?))
+        };
+        let out = ran.map(|_| read());
+        if !keep {
+            let _ = std::fs::remove_dir_all(&dir);
         }
-        let summary = std::fs::read_to_string(dir.join("summary.json"))
-            .map_err(|e| PyRuntimeError::new_err(format!("summary.json: {e}")))?;
-        Ok((summary, read_columns(py, &dir.join("wheels.csv"))?))
+        out
     });
-    if !keep {
-        let _ = std::fs::remove_dir_all(&dir);
+    if let Some(e) = failed.lock().ok().and_then(|mut f| f.take()) {
+        return Err(e);
     }
-    result
+    let (summary, cols) = ran.map_err(py_error)?.map_err(PyRuntimeError::new_err)?;
+    Ok((summary, to_python(py, cols)?))
 }
 
 /// The library's version.

@@ -144,17 +144,46 @@ def test_a_failing_simulation_raises_runtime_error_and_writes_nothing_unasked(tm
         rr.simulate(f, speed_kmh=1e6)
 
 
-def test_two_simulations_run_concurrently_in_threads(tmp_path):
-    f = scenario(tmp_path, "speed_kmh = 200.0\ndistance_m = 250.0\n[output]\nplots = false\n")
+def test_simulate_releases_the_gil(tmp_path):
+    # Deterministic: while a simulation runs in a thread, this thread keeps
+    # running Python. Were the GIL held for the whole call, the main loop
+    # would stall from the simulation's start to its end.
+    f = scenario(tmp_path, "speed_kmh = 200.0\ndistance_m = 150.0\n[output]\nplots = false\n")
     rr.simulate(f)  # warm: the first run builds the tables the others share
-    t = time.perf_counter()
-    one = rr.simulate(f)
-    single = time.perf_counter() - t
-    t = time.perf_counter()
-    with ThreadPoolExecutor(2) as ex:
-        both = list(ex.map(lambda _: rr.simulate(f), range(2)))
-    pair = time.perf_counter() - t
-    print(f"one run {single:.2f} s, two in threads {pair:.2f} s ({pair / single:.2f}×)")
-    assert pair < 1.6 * single, f"{pair:.2f} s for two against {single:.2f} s for one"
-    for b in both:
-        assert b.summary["wheels"] == one.summary["wheels"]
+    with ThreadPoolExecutor(1) as ex:
+        t0 = time.perf_counter()
+        job = ex.submit(rr.simulate, f)
+        stamps = [t0]
+        while not job.done():
+            stamps.append(time.perf_counter())
+        job.result()
+    run = time.perf_counter() - t0
+    gap = max(b - a for a, b in zip(stamps, stamps[1:]))
+    print(f"run {run:.2f} s, longest stall of the main thread {gap * 1e3:.1f} ms")
+    assert gap < 0.25 * run, f"main thread stalled {gap:.2f} s of a {run:.2f} s run"
+
+
+def test_two_simulations_run_concurrently_in_threads(tmp_path):
+    if len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("one CPU available: two threads cannot run at once here")
+    f = scenario(tmp_path, "speed_kmh = 200.0\ndistance_m = 250.0\n[output]\nplots = false\n")
+    rr.simulate(f)  # warm
+    # Wall-clock ratios on a shared machine are noisy (another job slows one
+    # round): single and pair are measured side by side in each round and the
+    # best of three rounds is asserted, as noise only ever makes it worse.
+    ratios = []
+    for _ in range(3):
+        t = time.perf_counter()
+        one = rr.simulate(f)
+        single = time.perf_counter() - t
+        t = time.perf_counter()
+        with ThreadPoolExecutor(2) as ex:
+            both = list(ex.map(lambda _: rr.simulate(f), range(2)))
+        pair = time.perf_counter() - t
+        ratios.append(pair / single)
+        for b in both:
+            assert b.summary["wheels"] == one.summary["wheels"]
+        if ratios[-1] < 1.6:
+            break
+    print("two in threads against one: " + ", ".join(f"{r:.2f}×" for r in ratios))
+    assert min(ratios) < 1.6, f"two runs took {min(ratios):.2f}× one at best"
