@@ -153,6 +153,32 @@ fn lanes(s: [f64; 4]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3])
 }
 
+/// `K` sums of `f(i)` over `i` in `0..n`, each in four partial sums (element `i` in lane
+/// `i mod 4`): independent chains of additions the CPU overlaps, kept in registers by the
+/// fixed lane indices. `f` may write element `i` of the iteration's vectors.
+#[inline(always)]
+fn sums4<const K: usize>(n: usize, mut f: impl FnMut(usize) -> [f64; K]) -> [f64; K] {
+    let mut s = [[0.0; K]; 4];
+    let mut i = 0;
+    while i + 4 <= n {
+        for (lane, acc) in s.iter_mut().enumerate() {
+            let v = f(i + lane);
+            for k in 0..K {
+                acc[k] += v[k];
+            }
+        }
+        i += 4;
+    }
+    while i < n {
+        let v = f(i);
+        for k in 0..K {
+            s[i & 3][k] += v[k];
+        }
+        i += 1;
+    }
+    std::array::from_fn(|k| lanes([s[0][k], s[1][k], s[2][k], s[3][k]]))
+}
+
 /// Steps the surface displacements are carried (updated linearly) before they are convolved
 /// afresh, bounding the rounding they gather.
 const REFRESH_EVERY: usize = 12;
@@ -228,68 +254,68 @@ impl Iteration {
     }
 
     /// The deformed gap up to its level (the mean over the contact set, or the prescribed
-    /// approach) into `g`; returns Σ g² over the contact set.
+    /// approach) into `g`; returns Σ g² over the active set.
     fn deformed_gap(&mut self) -> f64 {
-        let (p, g, u, h, cap) = (&self.p, &mut self.g, &self.u, &self.h, self.cap);
-        let mut nc = 0usize;
-        // four partial sums: independent chains of additions
-        let mut s4 = [0.0; 4];
-        for i in 0..p.len() {
+        let n = self.p.len();
+        let cap = self.cap;
+        let (p, u, h) = (&self.p[..n], &self.u[..n], &self.h[..n]);
+        let g = &mut self.g[..n];
+        let [s, nc] = sums4(n, |i| {
             g[i] = u[i] + h[i];
             if p[i] > 0.0 && p[i] < cap {
-                s4[i & 3] += g[i];
-                nc += 1;
+                [g[i], 1.0]
+            } else {
+                [0.0, 0.0]
             }
-        }
-        let s = lanes(s4);
+        });
         self.gbar = match self.prescribed {
-            Prescribed::Load(_) => {
-                if nc > 0 {
-                    s / nc as f64
-                } else {
-                    0.0
-                }
-            }
+            Prescribed::Load(_) if nc > 0.0 => s / nc,
+            Prescribed::Load(_) => 0.0,
             Prescribed::Approach(d) => self.hmin + d,
         };
-        let mut gg = [0.0; 4];
-        for i in 0..p.len() {
-            g[i] -= self.gbar;
+        let (gbar, active) = (self.gbar, &mut self.active[..n]);
+        let [gg] = sums4(n, |i| {
+            g[i] -= gbar;
             // active: elastic elements, and those at the bound whose gap opens
-            self.active[i] = (p[i] > 0.0 && p[i] < cap) || (p[i] >= cap && g[i] > 0.0);
-            if self.active[i] {
-                gg[i & 3] += g[i] * g[i];
-            }
-        }
-        lanes(gg)
+            active[i] = (p[i] > 0.0 && p[i] < cap) || (p[i] >= cap && g[i] > 0.0);
+            [if active[i] { g[i] * g[i] } else { 0.0 }]
+        });
+        gg
     }
 
-    /// The step length τ along the search direction (its displacements `r` made mean-free on
-    /// the contact set under a prescribed load).
-    fn step_length(&mut self) -> f64 {
-        let (active, r, g, t) = (&self.active, &self.r, &self.g, &self.t);
-        let (mut rs, mut rc) = ([0.0; 4], 0usize);
-        for i in 0..active.len() {
+    /// The search direction on the active set, `t ← g + β t` (zero elsewhere); returns
+    /// Σ g t and Σ t.
+    fn search_direction(&mut self, beta: f64) -> (f64, f64) {
+        let n = self.p.len();
+        let (active, g) = (&self.active[..n], &self.g[..n]);
+        let t = &mut self.t[..n];
+        let [gt, ts] = sums4(n, |i| {
+            t[i] = if active[i] { g[i] + beta * t[i] } else { 0.0 };
+            [g[i] * t[i], t[i]]
+        });
+        (gt, ts)
+    }
+
+    /// The step length τ along the search direction from Σ g t and Σ t over the active set
+    /// (`t` is zero elsewhere): τ = Σ g t / Σ (r − r̄) t, the displacements `r` of the search
+    /// direction made mean-free on the active set under a prescribed load.
+    fn step_length(&self, gt: f64, ts: f64) -> f64 {
+        let n = self.p.len();
+        let (active, r, t) = (&self.active[..n], &self.r[..n], &self.t[..n]);
+        let [rs, rt, rc] = sums4(n, |i| {
             if active[i] {
-                rs[i & 3] += r[i];
-                rc += 1;
+                [r[i], r[i] * t[i], 1.0]
+            } else {
+                [0.0, 0.0, 0.0]
             }
-        }
-        let rs = lanes(rs);
+        });
         let rbar = match self.prescribed {
-            Prescribed::Load(_) if rc > 0 => rs / rc as f64,
+            Prescribed::Load(_) if rc > 0.0 => rs / rc,
             _ => 0.0,
         };
-        let (mut num, mut den) = ([0.0; 4], [0.0; 4]);
-        for i in 0..active.len() {
-            if active[i] {
-                num[i & 3] += g[i] * t[i];
-                den[i & 3] += (r[i] - rbar) * t[i];
-            }
-        }
-        let (num, den) = (lanes(num), lanes(den));
+        let den = rt - rbar * ts;
         if den > 0.0 {
-            num / den
+            gt / den
         } else {
             0.0
         }
@@ -301,15 +327,16 @@ impl Iteration {
     /// \[N\] and whether elements joined.
     fn advance(&mut self, tau: f64) -> (f64, f64, bool) {
         let n = self.p.len();
-        let (p, old, t, g, cap) = (&mut self.p, &mut self.old, &self.t, &self.g, self.cap);
-        let (mut p_prev_sum, mut total, mut overlap) = ([0.0; 4], [0.0; 4], false);
-        self.moved.clear();
-        for i in 0..n {
+        let cap = self.cap;
+        let (p, old) = (&mut self.p[..n], &mut self.old[..n]);
+        let (t, g, active) = (&self.t[..n], &self.g[..n], &self.active[..n]);
+        let (moved, mut overlap) = (&mut self.moved, false);
+        moved.clear();
+        let [p_prev_sum, total] = sums4(n, |i| {
             let pi = p[i];
-            p_prev_sum[i & 3] += pi;
             old[i] = pi;
             let lin = pi - tau * t[i];
-            let new = if self.active[i] {
+            let new = if active[i] {
                 lin.max(0.0).min(cap)
             } else if pi <= 0.0 && g[i] < 0.0 {
                 overlap = true;
@@ -318,12 +345,12 @@ impl Iteration {
                 pi
             };
             if new != lin {
-                self.moved.push((i, new - lin));
+                moved.push((i, new - lin));
             }
             p[i] = new;
-            total[i & 3] += new;
-        }
-        (lanes(p_prev_sum), lanes(total) * self.area, overlap)
+            [pi, new]
+        });
+        (p_prev_sum, total * self.area, overlap)
     }
 
     /// One iteration; returns the relative change of the pressure (Σ|Δp| / Σp).
@@ -334,25 +361,18 @@ impl Iteration {
             self.carried = 0;
         }
         let gg = self.deformed_gap();
-        // the search direction on the contact set
         let beta = if first {
             0.0
         } else {
             self.delta * gg / self.g_old
         };
-        for i in 0..n {
-            self.t[i] = if self.active[i] {
-                self.g[i] + beta * self.t[i]
-            } else {
-                0.0
-            };
-        }
+        let (gt, ts) = self.search_direction(beta);
         self.g_old = gg.max(1e-300);
         self.conv.apply(&self.t, &mut self.r);
-        let tau = self.step_length();
+        let tau = self.step_length(gt, ts);
         let (p_prev_sum, total, overlap) = self.advance(tau);
-        let (p, old, cap) = (&mut self.p, &self.old, self.cap);
         self.delta = if overlap { 0.0 } else { 1.0 };
+        let cap = self.cap;
         // u follows p linearly: u ← s (u − τ K t + K δ), s the load's scale (δ: few elements,
         // none once the contact set settles)
         self.u_valid = !cap.is_finite() && self.conv.direct_is_cheaper(self.moved.len());
@@ -367,27 +387,25 @@ impl Iteration {
             _ if total <= 0.0 || cap.is_finite() => f64::NAN,
             _ => self.load_n / total,
         };
-        let mut change = [0.0; 4];
-        if scale.is_nan() {
+        let (p, old) = (&mut self.p[..n], &self.old[..n]);
+        let [change] = if scale.is_nan() {
             if total <= 0.0 {
                 p.fill((self.load_n / (n as f64 * self.area)).min(cap));
                 self.u_valid = false;
             } else {
                 rescale_capped(p, self.load_n / self.area, cap);
             }
-            for i in 0..n {
-                change[i & 3] += (p[i] - old[i]).abs();
-            }
+            sums4(n, |i| [(p[i] - old[i]).abs()])
         } else {
-            let (u, r) = (&mut self.u, &self.r);
-            for i in 0..n {
+            let (u, r) = (&mut self.u[..n], &self.r[..n]);
+            sums4(n, |i| {
                 p[i] *= scale;
                 u[i] = scale * (u[i] - tau * r[i]);
-                change[i & 3] += (p[i] - old[i]).abs();
-            }
-        }
+                [(p[i] - old[i]).abs()]
+            })
+        };
         self.carried += 1;
-        lanes(change) / p_prev_sum.max(1e-300)
+        change / p_prev_sum.max(1e-300)
     }
 
     /// The solution: the approach (the deformed gap's level on the contact set), the force,
