@@ -136,14 +136,43 @@ impl Fft2 {
         self.forward(field, mx, my, out);
     }
 
+    /// The 2-D transform of a field mirrored in x, given by its first `nx / 2` rows (row-major,
+    /// `ny` wide; row `ix ≥ nx / 2` equals row `nx − 1 − ix`, `nx` even), into `out`
+    /// (transposed layout): the mirrored rows' transforms are copies, not computed.
+    pub(crate) fn forward_mirrored(&mut self, half: &[f64], out: &mut [Complex64]) {
+        let (nx, ny, mx, my, cy) = (self.nx, self.ny, self.mx, self.my, self.cy);
+        let rows = nx / 2;
+        for ix in 0..rows {
+            self.row[..ny].copy_from_slice(&half[ix * ny..(ix + 1) * ny]);
+            self.row[ny..my].fill(0.0);
+            // lengths are the plan's: cannot fail
+            let _ = self.r2c.process_with_scratch(
+                &mut self.row,
+                &mut self.spec[ix * cy..(ix + 1) * cy],
+                &mut self.scratch,
+            );
+        }
+        for ix in rows..nx {
+            let src = (nx - 1 - ix) * cy;
+            self.spec.copy_within(src..src + cy, ix * cy);
+        }
+        transpose_rows(&self.spec, out, nx, mx, cy);
+        self.col.process_with_scratch(out, &mut self.scratch);
+    }
+
     /// The inverse transform of `spec` (transposed layout; overwritten) on the grid's
     /// `nx × ny` elements into `out` (row-major), unnormalised (times `mx my`).
     pub(crate) fn inverse(&mut self, spec: &mut [Complex64], out: &mut [f64]) {
-        let (nx, ny, mx, cy) = (self.nx, self.ny, self.mx, self.cy);
+        self.inverse_rows(spec, out, self.nx);
+    }
+
+    /// [`Self::inverse`] on the grid's first `rows` rows only.
+    pub(crate) fn inverse_rows(&mut self, spec: &mut [Complex64], out: &mut [f64], rows: usize) {
+        let (ny, mx, cy) = (self.ny, self.mx, self.cy);
         self.col_inv.process_with_scratch(spec, &mut self.scratch);
-        // only the grid's nx rows are wanted back
-        transpose_cols(spec, &mut self.spec, cy, mx, nx);
-        for ix in 0..nx {
+        // only the wanted rows are transformed back
+        transpose_cols(spec, &mut self.spec, cy, mx, rows);
+        for ix in 0..rows {
             let row = &mut self.spec[ix * cy..(ix + 1) * cy];
             // a real signal's transform: the first and the last (Nyquist) terms are real
             row[0].im = 0.0;

@@ -141,17 +141,25 @@ impl ProfileGap {
         ((lo, hi), (reach_m / self.a_curv).sqrt())
     }
 
-    /// A grid of `h` elements over x ∈ ±`x_half`, y ∈ `y_range` (whole elements, at least 4 × 4).
+    /// A grid of `h` elements over x ∈ ±`x_half`, y ∈ `y_range` (whole elements, at least 4 × 4,
+    /// an even number along x). The gap `lateral(y) + A x²` is mirrored in x bit for bit, so
+    /// the solver works on half the grid ([`GapGrid::is_mirrored_in_x`]).
     pub fn grid(&self, x_half: f64, y_range: (f64, f64), h: f64, outside: f64) -> GapGrid {
         let nx = ((2.0 * x_half / h).ceil() as usize).max(4);
+        let nx = nx + nx % 2;
         let ny = (((y_range.1 - y_range.0) / h).ceil() as usize).max(4);
         let ymid = 0.5 * (y_range.0 + y_range.1);
         let mut grid = GapGrid::from_fn(nx, ny, h, h, |_, _| 0.0);
         grid.y0 += ymid;
+        // the section's gap once per column, the rolling direction's parabola once per row
+        let lateral: Vec<f64> = (0..ny)
+            .map(|iy| self.lateral(grid.centre(0, iy).1).unwrap_or(outside))
+            .collect();
         for ix in 0..nx {
-            for iy in 0..ny {
-                let (x, y) = grid.centre(ix, iy);
-                grid.gap_m[ix * ny + iy] = self.at(x, y, outside);
+            let x = grid.centre(ix.min(nx - 1 - ix), 0).0;
+            let ax2 = self.a_curv * x * x;
+            for (g, l) in grid.gap_m[ix * ny..(ix + 1) * ny].iter_mut().zip(&lateral) {
+                *g = l + ax2;
             }
         }
         grid

@@ -1,6 +1,9 @@
 //! Love's influence coefficients of a uniformly loaded rectangle on the half-space, and their
 //! convolution with a pressure field by FFT.
 
+use std::cell::RefCell;
+use std::rc::Rc;
+
 use rustfft::num_complex::Complex64;
 
 use super::fft2::Fft2;
@@ -30,38 +33,93 @@ fn love_h(x: f64, y: f64) -> f64 {
 /// transform (real: the kernel is even) computed once.
 pub(super) struct Convolution {
     fft: Fft2,
+    /// The kernel's transform and the kernel itself (shared with the cache).
+    kernel: Rc<Kernel>,
+    tspec: Vec<Complex64>,
+    /// Whether fields are mirrored in x and given by their first `nx / 2` rows.
+    mirrored: bool,
+}
+
+/// The influence kernel of one grid.
+struct Kernel {
     /// The kernel's transform, transposed layout `[jy * mx + jx]`, scaled by 1/(mx my).
-    kernel: Vec<f64>,
+    spectrum: Vec<f64>,
     /// The kernel itself on the padded grid, wrapped circularly (for sparse loads).
     field: Vec<f64>,
-    tspec: Vec<Complex64>,
 }
+
+/// The grid a kernel is for: elements, element sizes and contact modulus (bits).
+type KernelKey = (usize, usize, u64, u64, u64);
+
+thread_local! {
+    /// The last kernels built on this thread: a wheel's two rails, the coarse and the fine
+    /// grid, and successive solves on one grid share them.
+    static KERNELS: RefCell<Vec<(KernelKey, Rc<Kernel>)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Kernels kept per thread.
+const KERNELS_KEPT: usize = 4;
 
 impl Convolution {
     pub(super) fn new(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Self {
         let mut fft = Fft2::new(nx, ny);
-        let (mx, my) = (fft.mx, fft.my);
         let mut tspec = vec![Complex64::new(0.0, 0.0); fft.spectrum_len()];
-        let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
-        fft.forward_padded(&field, &mut tspec);
-        let norm = 1.0 / (mx * my) as f64;
-        let kernel = tspec.iter().map(|z| z.re * norm).collect();
+        let key = (nx, ny, dx.to_bits(), dy.to_bits(), e_star.to_bits());
+        let cached = KERNELS.with(|k| {
+            k.borrow()
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, v)| v.clone())
+        });
+        let kernel = cached.unwrap_or_else(|| {
+            let (mx, my) = (fft.mx, fft.my);
+            let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
+            fft.forward_padded(&field, &mut tspec);
+            let norm = 1.0 / (mx * my) as f64;
+            let spectrum = tspec.iter().map(|z| z.re * norm).collect();
+            let kernel = Rc::new(Kernel { spectrum, field });
+            KERNELS.with(|k| {
+                let mut k = k.borrow_mut();
+                if k.len() >= KERNELS_KEPT {
+                    k.remove(0);
+                }
+                k.push((key, kernel.clone()));
+            });
+            kernel
+        });
         Self {
             fft,
             kernel,
-            field,
             tspec,
+            mirrored: false,
         }
     }
 
-    /// The displacements `out` = K ∗ `p` at the grid's elements.
+    /// The convolution of fields mirrored in x (`nx` even), each given by its first `nx / 2`
+    /// rows, the displacements returned on those rows: half the row transforms, and half the
+    /// elements for the iteration.
+    pub(super) fn mirrored(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Self {
+        debug_assert!(nx % 2 == 0);
+        Self {
+            mirrored: true,
+            ..Self::new(nx, ny, dx, dy, e_star)
+        }
+    }
+
+    /// The displacements `out` = K ∗ `p` at the grid's elements (the first `nx / 2` rows of
+    /// both when mirrored).
     pub(super) fn apply(&mut self, p: &[f64], out: &mut [f64]) {
         let (nx, ny) = (self.fft.nx, self.fft.ny);
-        self.fft.forward(p, nx, ny, &mut self.tspec);
-        for (z, k) in self.tspec.iter_mut().zip(&self.kernel) {
+        if self.mirrored {
+            self.fft.forward_mirrored(p, &mut self.tspec);
+        } else {
+            self.fft.forward(p, nx, ny, &mut self.tspec);
+        }
+        for (z, k) in self.tspec.iter_mut().zip(&self.kernel.spectrum) {
             *z *= *k;
         }
-        self.fft.inverse(&mut self.tspec, out);
+        let rows = if self.mirrored { nx / 2 } else { nx };
+        self.fft.inverse_rows(&mut self.tspec, out, rows);
     }
 
     /// Whether `count` point loads are cheaper summed directly ([`Self::add_point`]) than a
@@ -70,13 +128,26 @@ impl Convolution {
         count * self.fft.nx * self.fft.ny <= 8 * self.fft.mx * self.fft.my
     }
 
-    /// Adds the displacements of the load `value` on element `j` alone to `out`.
+    /// Adds the displacements of the load `value` on element `j` alone to `out` (when
+    /// mirrored: on element `j` of the first half and its mirror image).
     pub(super) fn add_point(&self, j: usize, value: f64, out: &mut [f64]) {
-        let (nx, ny, my) = (self.fft.nx, self.fft.ny, self.fft.my);
-        let (jx, jy) = ((j / ny) as isize, j % ny);
-        for ix in 0..nx {
-            let start = self.fft.wrapped(ix as isize - jx, 0);
-            let krow = &self.field[start..start + my];
+        let (nx, ny) = (self.fft.nx, self.fft.ny);
+        let (jx, jy) = (j / ny, j % ny);
+        if self.mirrored {
+            self.add_source(jx, jy, value, out, nx / 2);
+            self.add_source(nx - 1 - jx, jy, value, out, nx / 2);
+        } else {
+            self.add_source(jx, jy, value, out, nx);
+        }
+    }
+
+    /// Adds the displacements of the load `value` on element (jx, jy) to the first `rows`
+    /// rows of `out`.
+    fn add_source(&self, jx: usize, jy: usize, value: f64, out: &mut [f64], rows: usize) {
+        let (ny, my) = (self.fft.ny, self.fft.my);
+        for ix in 0..rows {
+            let start = self.fft.wrapped(ix as isize - jx as isize, 0);
+            let krow = &self.kernel.field[start..start + my];
             let o = &mut out[ix * ny..(ix + 1) * ny];
             // offsets iy − jy: negative ones wrapped to the row's end
             let (below, above) = o.split_at_mut(jy);
@@ -93,7 +164,8 @@ impl Convolution {
 /// [`love_h`] for X, Y > 0: `X ln((Y + ρ)/X) + Y ln((X + ρ)/Y)`, ρ = √(X² + Y²) (one root
 /// for both inverse hyperbolic sines).
 fn love_h_positive(x: f64, y: f64) -> f64 {
-    let rho = x.hypot(y);
+    // X, Y are element sizes (µm to cm): no overflow for hypot to guard against
+    let rho = (x * x + y * y).sqrt();
     x * ((y + rho) / x).ln() + y * ((x + rho) / y).ln()
 }
 

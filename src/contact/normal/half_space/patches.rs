@@ -233,7 +233,19 @@ fn coarse_solve(
     for _ in 0..4 {
         let ((lo, hi), xh) = gap.extent(reach, 0.25 * element_m);
         let grid = gap.grid(xh + hc, (lo - hc, hi + hc), hc, 10.0 * reach);
+        let t = std::time::Instant::now();
+        let (gnx, gny) = (grid.nx, grid.ny);
         let s = solve_normal(grid, load, e_star_pa, &coarse_opts)?;
+        if std::env::var("HSDBG").is_ok() {
+            eprintln!(
+                "  coarse {}x{} it {} edge {} {:.3} ms",
+                gnx,
+                gny,
+                s.iterations,
+                s.touches_edge,
+                t.elapsed().as_secs_f64() * 1e3
+            );
+        }
         if !s.touches_edge {
             return Ok((s, reach));
         }
@@ -242,8 +254,6 @@ fn coarse_solve(
     Err(PressureError::GridTooSmall { nx: 0, ny: 0 })
 }
 
-/// The fine solve on elements `element_m` over the coarse contact's bounding box plus a
-/// margin (doubled while the contact reaches the edge), started from the coarse pressure.
 /// The pressure of `s` at the fractional element position (u, v), bilinear between element
 /// centres, zero outside the grid.
 fn bilinear(s: &PressureSolution, u: f64, v: f64) -> f64 {
@@ -262,6 +272,10 @@ fn bilinear(s: &PressureSolution, u: f64, v: f64) -> f64 {
         + fu * ((1.0 - fv) * at(i + 1, j) + fv * at(i + 1, j + 1))
 }
 
+/// The fine solve on elements `element_m` over the coarse contact's bounding box plus a
+/// margin of one coarse element, started from the coarse pressure. Where the contact reaches
+/// the grid's edge, those sides are widened (by one coarse element, then two, four) and the
+/// solve started again from its last pressure.
 fn fine_solve(
     gap: &ProfileGap,
     coarse: &PressureSolution,
@@ -288,29 +302,69 @@ fn fine_solve(
             }
         }
     }
-    let mut margin = hc;
-    let mut last = (0, 0);
-    for _ in 0..3 {
-        let xh = x0.abs().max(x1.abs()) + margin;
-        let grid = gap.grid(xh, (y0 - margin, y1 + margin), element_m, 10.0 * reach);
-        last = (grid.nx, grid.ny);
-        // start from the coarse pressure at the fine elements' centres (bilinear between the
-        // coarse centres, zero beyond the coarse grid)
+    // laterally one fine element more: there the contact's edge lies up to a coarse element
+    // beyond the last coarse centre it covers (5–15 kN, 0–3 mm on S1002/UIC60: no retry)
+    let mut xh = x0.abs().max(x1.abs()) + hc;
+    let (mut ylo, mut yhi) = (y0 - hc - element_m, y1 + hc + element_m);
+    let mut grow = hc;
+    let mut last: Option<PressureSolution> = None;
+    for _ in 0..4 {
+        let grid = gap.grid(xh, (ylo, yhi), element_m, 10.0 * reach);
+        // start from the last fine solve, or the coarse pressure, at the elements' centres
+        // (bilinear between the centres, zero beyond that grid)
+        let from = last.as_ref().unwrap_or(coarse);
+        let f = &from.grid;
         let start: Vec<f64> = (0..grid.nx)
             .flat_map(|ix| (0..grid.ny).map(move |iy| (ix, iy)))
             .map(|(ix, iy)| {
                 let (x, y) = grid.centre(ix, iy);
-                bilinear(coarse, (x - g.x0) / g.dx, (y - g.y0) / g.dy)
+                bilinear(from, (x - f.x0) / f.dx, (y - f.y0) / f.dy)
             })
             .collect();
+        let t = std::time::Instant::now();
+        let (gnx, gny) = (grid.nx, grid.ny);
         let solution = solve_normal_from(grid, load, e_star_pa, opts, Some(start))?;
+        if std::env::var("HSDBG").is_ok() {
+            eprintln!(
+                "  fine {}x{} it {} edge {} {:.3} ms",
+                gnx,
+                gny,
+                solution.iterations,
+                solution.touches_edge,
+                t.elapsed().as_secs_f64() * 1e3
+            );
+        }
         if !solution.touches_edge {
             return Ok(solution);
         }
-        margin *= 2.0;
+        // widen the sides the contact reaches, by more each time
+        let (in_x, low, high) = touched_sides(&solution);
+        if in_x {
+            xh += grow;
+        }
+        if low {
+            ylo -= grow;
+        }
+        if high {
+            yhi += grow;
+        }
+        grow *= 2.0;
+        last = Some(solution);
     }
+    let last = last.map_or((0, 0), |s| (s.grid.nx, s.grid.ny));
     Err(PressureError::GridTooSmall {
         nx: last.0,
         ny: last.1,
     })
+}
+
+/// Which edges of its grid a solution's contact reaches: (either end in x, the low y one,
+/// the high y one).
+fn touched_sides(s: &PressureSolution) -> (bool, bool, bool) {
+    let g = &s.grid;
+    let p = |ix: usize, iy: usize| s.pressure_pa[ix * g.ny + iy] > 0.0;
+    let in_x = (0..g.ny).any(|iy| p(0, iy) || p(g.nx - 1, iy));
+    let low = (0..g.nx).any(|ix| p(ix, 0));
+    let high = (0..g.nx).any(|ix| p(ix, g.ny - 1));
+    (in_x, low, high)
 }

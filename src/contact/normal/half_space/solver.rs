@@ -27,17 +27,50 @@ pub(super) fn solve_core(
 /// [`solve_core`] with the pressure bounded by `cap_pa` (an elastic–perfectly-plastic
 /// surface: elements at the bound are free to interpenetrate); `f64::INFINITY` is elastic.
 pub(super) fn solve_capped(
-    mut grid: GapGrid,
+    grid: GapGrid,
     prescribed: Prescribed,
     e_star_pa: f64,
     opts: &PressureOptions,
     initial: Option<Vec<f64>>,
     cap_pa: f64,
 ) -> Result<PressureSolution, PressureError> {
+    // a gap mirrored in x gives a pressure mirrored in x (the solution is unique): the
+    // iteration runs on the first half of the rows, each element standing for two
+    let mirrored = grid.is_mirrored_in_x();
+    solve_on(grid, prescribed, e_star_pa, opts, initial, cap_pa, mirrored)
+}
+
+/// [`solve_capped`] on the whole grid or, if `mirrored` (the gap mirrored in x), on the first
+/// half of its rows.
+fn solve_on(
+    mut grid: GapGrid,
+    prescribed: Prescribed,
+    e_star_pa: f64,
+    opts: &PressureOptions,
+    initial: Option<Vec<f64>>,
+    cap_pa: f64,
+    mirrored: bool,
+) -> Result<PressureSolution, PressureError> {
     let load_n = check(&grid, prescribed, e_star_pa)?;
-    let conv = Convolution::new(grid.nx, grid.ny, grid.dx, grid.dy, e_star_pa);
-    let area = grid.dx * grid.dy;
-    let h = std::mem::take(&mut grid.gap_m);
+    let element_area = grid.dx * grid.dy;
+    let (conv, h, area, initial) = if mirrored {
+        let half = grid.nx / 2 * grid.ny;
+        (
+            Convolution::mirrored(grid.nx, grid.ny, grid.dx, grid.dy, e_star_pa),
+            grid.gap_m[..half].to_vec(),
+            2.0 * element_area,
+            initial
+                .filter(|v| v.len() == grid.gap_m.len())
+                .map(|v| grid.fold_in_x(&v)),
+        )
+    } else {
+        (
+            Convolution::new(grid.nx, grid.ny, grid.dx, grid.dy, e_star_pa),
+            std::mem::take(&mut grid.gap_m),
+            element_area,
+            initial,
+        )
+    };
     let mut cg = Iteration::new(h, area, prescribed, load_n, conv, initial);
     cg.cap = cap_pa;
     if cap_pa.is_finite() {
@@ -412,7 +445,13 @@ impl Iteration {
     /// area, peak and centre of pressure.
     fn finish(mut self, mut grid: GapGrid, iterations: usize, residual: f64) -> PressureSolution {
         self.conv.apply(&self.p, &mut self.u);
-        let (p, u, h, cap) = (&self.p, &self.u, &self.h, self.cap);
+        let (p, u) = if self.h.len() == grid.nx * grid.ny {
+            grid.gap_m = std::mem::take(&mut self.h);
+            (std::mem::take(&mut self.p), std::mem::take(&mut self.u))
+        } else {
+            (grid.unfold_in_x(&self.p), grid.unfold_in_x(&self.u))
+        };
+        let (h, cap) = (&grid.gap_m, self.cap);
         let (mut s, mut nc) = (0.0, 0usize);
         for i in 0..p.len() {
             if p[i] > 0.0 && p[i] < cap {
@@ -440,7 +479,7 @@ impl Iteration {
                 }
             }
         }
-        let area = self.area;
+        let area = grid.dx * grid.dy;
         let hmin = self.hmin;
         PressureSolution {
             normal_force_n: f * area,
@@ -455,11 +494,78 @@ impl Iteration {
             iterations,
             residual,
             touches_edge: touches,
-            pressure_pa: self.p,
-            grid: {
-                grid.gap_m = self.h;
-                grid
-            },
+            pressure_pa: p,
+            grid,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A gap mirrored in x bit for bit, asymmetric in y: A x² + B y² + C y³ on an even grid.
+    fn mirrored_gap(nx: usize, ny: usize, h: f64) -> GapGrid {
+        let mut g = GapGrid::from_fn(nx, ny, h, h, |_, _| 0.0);
+        for ix in 0..nx {
+            let x = g.centre(ix.min(nx - 1 - ix), 0).0;
+            for iy in 0..ny {
+                let y = g.centre(0, iy).1 + 0.3e-3;
+                g.gap_m[ix * ny + iy] = 80.0 * x * x + 40.0 * y * y + 9e3 * y * y * y;
+            }
+        }
+        g
+    }
+
+    fn compare(prescribed: Prescribed, cap: f64) {
+        let grid = mirrored_gap(24, 31, 2e-4);
+        assert!(grid.is_mirrored_in_x());
+        let opts = PressureOptions::default();
+        let run = |m| solve_on(grid.clone(), prescribed, 1.15e11, &opts, None, cap, m).unwrap();
+        let (half, full) = (run(true), run(false));
+        let peak = full.p_max_pa;
+        let worst = half
+            .pressure_pa
+            .iter()
+            .zip(&full.pressure_pa)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-8 * peak, "{worst} Pa apart, peak {peak} Pa");
+        assert!(full.area_m2 > 0.0 && half.area_m2 == full.area_m2);
+        // with a bound, some elements carry it (the bound is in play)
+        assert!(
+            cap.is_infinite() || peak >= cap * (1.0 - 1e-12),
+            "peak {peak} Pa"
+        );
+        // the contact stays inside the grid (else the comparison says little)
+        assert!(!full.touches_edge);
+        assert!((half.normal_force_n / full.normal_force_n - 1.0).abs() < 1e-10);
+        assert!((half.approach_m - full.approach_m).abs() < 1e-9 * full.approach_m);
+        assert!(half.iterations.abs_diff(full.iterations) <= 1);
+        // the half solve's pressure is mirrored, element for element
+        let ny = grid.ny;
+        for ix in 0..grid.nx {
+            let m = grid.nx - 1 - ix;
+            assert_eq!(
+                half.pressure_pa[ix * ny..(ix + 1) * ny],
+                half.pressure_pa[m * ny..(m + 1) * ny]
+            );
+        }
+    }
+
+    #[test]
+    fn the_half_grid_solve_is_the_whole_grid_solve() {
+        compare(Prescribed::Load(3000.0), f64::INFINITY);
+        compare(Prescribed::Approach(6e-6), f64::INFINITY);
+        // an elastic–perfectly-plastic surface, a third of the elastic peak as the bound
+        compare(Prescribed::Approach(6e-6), 3e8);
+    }
+
+    #[test]
+    fn only_mirrored_even_grids_take_the_half_solve() {
+        assert!(!mirrored_gap(23, 31, 2e-4).is_mirrored_in_x());
+        let mut g = mirrored_gap(24, 31, 2e-4);
+        g.gap_m[5] += 1e-12;
+        assert!(!g.is_mirrored_in_x());
     }
 }
