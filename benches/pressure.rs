@@ -117,22 +117,29 @@ fn mbench(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime
             .loaded_contact(shift, 0.0, 10_000.0, 30.0)
             .expect("contact");
         let pose = WheelsetPose::from_shift(shift, contact.z_m, contact.roll_rad, 0.0);
-        let solve = || {
+        let solve_side = |k: usize, side: Side| {
             solve_wheel(
-                &ws.wheel(Side::Left),
-                &ws.rail(Side::Left),
+                &ws.wheel(side),
+                &ws.rail(side),
                 &pose,
-                &contact.patches[0],
+                &contact.patches[k],
                 e_star,
                 2e-4,
                 &PressureOptions::default(),
             )
             .expect("solves")
         };
+        let solve = || solve_side(0, Side::Left);
         let name = format!("MBench 10 kN, shift {:.0} mm", shift * 1e3);
         g.bench_function(format!("{name}: the wheel's patches, 0.2 mm"), |b| {
             b.iter(|| black_box(solve()))
         });
+        if shift > 0.0 {
+            // shifted, the right wheel's patch is the larger (33–36 mm² against 21–25)
+            g.bench_function(format!("{name}: the right wheel's patches, 0.2 mm"), |b| {
+                b.iter(|| black_box(solve_side(1, Side::Right)))
+            });
+        }
         let solved = solve();
         let (s, p) = (&solved[0], &contact.patches[0][solved[0].patches[0]]);
         let t = on_half_space(
