@@ -114,20 +114,8 @@ impl Fft2 {
         width: usize,
         out: &mut [Complex64],
     ) {
-        let (mx, my, cy) = (self.mx, self.my, self.cy);
-        for ix in 0..rows {
-            self.row[..width].copy_from_slice(&field[ix * width..(ix + 1) * width]);
-            self.row[width..my].fill(0.0);
-            // lengths are the plan's: cannot fail
-            let _ = self.r2c.process_with_scratch(
-                &mut self.row,
-                &mut self.spec[ix * cy..(ix + 1) * cy],
-                &mut self.scratch,
-            );
-        }
-        // the rows beyond `rows` are zero: transposed as zeros without reading them
-        transpose_rows(&self.spec, out, rows, mx, cy);
-        self.col.process_with_scratch(out, &mut self.scratch);
+        self.row_transforms(field, rows, width);
+        self.columns_forward(rows, out);
     }
 
     /// The transform of a padded `mx × my` field (a kernel wrapped circularly).
@@ -140,11 +128,22 @@ impl Fft2 {
     /// `ny` wide; row `ix ≥ nx / 2` equals row `nx − 1 − ix`, `nx` even), into `out`
     /// (transposed layout): the mirrored rows' transforms are copies, not computed.
     pub(crate) fn forward_mirrored(&mut self, half: &[f64], out: &mut [Complex64]) {
-        let (nx, ny, mx, my, cy) = (self.nx, self.ny, self.mx, self.my, self.cy);
-        let rows = nx / 2;
+        let (nx, ny, cy) = (self.nx, self.ny, self.cy);
+        self.row_transforms(half, nx / 2, ny);
+        for ix in nx / 2..nx {
+            let src = (nx - 1 - ix) * cy;
+            self.spec.copy_within(src..src + cy, ix * cy);
+        }
+        self.columns_forward(nx, out);
+    }
+
+    /// The real transforms of the first `rows` rows of `field` (rows `width` long, zero-padded
+    /// to `my`) into the row spectra.
+    fn row_transforms(&mut self, field: &[f64], rows: usize, width: usize) {
+        let (my, cy) = (self.my, self.cy);
         for ix in 0..rows {
-            self.row[..ny].copy_from_slice(&half[ix * ny..(ix + 1) * ny]);
-            self.row[ny..my].fill(0.0);
+            self.row[..width].copy_from_slice(&field[ix * width..(ix + 1) * width]);
+            self.row[width..my].fill(0.0);
             // lengths are the plan's: cannot fail
             let _ = self.r2c.process_with_scratch(
                 &mut self.row,
@@ -152,11 +151,12 @@ impl Fft2 {
                 &mut self.scratch,
             );
         }
-        for ix in rows..nx {
-            let src = (nx - 1 - ix) * cy;
-            self.spec.copy_within(src..src + cy, ix * cy);
-        }
-        transpose_rows(&self.spec, out, nx, mx, cy);
+    }
+
+    /// The first `rows` row spectra transposed into `out` and transformed along x (the rows
+    /// beyond are zero: transposed as zeros without reading them).
+    fn columns_forward(&mut self, rows: usize, out: &mut [Complex64]) {
+        transpose_rows(&self.spec, out, rows, self.mx, self.cy);
         self.col.process_with_scratch(out, &mut self.scratch);
     }
 
