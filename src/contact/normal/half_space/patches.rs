@@ -233,19 +233,7 @@ fn coarse_solve(
     for _ in 0..4 {
         let ((lo, hi), xh) = gap.extent(reach, 0.25 * element_m);
         let grid = gap.grid(xh + hc, (lo - hc, hi + hc), hc, 10.0 * reach);
-        let t = std::time::Instant::now();
-        let (gnx, gny) = (grid.nx, grid.ny);
         let s = solve_normal(grid, load, e_star_pa, &coarse_opts)?;
-        if std::env::var("HSDBG").is_ok() {
-            eprintln!(
-                "  coarse {}x{} it {} edge {} {:.3} ms",
-                gnx,
-                gny,
-                s.iterations,
-                s.touches_edge,
-                t.elapsed().as_secs_f64() * 1e3
-            );
-        }
         if !s.touches_edge {
             return Ok((s, reach));
         }
@@ -321,19 +309,7 @@ fn fine_solve(
                 bilinear(from, (x - f.x0) / f.dx, (y - f.y0) / f.dy)
             })
             .collect();
-        let t = std::time::Instant::now();
-        let (gnx, gny) = (grid.nx, grid.ny);
         let solution = solve_normal_from(grid, load, e_star_pa, opts, Some(start))?;
-        if std::env::var("HSDBG").is_ok() {
-            eprintln!(
-                "  fine {}x{} it {} edge {} {:.3} ms",
-                gnx,
-                gny,
-                solution.iterations,
-                solution.touches_edge,
-                t.elapsed().as_secs_f64() * 1e3
-            );
-        }
         if !solution.touches_edge {
             return Ok(solution);
         }
