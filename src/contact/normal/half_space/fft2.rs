@@ -7,6 +7,10 @@ use std::sync::Arc;
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 
+use super::cosine::CosineColumns;
+#[cfg(doc)]
+use super::cosine::PairKernel;
+
 /// The smallest n' ≥ n whose prime factors are 2, 3 and 5 (fast FFT sizes).
 pub(crate) fn smooth_size(n: usize) -> usize {
     let mut m = n.max(1);
@@ -49,6 +53,8 @@ pub(crate) struct Fft2 {
     c2r: Arc<dyn realfft::ComplexToReal<f64>>,
     col: Arc<dyn Fft<f64>>,
     col_inv: Arc<dyn Fft<f64>>,
+    /// For fields mirrored in x: the column pass as cosine transforms of length mx / 2.
+    cosine: Option<CosineColumns>,
     row: Vec<f64>,
     spec: Vec<Complex64>,
     scratch: Vec<Complex64>,
@@ -57,14 +63,27 @@ pub(crate) struct Fft2 {
 impl Fft2 {
     /// The transforms of an `nx × ny` grid.
     pub(crate) fn new(nx: usize, ny: usize) -> Self {
-        let (mx, my) = (smooth_size(2 * nx), smooth_even(2 * ny));
+        Self::with_sizes(nx, ny, smooth_size(2 * nx), false)
+    }
+
+    /// The transforms of fields mirrored in x on an `nx × ny` grid (`nx` even), given by
+    /// their first `nx / 2` rows: padded to mx = 2 N, N ≥ nx (5-smooth), the column pass as
+    /// cosine transforms of length N ([`Self::forward_mirrored`], [`Self::inverse_mirrored`];
+    /// spectra `cy × N`, their column k the full transform's k < N).
+    pub(crate) fn mirrored(nx: usize, ny: usize) -> Self {
+        debug_assert!(nx % 2 == 0);
+        Self::with_sizes(nx, ny, 2 * smooth_size(nx), true)
+    }
+
+    fn with_sizes(nx: usize, ny: usize, mx: usize, mirrored: bool) -> Self {
+        let my = smooth_even(2 * ny);
         let cy = my / 2 + 1;
         // planners cache their plans: one per thread, kept across solves
         thread_local! {
             static PLANNERS: std::cell::RefCell<(realfft::RealFftPlanner<f64>, FftPlanner<f64>)> =
                 std::cell::RefCell::new((realfft::RealFftPlanner::new(), FftPlanner::new()));
         }
-        let (r2c, c2r, col, col_inv) = PLANNERS.with(|p| {
+        let (r2c, c2r, col, col_inv, cosine) = PLANNERS.with(|p| {
             let mut p = p.borrow_mut();
             let (rp, cp) = &mut *p;
             (
@@ -72,6 +91,7 @@ impl Fft2 {
                 rp.plan_fft_inverse(my),
                 cp.plan_fft_forward(mx),
                 cp.plan_fft_inverse(mx),
+                mirrored.then(|| CosineColumns::new(mx / 2, cp)),
             )
         });
         let scratch_len = [
@@ -79,6 +99,7 @@ impl Fft2 {
             c2r.get_scratch_len(),
             col.get_inplace_scratch_len(),
             col_inv.get_inplace_scratch_len(),
+            cosine.as_ref().map_or(0, CosineColumns::scratch_len),
         ]
         .into_iter()
         .max()
@@ -94,14 +115,20 @@ impl Fft2 {
             c2r,
             col,
             col_inv,
+            cosine,
             row: vec![0.0; my],
             spec: vec![zero; mx * cy],
             scratch: vec![zero; scratch_len],
         }
     }
 
-    /// Length of a spectrum (`cy × mx`).
+    /// Length of a spectrum (`cy × mx`; of a mirrored field's, `cy × mx / 2`).
     pub(crate) fn spectrum_len(&self) -> usize {
+        self.cosine.as_ref().map_or(self.mx, |c| c.n) * self.cy
+    }
+
+    /// Length of a padded field's spectrum (`cy × mx`), mirrored or not.
+    pub(crate) fn full_spectrum_len(&self) -> usize {
         self.mx * self.cy
     }
 
@@ -126,15 +153,31 @@ impl Fft2 {
 
     /// The 2-D transform of a field mirrored in x, given by its first `nx / 2` rows (row-major,
     /// `ny` wide; row `ix ≥ nx / 2` equals row `nx − 1 − ix`, `nx` even), into `out`
-    /// (transposed layout): the mirrored rows' transforms are copies, not computed.
+    /// (`cy × N`, transposed): its rows placed on the padded circle symmetric about −½ (row
+    /// `nx/2 − 1 − m` at m), the column pass the first half of a DCT-II (see
+    /// [`CosineColumns`]; a [`PairKernel`]'s product completes it). Needs [`Self::mirrored`].
     pub(crate) fn forward_mirrored(&mut self, half: &[f64], out: &mut [Complex64]) {
         let (nx, ny, cy) = (self.nx, self.ny, self.cy);
         self.row_transforms(half, nx / 2, ny);
-        for ix in nx / 2..nx {
-            let src = (nx - 1 - ix) * cy;
-            self.spec.copy_within(src..src + cy, ix * cy);
-        }
-        self.columns_forward(nx, out);
+        let Some(cosine) = &self.cosine else {
+            unreachable!("forward_mirrored needs Fft2::mirrored")
+        };
+        // x(m) is row nx/2 − 1 − m
+        let rows = self.spec[..nx / 2 * cy].chunks_exact(cy).rev();
+        cosine.forward(rows, out, &mut self.scratch);
+    }
+
+    /// The inverse of [`Self::forward_mirrored`] after a [`PairKernel`]'s product: the field's
+    /// first `nx / 2` rows into `out`, unnormalised (times `mx my`, as [`Self::inverse`]).
+    /// `spec` is overwritten.
+    pub(crate) fn inverse_mirrored(&mut self, spec: &mut [Complex64], out: &mut [f64]) {
+        let (cy, h) = (self.cy, self.nx / 2);
+        let Some(cosine) = &self.cosine else {
+            unreachable!("inverse_mirrored needs Fft2::mirrored")
+        };
+        let rows = self.spec[..h * cy].chunks_exact_mut(cy).rev();
+        cosine.inverse(spec, &mut self.scratch, rows);
+        self.rows_inverse(out, h);
     }
 
     /// The real transforms of the first `rows` rows of `field` (rows `width` long, zero-padded
@@ -168,10 +211,17 @@ impl Fft2 {
 
     /// [`Self::inverse`] on the grid's first `rows` rows only.
     pub(crate) fn inverse_rows(&mut self, spec: &mut [Complex64], out: &mut [f64], rows: usize) {
-        let (ny, mx, cy) = (self.ny, self.mx, self.cy);
+        let (mx, cy) = (self.mx, self.cy);
         self.col_inv.process_with_scratch(spec, &mut self.scratch);
         // only the wanted rows are transformed back
         transpose_cols(spec, &mut self.spec, cy, mx, rows);
+        self.rows_inverse(out, rows);
+    }
+
+    /// The inverse real transforms of the first `rows` row spectra into `out` (row-major, `ny`
+    /// wide).
+    fn rows_inverse(&mut self, out: &mut [f64], rows: usize) {
+        let (ny, cy) = (self.ny, self.cy);
         for ix in 0..rows {
             let row = &mut self.spec[ix * cy..(ix + 1) * cy];
             // a real signal's transform: the first and the last (Nyquist) terms are real

@@ -6,6 +6,7 @@ use std::rc::Rc;
 
 use rustfft::num_complex::Complex64;
 
+use super::cosine::PairKernel;
 use super::fft2::Fft2;
 
 /// Displacement of both surfaces at (x, y) under a unit pressure on the rectangle of half sizes
@@ -42,14 +43,18 @@ pub(super) struct Convolution {
 
 /// The influence kernel of one grid.
 struct Kernel {
-    /// The kernel's transform, transposed layout `[jy * mx + jx]`, scaled by 1/(mx my).
+    /// The kernel's transform, transposed layout `[jy * mx + jx]`, scaled by 1/(mx my) (empty
+    /// for mirrored fields).
     spectrum: Vec<f64>,
+    /// For mirrored fields, the transform's product in the cosine column pass.
+    pairs: Option<PairKernel>,
     /// The kernel itself on the padded grid, wrapped circularly (for sparse loads).
     field: Vec<f64>,
 }
 
-/// The grid a kernel is for: elements, element sizes and contact modulus (bits).
-type KernelKey = (usize, usize, u64, u64, u64);
+/// The grid a kernel is for: elements, whether for mirrored fields (another padding and
+/// layout), element sizes and contact modulus (bits).
+type KernelKey = (usize, usize, bool, u64, u64, u64);
 
 thread_local! {
     /// The last kernels built on this thread: a wheel's two rails, the coarse and the fine
@@ -62,9 +67,28 @@ const KERNELS_KEPT: usize = 4;
 
 impl Convolution {
     pub(super) fn new(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Self {
-        let mut fft = Fft2::new(nx, ny);
-        let mut tspec = vec![Complex64::new(0.0, 0.0); fft.spectrum_len()];
-        let key = (nx, ny, dx.to_bits(), dy.to_bits(), e_star.to_bits());
+        Self::on(Fft2::new(nx, ny), dx, dy, e_star, false)
+    }
+
+    /// The convolution of fields mirrored in x (`nx` even), each given by its first `nx / 2`
+    /// rows, the displacements returned on those rows: half the row transforms, the column
+    /// pass as cosine transforms of half the length, and half the elements for the iteration.
+    pub(super) fn mirrored(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Self {
+        debug_assert!(nx % 2 == 0);
+        Self::on(Fft2::mirrored(nx, ny), dx, dy, e_star, true)
+    }
+
+    /// The convolution on `fft`'s grid, the kernel taken from the cache or built.
+    fn on(mut fft: Fft2, dx: f64, dy: f64, e_star: f64, mirrored: bool) -> Self {
+        let (nx, ny, mx, my) = (fft.nx, fft.ny, fft.mx, fft.my);
+        let key = (
+            nx,
+            ny,
+            mirrored,
+            dx.to_bits(),
+            dy.to_bits(),
+            e_star.to_bits(),
+        );
         let cached = KERNELS.with(|k| {
             k.borrow()
                 .iter()
@@ -72,12 +96,20 @@ impl Convolution {
                 .map(|(_, v)| v.clone())
         });
         let kernel = cached.unwrap_or_else(|| {
-            let (mx, my) = (fft.mx, fft.my);
             let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
-            fft.forward_padded(&field, &mut tspec);
+            let mut full = vec![Complex64::new(0.0, 0.0); fft.full_spectrum_len()];
+            fft.forward_padded(&field, &mut full);
             let norm = 1.0 / (mx * my) as f64;
-            let spectrum = tspec.iter().map(|z| z.re * norm).collect();
-            let kernel = Rc::new(Kernel { spectrum, field });
+            let (spectrum, pairs) = if mirrored {
+                (Vec::new(), Some(PairKernel::new(mx / 2, &full, norm)))
+            } else {
+                (full.iter().map(|z| z.re * norm).collect(), None)
+            };
+            let kernel = Rc::new(Kernel {
+                spectrum,
+                pairs,
+                field,
+            });
             KERNELS.with(|k| {
                 let mut k = k.borrow_mut();
                 if k.len() >= KERNELS_KEPT {
@@ -88,21 +120,10 @@ impl Convolution {
             kernel
         });
         Self {
+            tspec: vec![Complex64::new(0.0, 0.0); fft.spectrum_len()],
             fft,
             kernel,
-            tspec,
-            mirrored: false,
-        }
-    }
-
-    /// The convolution of fields mirrored in x (`nx` even), each given by its first `nx / 2`
-    /// rows, the displacements returned on those rows: half the row transforms, and half the
-    /// elements for the iteration.
-    pub(super) fn mirrored(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Self {
-        debug_assert!(nx % 2 == 0);
-        Self {
-            mirrored: true,
-            ..Self::new(nx, ny, dx, dy, e_star)
+            mirrored,
         }
     }
 
@@ -110,16 +131,17 @@ impl Convolution {
     /// both when mirrored).
     pub(super) fn apply(&mut self, p: &[f64], out: &mut [f64]) {
         let (nx, ny) = (self.fft.nx, self.fft.ny);
-        if self.mirrored {
+        if let Some(pairs) = &self.kernel.pairs {
             self.fft.forward_mirrored(p, &mut self.tspec);
+            pairs.apply(self.fft.mx / 2, &mut self.tspec);
+            self.fft.inverse_mirrored(&mut self.tspec, out);
         } else {
             self.fft.forward(p, nx, ny, &mut self.tspec);
+            for (z, k) in self.tspec.iter_mut().zip(&self.kernel.spectrum) {
+                *z *= *k;
+            }
+            self.fft.inverse(&mut self.tspec, out);
         }
-        for (z, k) in self.tspec.iter_mut().zip(&self.kernel.spectrum) {
-            *z *= *k;
-        }
-        let rows = if self.mirrored { nx / 2 } else { nx };
-        self.fft.inverse_rows(&mut self.tspec, out, rows);
     }
 
     /// Whether `count` point loads are cheaper summed directly ([`Self::add_point`]) than a
@@ -253,6 +275,33 @@ mod tests {
         for (x, y) in [(1e-4, 3e-4), (2.5e-3, 1e-4), (1.0, 1.0), (7e-5, 7e-3)] {
             let (a, b) = (love_h(x, y), love_h_positive(x, y));
             assert!((a - b).abs() <= 16.0 * f64::EPSILON * a.abs(), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn the_mirrored_convolution_is_the_whole_one() {
+        // nx = 22: the whole grid pads x to 45, the mirrored one to 2 · 24
+        for (nx, ny, dx, dy) in [(22, 9, 1e-3, 2e-3), (8, 13, 2e-3, 1e-3), (2, 4, 1e-3, 1e-3)] {
+            let half: Vec<f64> = (0..nx / 2 * ny).map(|i| ((i * 7919) % 13) as f64).collect();
+            let whole: Vec<f64> = (0..nx)
+                .flat_map(|ix| {
+                    let r = ix.min(nx - 1 - ix);
+                    half[r * ny..(r + 1) * ny].to_vec()
+                })
+                .collect();
+            let mut full = Convolution::new(nx, ny, dx, dy, 1.0);
+            let mut mirrored = Convolution::mirrored(nx, ny, dx, dy, 1.0);
+            let (mut a, mut b) = (vec![0.0; nx * ny], vec![0.0; nx / 2 * ny]);
+            full.apply(&whole, &mut a);
+            mirrored.apply(&half, &mut b);
+            let peak = a.iter().cloned().fold(0.0, f64::max);
+            for (i, v) in b.iter().enumerate() {
+                assert!(
+                    (v - a[i]).abs() < 1e-13 * peak,
+                    "{nx}x{ny} {i}: {v} vs {}",
+                    a[i]
+                );
+            }
         }
     }
 

@@ -29,6 +29,7 @@
 //! * [`patches`]: the contact search's patches solved on half-spaces, and the half-space law
 //!   the time loop uses for conformal points.
 
+mod cosine;
 pub(crate) mod fft2;
 pub mod gap;
 pub mod grid;
