@@ -151,6 +151,19 @@ impl Fft2 {
         self.forward(field, mx, my, out);
     }
 
+    /// [`Self::forward_padded`] of a field even in x (row `mx − i` equals row `i`) that is zero
+    /// beyond the offsets ±(nx − 1): the mirrored rows' transforms are copies.
+    pub(crate) fn forward_padded_even_in_x(&mut self, field: &[f64], out: &mut [Complex64]) {
+        let (nx, mx, my, cy) = (self.nx, self.mx, self.my, self.cy);
+        self.row_transforms(field, nx, my);
+        self.spec[nx * cy..mx * cy].fill(Complex64::new(0.0, 0.0));
+        for i in 1..nx {
+            let dst = (mx - i) * cy;
+            self.spec.copy_within(i * cy..(i + 1) * cy, dst);
+        }
+        self.columns_forward(mx, out);
+    }
+
     /// The 2-D transform of a field mirrored in x, given by its first `nx / 2` rows (row-major,
     /// `ny` wide; row `ix ≥ nx / 2` equals row `nx − 1 − ix`, `nx` even), into `out`
     /// (`cy × N`, transposed): its rows placed on the padded circle symmetric about −½ (row

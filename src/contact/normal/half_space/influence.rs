@@ -98,7 +98,7 @@ impl Convolution {
         let kernel = cached.unwrap_or_else(|| {
             let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
             let mut full = vec![Complex64::new(0.0, 0.0); fft.full_spectrum_len()];
-            fft.forward_padded(&field, &mut full);
+            fft.forward_padded_even_in_x(&field, &mut full);
             let norm = 1.0 / (mx * my) as f64;
             let (spectrum, pairs) = if mirrored {
                 (Vec::new(), Some(PairKernel::new(mx / 2, &full, norm)))
@@ -203,52 +203,38 @@ fn kernel_field(
     my: usize,
 ) -> Vec<f64> {
     let scale = 1.0 / (std::f64::consts::PI * e_star);
-    let offset = |j: usize, n: usize, m: usize| -> Option<f64> {
-        if j < n {
-            Some(j as f64)
-        } else if j > m - n {
-            Some(j as f64 - m as f64)
-        } else {
-            None
-        }
-    };
     // the kernel is even in each offset: one quadrant, mirrored; and Love's h is odd in
     // each argument, so the corners (k + ½) dx, (l + ½) dy of the quadrant's elements give
-    // every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) + H(i−1, j−1), H(−1, ·) = −H(0, ·)
-    let corner: Vec<f64> = (0..nx)
-        .flat_map(|k| {
-            (0..ny).map(move |l| love_h_positive((k as f64 + 0.5) * dx, (l as f64 + 0.5) * dy))
-        })
-        .collect();
-    let hc = |k: isize, l: isize| -> f64 {
-        let (sk, kk) = if k < 0 {
-            (-1.0, (-k - 1) as usize)
-        } else {
-            (1.0, k as usize)
-        };
-        let (sl, ll) = if l < 0 {
-            (-1.0, (-l - 1) as usize)
-        } else {
-            (1.0, l as usize)
-        };
-        sk * sl * corner[kk * ny + ll]
-    };
-    let quad: Vec<f64> = (0..nx as isize)
-        .flat_map(|i| {
-            (0..ny as isize)
-                .map(move |j| scale * (hc(i, j) - hc(i, j - 1) - hc(i - 1, j) + hc(i - 1, j - 1)))
-        })
-        .collect();
+    // every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) + H(i−1, j−1), H(−1, ·) = −H(0, ·).
+    // H on rows −1 … nx − 1 and columns −1 … ny − 1, stored from index 0
+    let w = ny + 1;
+    let mut corner = vec![0.0; (nx + 1) * w];
+    for k in 0..nx {
+        let x = (k as f64 + 0.5) * dx;
+        let row = &mut corner[(k + 1) * w..(k + 2) * w];
+        for (l, v) in row[1..].iter_mut().enumerate() {
+            *v = love_h_positive(x, (l as f64 + 0.5) * dy);
+        }
+        row[0] = -row[1];
+    }
+    let (first, rest) = corner.split_at_mut(w);
+    for (v, c) in first.iter_mut().zip(&rest[..w]) {
+        *v = -c;
+    }
+    // the quadrant's offsets (i, j) ≥ 0 placed at (±i, ±j) on the circularly wrapped field
     let mut field = vec![0.0; mx * my];
-    for jx in 0..mx {
-        let Some(ox) = offset(jx, nx, mx) else {
-            continue;
-        };
-        for jy in 0..my {
-            let Some(oy) = offset(jy, ny, my) else {
-                continue;
-            };
-            field[jx * my + jy] = quad[ox.abs() as usize * ny + oy.abs() as usize];
+    for i in 0..nx {
+        let (hi, lo) = (
+            &corner[(i + 1) * w..(i + 2) * w],
+            &corner[i * w..(i + 1) * w],
+        );
+        let rows = [i, (mx - i) % mx];
+        for j in 0..ny {
+            let v = scale * (hi[j + 1] - hi[j] - lo[j + 1] + lo[j]);
+            for r in rows {
+                field[r * my + j] = v;
+                field[r * my + (my - j) % my] = v;
+            }
         }
     }
     field

@@ -6,8 +6,8 @@ use crate::contact::normal::HertzContact;
 
 use super::gap::{check_element, tangent};
 use super::{
-    solve_normal, solve_normal_approach, solve_normal_from, PressureError, PressureOptions,
-    PressureSolution, ProfileGap,
+    solve_normal, solve_normal_approach, solve_normal_from, GapGrid, PressureError,
+    PressureOptions, PressureSolution, ProfileGap,
 };
 
 /// The normal contact law of a point on half-spaces, in the form of a [`HertzContact`] at the
@@ -242,22 +242,42 @@ fn coarse_solve(
     Err(PressureError::GridTooSmall { nx: 0, ny: 0 })
 }
 
-/// The pressure of `s` at the fractional element position (u, v), bilinear between element
-/// centres, zero outside the grid.
-fn bilinear(s: &PressureSolution, u: f64, v: f64) -> f64 {
-    let g = &s.grid;
-    let at = |i: isize, j: isize| -> f64 {
-        if i < 0 || j < 0 || i >= g.nx as isize || j >= g.ny as isize {
-            0.0
-        } else {
-            s.pressure_pa[i as usize * g.ny + j as usize]
+/// The pressure of `from` at the element centres of `grid`, bilinear between `from`'s element
+/// centres, zero beyond them (the weights are separable: one per row and one per column).
+fn bilinear_onto(from: &PressureSolution, grid: &GapGrid) -> Vec<f64> {
+    let f = &from.grid;
+    // for each position, the lower neighbour's index (may be −1 or n − 1) and the weight of
+    // the upper one
+    let weights = |n: usize, origin: f64, step: f64, at: &dyn Fn(usize) -> f64| {
+        (0..n)
+            .map(|i| {
+                let u = (at(i) - origin) / step;
+                let lo = u.floor();
+                (lo as isize, u - lo)
+            })
+            .collect::<Vec<_>>()
+    };
+    let wx = weights(grid.nx, f.x0, f.dx, &|ix| grid.centre(ix, 0).0);
+    let wy = weights(grid.ny, f.y0, f.dy, &|iy| grid.centre(0, iy).1);
+    let row = |i: isize| -> Option<&[f64]> {
+        (i >= 0 && (i as usize) < f.nx)
+            .then(|| &from.pressure_pa[i as usize * f.ny..(i as usize + 1) * f.ny])
+    };
+    let at = |r: Option<&[f64]>, j: isize| -> f64 {
+        match r {
+            Some(r) if j >= 0 && (j as usize) < r.len() => r[j as usize],
+            _ => 0.0,
         }
     };
-    let (i, j) = (u.floor(), v.floor());
-    let (fu, fv) = (u - i, v - j);
-    let (i, j) = (i as isize, j as isize);
-    (1.0 - fu) * ((1.0 - fv) * at(i, j) + fv * at(i, j + 1))
-        + fu * ((1.0 - fv) * at(i + 1, j) + fv * at(i + 1, j + 1))
+    let mut out = Vec::with_capacity(grid.nx * grid.ny);
+    for &(i, fu) in &wx {
+        let (r0, r1) = (row(i), row(i + 1));
+        out.extend(wy.iter().map(|&(j, fv)| {
+            (1.0 - fu) * ((1.0 - fv) * at(r0, j) + fv * at(r0, j + 1))
+                + fu * ((1.0 - fv) * at(r1, j) + fv * at(r1, j + 1))
+        }));
+    }
+    out
 }
 
 /// The fine solve on elements `element_m` over the coarse contact's bounding box plus a
@@ -300,15 +320,7 @@ fn fine_solve(
         let grid = gap.grid(xh, (ylo, yhi), element_m, 10.0 * reach);
         // start from the last fine solve, or the coarse pressure, at the elements' centres
         // (bilinear between the centres, zero beyond that grid)
-        let from = last.as_ref().unwrap_or(coarse);
-        let f = &from.grid;
-        let start: Vec<f64> = (0..grid.nx)
-            .flat_map(|ix| (0..grid.ny).map(move |iy| (ix, iy)))
-            .map(|(ix, iy)| {
-                let (x, y) = grid.centre(ix, iy);
-                bilinear(from, (x - f.x0) / f.dx, (y - f.y0) / f.dy)
-            })
-            .collect();
+        let start = bilinear_onto(last.as_ref().unwrap_or(coarse), &grid);
         let solution = solve_normal_from(grid, load, e_star_pa, opts, Some(start))?;
         if !solution.touches_edge {
             return Ok(solution);
