@@ -282,6 +282,13 @@ impl Layers {
     /// tractions along x and y if given).
     fn layer(&mut self, grid: &GapGrid, loads: &[Vec<Complex64>], z: f64, nu: f64) -> Vec<Stress6> {
         let quad = quadrant_kernels(grid, z, nu);
+        // each kernel's quadrant contiguous, `[l * 6 + c][ox * ny + oy]` (one pass over quad)
+        let mut comps: Vec<Vec<f64>> = (0..18).map(|_| Vec::with_capacity(quad.len())).collect();
+        for k in &quad {
+            for (i, comp) in comps.iter_mut().enumerate() {
+                comp.push(k[i / 6][i % 6]);
+            }
+        }
         let zero = Complex64::new(0.0, 0.0);
         self.acc.iter_mut().for_each(|a| a.fill(zero));
         for l in 0..loads.len() {
@@ -289,11 +296,14 @@ impl Layers {
                 if twin_of(l, c).is_some_and(|(l2, _)| l2 < l) {
                     continue; // the same kernel, already applied
                 }
-                if quad.iter().all(|k| k[l][c] == 0.0) {
+                let comp = &comps[l * 6 + c];
+                if comp.iter().all(|k| *k == 0.0) {
                     continue; // at the surface some kernels vanish
                 }
-                wrap_kernel(&self.fft, &quad, l, c, &mut self.field);
-                self.fft.forward_padded(&self.field, &mut self.kspec);
+                wrap_kernel(&self.fft, comp, PARITY[l][c], &mut self.field);
+                let sign = PARITY[l][c].0;
+                self.fft
+                    .forward_padded_with_x_parity(&self.field, sign, &mut self.kspec);
                 for ((a, k), p) in self.acc[c].iter_mut().zip(&self.kspec).zip(&loads[l]) {
                     *a += k * p;
                 }
@@ -436,24 +446,26 @@ fn quadrant_kernels(grid: &GapGrid, z: f64, nu: f64) -> Vec<[Stress6; 3]> {
     quad
 }
 
-/// Kernel `(load l, component c)` on the padded grid, wrapped circularly, from its quadrant.
-fn wrap_kernel(fft: &Fft2, quad: &[[Stress6; 3]], l: usize, c: usize, field: &mut [f64]) {
-    let (nx, ny) = (fft.nx, fft.ny);
+/// A kernel on the padded grid, wrapped circularly, from its quadrant `quad` (offsets
+/// `[ox * ny + oy] ≥ 0`) and its parity in x and y.
+fn wrap_kernel(fft: &Fft2, quad: &[f64], (px, py): (f64, f64), field: &mut [f64]) {
+    let (nx, ny, mx, my) = (fft.nx, fft.ny, fft.mx, fft.my);
     field.fill(0.0);
-    let (px, py) = PARITY[l][c];
     for ox in 0..nx {
-        for oy in 0..ny {
-            let v = quad[ox * ny + oy][l][c];
-            let (ix, iy) = (ox as isize, oy as isize);
-            field[fft.wrapped(ix, iy)] = v;
-            if ox > 0 {
-                field[fft.wrapped(-ix, iy)] = px * v;
+        // offset +ox on row ox, −ox on row mx − ox (the same row for ox = 0)
+        let rows = [(ox, 1.0), ((mx - ox) % mx, px)];
+        let kernels = &quad[ox * ny..(ox + 1) * ny];
+        for (r, (row, sx)) in rows.into_iter().enumerate() {
+            if r == 1 && ox == 0 {
+                break;
             }
-            if oy > 0 {
-                field[fft.wrapped(ix, -iy)] = py * v;
-            }
-            if ox > 0 && oy > 0 {
-                field[fft.wrapped(-ix, -iy)] = px * py * v;
+            let out = &mut field[row * my..(row + 1) * my];
+            for (oy, k) in kernels.iter().enumerate() {
+                let v = sx * k;
+                out[oy] = v;
+                if oy > 0 {
+                    out[my - oy] = py * v;
+                }
             }
         }
     }

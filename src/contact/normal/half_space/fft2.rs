@@ -145,21 +145,24 @@ impl Fft2 {
         self.columns_forward(rows, out);
     }
 
-    /// The transform of a padded `mx × my` field (a kernel wrapped circularly).
-    pub(crate) fn forward_padded(&mut self, field: &[f64], out: &mut [Complex64]) {
-        let (mx, my) = (self.mx, self.my);
-        self.forward(field, mx, my, out);
-    }
-
-    /// [`Self::forward_padded`] of a field even in x (row `mx − i` equals row `i`) that is zero
-    /// beyond the offsets ±(nx − 1): the mirrored rows' transforms are copies.
-    pub(crate) fn forward_padded_even_in_x(&mut self, field: &[f64], out: &mut [Complex64]) {
+    /// The transform of a padded `mx × my` kernel wrapped circularly, even (`sign` 1) or odd
+    /// (−1) in x (row `mx − i` is `sign` times row `i`), zero beyond the offsets ±(nx − 1):
+    /// the mirrored rows' transforms are copies (the same bits: negation is exact).
+    pub(crate) fn forward_padded_with_x_parity(
+        &mut self,
+        field: &[f64],
+        sign: f64,
+        out: &mut [Complex64],
+    ) {
         let (nx, mx, my, cy) = (self.nx, self.mx, self.my, self.cy);
         self.row_transforms(field, nx, my);
         self.spec[nx * cy..mx * cy].fill(Complex64::new(0.0, 0.0));
         for i in 1..nx {
             let dst = (mx - i) * cy;
             self.spec.copy_within(i * cy..(i + 1) * cy, dst);
+            if sign < 0.0 {
+                self.spec[dst..dst + cy].iter_mut().for_each(|z| *z = -*z);
+            }
         }
         self.columns_forward(mx, out);
     }

@@ -59,21 +59,25 @@ impl ProfileGap {
             for w in pts.windows(2) {
                 let ((e0, z0), (e1, z1)) = (w[0], w[1]);
                 let (a, b) = if e0 <= e1 { (e0, e1) } else { (e1, e0) };
-                let i0 = ((a - eta0) / deta).ceil().max(0.0) as usize;
-                let i1 = ((b - eta0) / deta).floor();
-                if i1 < 0.0 {
+                // the table entries a ≤ e ≤ b (positions clamped to the table: the casts
+                // saturate, and a NaN position gives none)
+                let (fa, fb) = ((a - eta0) / deta, (b - eta0) / deta);
+                if !(fb >= 0.0 && fa <= (n - 1) as f64) {
                     continue;
                 }
-                let i1 = (i1 as usize).min(n - 1);
+                let i0 = fa.max(0.0) as usize;
+                let i0 = if (i0 as f64) < fa { i0 + 1 } else { i0 };
+                let i1 = (fb as usize).min(n - 1);
                 if i0 > i1 {
                     continue;
                 }
-                for (i, v) in out.iter_mut().enumerate().take(i1 + 1).skip(i0) {
-                    let e = eta0 + i as f64 * deta;
+                let slope = if e1 == e0 { 0.0 } else { (z1 - z0) / (e1 - e0) };
+                for (i, v) in out[i0..=i1].iter_mut().enumerate() {
+                    let e = eta0 + (i0 + i) as f64 * deta;
                     let z = if e1 == e0 {
                         z0.min(z1)
                     } else {
-                        z0 + (z1 - z0) * (e - e0) / (e1 - e0)
+                        z0 + slope * (e - e0)
                     };
                     if v.is_nan() || (lower && z < *v) || (!lower && z > *v) {
                         *v = z;

@@ -98,7 +98,7 @@ impl Convolution {
         let kernel = cached.unwrap_or_else(|| {
             let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
             let mut full = vec![Complex64::new(0.0, 0.0); fft.full_spectrum_len()];
-            fft.forward_padded_even_in_x(&field, &mut full);
+            fft.forward_padded_with_x_parity(&field, 1.0, &mut full);
             let norm = 1.0 / (mx * my) as f64;
             let (spectrum, pairs) = if mirrored {
                 (Vec::new(), Some(PairKernel::new(mx / 2, &full, norm)))
