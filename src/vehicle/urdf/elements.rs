@@ -108,7 +108,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
         }))
     }
 
-    /// A `<rail:suspension>`'s friction element along `axis`: `friction_<axis>` [N], or
+    /// A `<rail:suspension>`'s friction element along `axis`: `friction_<axis>` \[N\], or
     /// `mu_<axis>` with `normal_<axis>="element:axis"` (μ times that element's static preload
     /// along that axis), and optionally `kstick_<axis>` [N/m].
     fn friction_spec(
@@ -170,8 +170,8 @@ impl<'a, 'i> Ctx<'a, 'i> {
         }))
     }
 
-    /// A `<rail:suspension>`'s characteristic `attr` ("x:f x:f …", deflection [m] or rate [m/s]
-    /// against force [N]) replacing the linear coefficient `linear` (not both).
+    /// A `<rail:suspension>`'s characteristic `attr` ("x:f x:f …", deflection \[m\] or rate [m/s]
+    /// against force \[N\]) replacing the linear coefficient `linear` (not both).
     fn characteristic(
         &self,
         node: roxmltree::Node,

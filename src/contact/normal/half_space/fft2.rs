@@ -69,7 +69,7 @@ impl Fft2 {
     /// The transforms of fields mirrored in x on an `nx × ny` grid (`nx` even), given by
     /// their first `nx / 2` rows: padded to mx = 2 N, N ≥ nx (5-smooth), the column pass as
     /// cosine transforms of length N ([`Self::forward_mirrored`], [`Self::inverse_mirrored`];
-    /// spectra `cy × N`, their column k the full transform's k < N).
+    /// spectra `cy × N`: each column's FFT of its reordered signal, see [`CosineColumns`]).
     pub(crate) fn mirrored(nx: usize, ny: usize) -> Self {
         debug_assert!(nx % 2 == 0);
         Self::with_sizes(nx, ny, 2 * smooth_size(nx), true)
