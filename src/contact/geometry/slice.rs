@@ -50,7 +50,7 @@ pub(crate) fn slice(
     slice_with(wheel, rail, pose, s, r, iters, |y| rail.z_dz(y))
 }
 
-/// [`slice`] for a slice circle of radius `r` \[m\] with the rail's surface (height and slope
+/// [`slice()`] for a slice circle of radius `r` \[m\] with the rail's surface (height and slope
 /// in profile coordinates, without the placement's height) from `rail_at`: the profile itself,
 /// or an expansion of it about an earlier evaluation (the zone's drift reuse).
 #[inline(always)]
