@@ -260,7 +260,10 @@ pub fn stress_field_threads(
 struct Layers {
     fft: Fft2,
     field: Vec<f64>,
-    kspec: Vec<Complex64>,
+    /// A kernel's transform, its real or imaginary part (see [`Fft2::forward_kernel`]).
+    kspec: Vec<f64>,
+    /// The kernel transform's working space.
+    work: Vec<Complex64>,
     acc: Vec<Vec<Complex64>>,
     out: Vec<f64>,
 }
@@ -271,7 +274,8 @@ impl Layers {
         let zero = Complex64::new(0.0, 0.0);
         Self {
             field: vec![0.0; fft.mx * fft.my],
-            kspec: vec![zero; len],
+            kspec: vec![0.0; len],
+            work: vec![zero; len],
             acc: vec![vec![zero; len]; 6],
             out: vec![0.0; fft.nx * fft.ny],
             fft,
@@ -300,17 +304,15 @@ impl Layers {
                 if comp.iter().all(|k| *k == 0.0) {
                     continue; // at the surface some kernels vanish
                 }
-                wrap_kernel(&self.fft, comp, PARITY[l][c], &mut self.field);
-                let sign = PARITY[l][c].0;
-                self.fft
-                    .forward_padded_with_x_parity(&self.field, sign, &mut self.kspec);
-                for ((a, k), p) in self.acc[c].iter_mut().zip(&self.kspec).zip(&loads[l]) {
-                    *a += k * p;
-                }
+                let parity = PARITY[l][c];
+                wrap_kernel(&self.fft, comp, parity, &mut self.field);
+                let (f, k) = (&mut self.fft, &mut self.kspec);
+                f.forward_kernel(&self.field, parity, k, &mut self.work);
+                // the kernel's transform is real, or imaginary (one offset's parity odd)
+                let real = parity.0 * parity.1 > 0.0;
+                accumulate(&mut self.acc[c], &self.kspec, &loads[l], real);
                 if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
-                    for ((a, k), p) in self.acc[c2].iter_mut().zip(&self.kspec).zip(&loads[l2]) {
-                        *a += k * p;
-                    }
+                    accumulate(&mut self.acc[c2], &self.kspec, &loads[l2], real);
                 }
             }
         }
@@ -323,6 +325,19 @@ impl Layers {
             }
         }
         layer
+    }
+}
+
+/// `acc += K p` for a kernel transform `K` real (`k`) or imaginary (`i k`).
+fn accumulate(acc: &mut [Complex64], k: &[f64], p: &[Complex64], real: bool) {
+    if real {
+        for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
+            *a += p * *k;
+        }
+    } else {
+        for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
+            *a += Complex64::new(-k * p.im, k * p.re);
+        }
     }
 }
 

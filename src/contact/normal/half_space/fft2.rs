@@ -167,6 +167,45 @@ impl Fft2 {
         self.columns_forward(mx, out);
     }
 
+    /// The transform of a padded `mx × my` kernel wrapped circularly with parities
+    /// `(sx, sy)` in x and y (row `mx − i` is `sx` times row `i`, each row `sy`-symmetric,
+    /// zero beyond the offsets ±(nx − 1)): real where sx sy = 1, imaginary otherwise, so
+    /// `out[jy * mx + jx]` (transposed) receives its real, respectively imaginary, part. The
+    /// rows' transforms are real or imaginary too: two columns share one complex FFT along x
+    /// (a + i b, split by the Hermitian symmetry of each). `work` holds `cy × mx` values.
+    pub(crate) fn forward_kernel(
+        &mut self,
+        field: &[f64],
+        (sx, sy): (f64, f64),
+        out: &mut [f64],
+        work: &mut [Complex64],
+    ) {
+        let (nx, mx, my, cy) = (self.nx, self.mx, self.my, self.cy);
+        self.row_transforms(field, nx, my);
+        let pairs = cy.div_ceil(2);
+        let work = &mut work[..pairs * mx];
+        work.fill(Complex64::new(0.0, 0.0));
+        // the rows' real (even in y) or imaginary (odd) parts, two columns to a complex value
+        let part = |z: Complex64| if sy > 0.0 { z.re } else { z.im };
+        for j in 0..nx {
+            let row = &self.spec[j * cy..(j + 1) * cy];
+            for (p, two) in row.chunks(2).enumerate() {
+                let v = Complex64::new(part(two[0]), two.get(1).map_or(0.0, |z| part(*z)));
+                work[p * mx + j] = v;
+                if j > 0 {
+                    work[p * mx + mx - j] = v * sx;
+                }
+            }
+        }
+        self.col.process_with_scratch(work, &mut self.scratch);
+        match (sy > 0.0, sx * sy > 0.0) {
+            (true, true) => unpack_pairs::<0>(work, mx, cy, out),
+            (true, false) => unpack_pairs::<1>(work, mx, cy, out),
+            (false, true) => unpack_pairs::<2>(work, mx, cy, out),
+            (false, false) => unpack_pairs::<3>(work, mx, cy, out),
+        }
+    }
+
     /// The 2-D transform of a field mirrored in x, given by its first `nx / 2` rows (row-major,
     /// `ny` wide; row `ix ≥ nx / 2` equals row `nx − 1 − ix`, `nx` even), into `out`
     /// (`cy × N`, transposed): its rows placed on the padded circle symmetric about −½ (row
@@ -259,6 +298,38 @@ impl Fft2 {
     }
 }
 
+/// The two columns' transforms A = (Z + Z̄(−k))/2 and B = (Z − Z̄(−k))/(2i) of each packed
+/// column of `work` (`mx` long) into `out[c * mx + k]`, `cy` columns; `PART` picks what is
+/// kept of t = A or B: 0 Re t, 1 Im t (rows even in y), 2 Re(i t) = −Im t, 3 Im(i t) = Re t
+/// (rows odd in y: the kernel's transform is i t).
+fn unpack_pairs<const PART: u8>(work: &[Complex64], mx: usize, cy: usize, out: &mut [f64]) {
+    let take = |t: Complex64| match PART {
+        0 | 3 => t.re,
+        1 => t.im,
+        _ => -t.im,
+    };
+    for (p, col) in work.chunks_exact(mx).enumerate() {
+        let (c0, c1) = (2 * p, 2 * p + 1);
+        let (a_out, rest) = out[c0 * mx..].split_at_mut(mx);
+        let b_out = (c1 < cy).then(|| &mut rest[..mx]);
+        match b_out {
+            Some(b_out) => {
+                for k in 0..mx {
+                    let (z, zm) = (col[k], col[(mx - k) % mx].conj());
+                    a_out[k] = take(0.5 * (z + zm));
+                    b_out[k] = take(Complex64::new(0.5 * (z.im - zm.im), -0.5 * (z.re - zm.re)));
+                }
+            }
+            None => {
+                for k in 0..mx {
+                    let (z, zm) = (col[k], col[(mx - k) % mx].conj());
+                    a_out[k] = take(0.5 * (z + zm));
+                }
+            }
+        }
+    }
+}
+
 /// `dst[c * rows + r] = src[r * cols + c]` for the first `used` of `rows` rows of `src`, zero
 /// for the rest.
 fn transpose_rows(src: &[Complex64], dst: &mut [Complex64], used: usize, rows: usize, cols: usize) {
@@ -320,6 +391,51 @@ mod tests {
         for r in 0..rows {
             for c in 0..4 {
                 assert_eq!(b[c * rows + r], src[r * cols + c]);
+            }
+        }
+    }
+
+    #[test]
+    fn kernel_transforms_by_parity_are_the_full_transform() {
+        // ny 4: 5 spectrum columns (the last one alone), ny 5: 6
+        let cases = [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)];
+        for ((sx, sy), (nx, ny)) in cases.into_iter().flat_map(|c| [(c, (5, 4)), (c, (4, 5))]) {
+            let mut fft = Fft2::new(nx, ny);
+            let (mx, my) = (fft.mx, fft.my);
+            let mut field = vec![0.0; mx * my];
+            for i in 0..nx {
+                for j in 0..ny {
+                    let v = 1.0 + ((i * 7 + j * 3) % 5) as f64;
+                    // odd parities vanish on their axis
+                    let v = if (i == 0 && sx < 0.0) || (j == 0 && sy < 0.0) {
+                        0.0
+                    } else {
+                        v
+                    };
+                    let (ri, rj) = ((mx - i) % mx, (my - j) % my);
+                    field[i * my + j] = v;
+                    field[ri * my + j] = sx * v;
+                    field[i * my + rj] = sy * v;
+                    field[ri * my + rj] = sx * sy * v;
+                }
+            }
+            let mut full = vec![Complex64::new(0.0, 0.0); fft.full_spectrum_len()];
+            fft.forward(&field, mx, my, &mut full);
+            let mut part = vec![0.0; fft.full_spectrum_len()];
+            let mut work = full.clone();
+            fft.forward_kernel(&field, (sx, sy), &mut part, &mut work);
+            let peak = full.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            for (z, r) in full.iter().zip(&part) {
+                let (want, other) = if sx * sy > 0.0 {
+                    (z.re, z.im)
+                } else {
+                    (z.im, z.re)
+                };
+                assert!((want - r).abs() < 1e-12 * peak, "{sx} {sy}: {r} vs {want}");
+                assert!(
+                    other.abs() < 1e-12 * peak,
+                    "{sx} {sy}: the other part {other}"
+                );
             }
         }
     }
