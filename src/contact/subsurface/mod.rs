@@ -273,7 +273,7 @@ impl Layers {
         let len = fft.spectrum_len();
         let zero = Complex64::new(0.0, 0.0);
         Self {
-            field: vec![0.0; fft.mx * fft.my],
+            field: vec![0.0; fft.nx * fft.my],
             kspec: vec![0.0; len],
             work: vec![zero; len],
             acc: vec![vec![zero; len]; 6],
@@ -286,13 +286,6 @@ impl Layers {
     /// tractions along x and y if given).
     fn layer(&mut self, grid: &GapGrid, loads: &[Vec<Complex64>], z: f64, nu: f64) -> Vec<Stress6> {
         let quad = quadrant_kernels(grid, z, nu);
-        // each kernel's quadrant contiguous, `[l * 6 + c][ox * ny + oy]` (one pass over quad)
-        let mut comps: Vec<Vec<f64>> = (0..18).map(|_| Vec::with_capacity(quad.len())).collect();
-        for k in &quad {
-            for (i, comp) in comps.iter_mut().enumerate() {
-                comp.push(k[i / 6][i % 6]);
-            }
-        }
         let zero = Complex64::new(0.0, 0.0);
         self.acc.iter_mut().for_each(|a| a.fill(zero));
         for l in 0..loads.len() {
@@ -300,12 +293,11 @@ impl Layers {
                 if twin_of(l, c).is_some_and(|(l2, _)| l2 < l) {
                     continue; // the same kernel, already applied
                 }
-                let comp = &comps[l * 6 + c];
-                if comp.iter().all(|k| *k == 0.0) {
+                if quad.iter().all(|k| k[l][c] == 0.0) {
                     continue; // at the surface some kernels vanish
                 }
                 let parity = PARITY[l][c];
-                wrap_kernel(&self.fft, comp, parity, &mut self.field);
+                wrap_kernel(&self.fft, &quad, (l, c), parity.1, &mut self.field);
                 let (f, k) = (&mut self.fft, &mut self.kspec);
                 f.forward_kernel(&self.field, parity, k, &mut self.work);
                 // the kernel's transform is real, or imaginary (one offset's parity odd)
@@ -461,27 +453,26 @@ fn quadrant_kernels(grid: &GapGrid, z: f64, nu: f64) -> Vec<[Stress6; 3]> {
     quad
 }
 
-/// A kernel on the padded grid, wrapped circularly, from its quadrant `quad` (offsets
-/// `[ox * ny + oy] ≥ 0`) and its parity in x and y.
-fn wrap_kernel(fft: &Fft2, quad: &[f64], (px, py): (f64, f64), field: &mut [f64]) {
-    let (nx, ny, mx, my) = (fft.nx, fft.ny, fft.mx, fft.my);
-    field.fill(0.0);
-    for ox in 0..nx {
-        // offset +ox on row ox, −ox on row mx − ox (the same row for ox = 0)
-        let rows = [(ox, 1.0), ((mx - ox) % mx, px)];
-        let kernels = &quad[ox * ny..(ox + 1) * ny];
-        for (r, (row, sx)) in rows.into_iter().enumerate() {
-            if r == 1 && ox == 0 {
-                break;
-            }
-            let out = &mut field[row * my..(row + 1) * my];
-            for (oy, k) in kernels.iter().enumerate() {
-                let v = sx * k;
-                out[oy] = v;
-                if oy > 0 {
-                    out[my - oy] = py * v;
-                }
-            }
+/// The rows 0 … nx − 1 of kernel `(load l, component c)` on the padded grid, wrapped
+/// circularly in y (`field`, `nx × my`, rows `my` long), from the quadrant kernels `quad`
+/// (offsets `[ox * ny + oy] ≥ 0`) and its parity `py` in y: all that
+/// [`Fft2::forward_kernel`] reads (the rows of negative offsets follow from the parity in x).
+/// Only the kernel's places are written: the columns between them stay zero from the field's
+/// allocation.
+fn wrap_kernel(
+    fft: &Fft2,
+    quad: &[[Stress6; 3]],
+    (l, c): (usize, usize),
+    py: f64,
+    field: &mut [f64],
+) {
+    let (ny, my) = (fft.ny, fft.my);
+    for (out, kernels) in field.chunks_exact_mut(my).zip(quad.chunks_exact(ny)) {
+        out[0] = kernels[0][l][c];
+        for (oy, k) in kernels.iter().enumerate().skip(1) {
+            let v = k[l][c];
+            out[oy] = v;
+            out[my - oy] = py * v;
         }
     }
 }

@@ -169,7 +169,8 @@ impl Fft2 {
 
     /// The transform of a padded `mx × my` kernel wrapped circularly with parities
     /// `(sx, sy)` in x and y (row `mx − i` is `sx` times row `i`, each row `sy`-symmetric,
-    /// zero beyond the offsets ±(nx − 1)): real where sx sy = 1, imaginary otherwise, so
+    /// zero beyond the offsets ±(nx − 1)), given by its rows 0 … nx − 1 (`field`, rows `my`
+    /// long): real where sx sy = 1, imaginary otherwise, so
     /// `out[jy * mx + jx]` (transposed) receives its real, respectively imaginary, part. The
     /// rows' transforms are real or imaginary too: two columns share one complex FFT along x
     /// (a + i b, split by the Hermitian symmetry of each). `work` holds `cy × mx` values.
@@ -184,7 +185,10 @@ impl Fft2 {
         self.row_transforms(field, nx, my);
         let pairs = cy.div_ceil(2);
         let work = &mut work[..pairs * mx];
-        work.fill(Complex64::new(0.0, 0.0));
+        // the offsets beyond ±(nx − 1) are zero (the rest is written below)
+        for col in work.chunks_exact_mut(mx) {
+            col[nx..mx + 1 - nx].fill(Complex64::new(0.0, 0.0));
+        }
         // the rows' real (even in y) or imaginary (odd) parts, two columns to a complex value
         let part = |z: Complex64| if sy > 0.0 { z.re } else { z.im };
         for j in 0..nx {
