@@ -38,15 +38,15 @@ pub(crate) struct PairKernel {
 }
 
 impl PairKernel {
-    /// The pair products of a kernel whose transform along the columns (length 2N) is
-    /// `spectrum[c * 2N + k]` (real parts taken), scaled by `scale`.
-    pub(crate) fn new(n: usize, spectrum: &[Complex64], scale: f64) -> Self {
+    /// The pair products of a kernel whose (real) transform along the columns (length 2N)
+    /// is `spectrum[c * 2N + k]`, scaled by `scale`.
+    pub(crate) fn new(n: usize, spectrum: &[f64], scale: f64) -> Self {
         let pairs = n / 2 + 1;
         let pq = spectrum
             .chunks_exact(2 * n)
             .flat_map(|col| {
                 (0..pairs).map(move |k| {
-                    let (k1, k2) = (col[k].re, col[(n - k) % n].re);
+                    let (k1, k2) = (col[k], col[(n - k) % n]);
                     [scale * (k1 + k2), scale * (k1 - k2)]
                 })
             })
@@ -187,11 +187,11 @@ mod tests {
                 .map(|i| Complex64::new(((i * 37) % 11) as f64 - 5.0, ((i * 13) % 7) as f64))
                 .collect();
             // a real even kernel transform of length 2N per column: K(j) = K(2N − j)
-            let kern: Vec<Complex64> = (0..cols * 2 * n)
+            let kern: Vec<f64> = (0..cols * 2 * n)
                 .map(|i| {
                     let (c, j) = (i / (2 * n), i % (2 * n));
                     let j = j.min(2 * n - j);
-                    Complex64::new(1.0 + ((c * 5 + j * 3) % 7) as f64, 0.0)
+                    1.0 + ((c * 5 + j * 3) % 7) as f64
                 })
                 .collect();
             let mut data = vec![Complex64::new(0.0, 0.0); cols * n];
@@ -208,7 +208,7 @@ mod tests {
                 let d: Vec<Complex64> = dct2(&x[c * n..(c + 1) * n])
                     .iter()
                     .enumerate()
-                    .map(|(k, v)| 2.0 * v * kern[c * 2 * n + k].re)
+                    .map(|(k, v)| 2.0 * v * kern[c * 2 * n + k])
                     .collect();
                 let want = dct3(&d);
                 for m in 0..n {
@@ -220,7 +220,7 @@ mod tests {
                 }
             }
             // with the unit kernel, the pass is 2N times the identity
-            let unit = vec![Complex64::new(1.0, 0.0); cols * 2 * n];
+            let unit = vec![1.0; cols * 2 * n];
             t.forward(rows.iter().map(|r| &r[..]), &mut data, &mut scratch);
             PairKernel::new(n, &unit, 1.0 / (2 * n) as f64).apply(n, &mut data);
             t.inverse(&mut data, &mut scratch, out.iter_mut().map(|r| &mut r[..]));

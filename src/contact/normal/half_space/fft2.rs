@@ -145,28 +145,6 @@ impl Fft2 {
         self.columns_forward(rows, out);
     }
 
-    /// The transform of a padded `mx × my` kernel wrapped circularly, even (`sign` 1) or odd
-    /// (−1) in x (row `mx − i` is `sign` times row `i`), zero beyond the offsets ±(nx − 1):
-    /// the mirrored rows' transforms are copies (the same bits: negation is exact).
-    pub(crate) fn forward_padded_with_x_parity(
-        &mut self,
-        field: &[f64],
-        sign: f64,
-        out: &mut [Complex64],
-    ) {
-        let (nx, mx, my, cy) = (self.nx, self.mx, self.my, self.cy);
-        self.row_transforms(field, nx, my);
-        self.spec[nx * cy..mx * cy].fill(Complex64::new(0.0, 0.0));
-        for i in 1..nx {
-            let dst = (mx - i) * cy;
-            self.spec.copy_within(i * cy..(i + 1) * cy, dst);
-            if sign < 0.0 {
-                self.spec[dst..dst + cy].iter_mut().for_each(|z| *z = -*z);
-            }
-        }
-        self.columns_forward(mx, out);
-    }
-
     /// The transform of a padded `mx × my` kernel wrapped circularly with parities
     /// `(sx, sy)` in x and y (row `mx − i` is `sx` times row `i`, each row `sy`-symmetric,
     /// zero beyond the offsets ±(nx − 1)), given by its rows 0 … nx − 1 (`field`, rows `my`

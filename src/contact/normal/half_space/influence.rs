@@ -97,13 +97,15 @@ impl Convolution {
         });
         let kernel = cached.unwrap_or_else(|| {
             let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
-            let mut full = vec![Complex64::new(0.0, 0.0); fft.full_spectrum_len()];
-            fft.forward_padded_with_x_parity(&field, 1.0, &mut full);
+            // the kernel is even in x and y: its transform is real
+            let len = fft.full_spectrum_len();
+            let (mut full, mut work) = (vec![0.0; len], vec![Complex64::new(0.0, 0.0); len]);
+            fft.forward_kernel(&field, (1.0, 1.0), &mut full, &mut work);
             let norm = 1.0 / (mx * my) as f64;
             let (spectrum, pairs) = if mirrored {
                 (Vec::new(), Some(PairKernel::new(mx / 2, &full, norm)))
             } else {
-                (full.iter().map(|z| z.re * norm).collect(), None)
+                (full.iter().map(|z| z * norm).collect(), None)
             };
             let kernel = Rc::new(Kernel {
                 spectrum,
