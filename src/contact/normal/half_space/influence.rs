@@ -37,19 +37,22 @@ pub(super) struct Convolution {
     /// The kernel's transform and the kernel itself (shared with the cache).
     kernel: Rc<Kernel>,
     tspec: Vec<Complex64>,
-    /// Whether fields are mirrored in x and given by their first `nx / 2` rows.
-    mirrored: bool,
 }
 
 /// The influence kernel of one grid.
 struct Kernel {
-    /// The kernel's transform, transposed layout `[jy * mx + jx]`, scaled by 1/(mx my) (empty
-    /// for mirrored fields).
-    spectrum: Vec<f64>,
-    /// For mirrored fields, the transform's product in the cosine column pass.
-    pairs: Option<PairKernel>,
+    /// The kernel's transform in the form the convolution's column pass takes.
+    spectrum: Spectrum,
     /// The kernel itself on the padded grid, wrapped circularly (for sparse loads).
     field: Vec<f64>,
+}
+
+/// A kernel's transform (real: the kernel is even), scaled by 1/(mx my).
+enum Spectrum {
+    /// Transposed layout `[jy * mx + jx]`.
+    Whole(Vec<f64>),
+    /// For mirrored fields, its product in the cosine column pass.
+    Mirrored(PairKernel),
 }
 
 /// The grid a kernel is for: elements, whether for mirrored fields (another padding and
@@ -102,16 +105,12 @@ impl Convolution {
             let (mut full, mut work) = (vec![0.0; len], vec![Complex64::new(0.0, 0.0); len]);
             fft.forward_kernel(&field, (1.0, 1.0), &mut full, &mut work);
             let norm = 1.0 / (mx * my) as f64;
-            let (spectrum, pairs) = if mirrored {
-                (Vec::new(), Some(PairKernel::new(mx / 2, &full, norm)))
+            let spectrum = if mirrored {
+                Spectrum::Mirrored(PairKernel::new(mx / 2, &full, norm))
             } else {
-                (full.iter().map(|z| z * norm).collect(), None)
+                Spectrum::Whole(full.iter().map(|z| z * norm).collect())
             };
-            let kernel = Rc::new(Kernel {
-                spectrum,
-                pairs,
-                field,
-            });
+            let kernel = Rc::new(Kernel { spectrum, field });
             KERNELS.with(|k| {
                 let mut k = k.borrow_mut();
                 if k.len() >= KERNELS_KEPT {
@@ -125,7 +124,6 @@ impl Convolution {
             tspec: vec![Complex64::new(0.0, 0.0); fft.spectrum_len()],
             fft,
             kernel,
-            mirrored,
         }
     }
 
@@ -133,16 +131,19 @@ impl Convolution {
     /// both when mirrored).
     pub(super) fn apply(&mut self, p: &[f64], out: &mut [f64]) {
         let (nx, ny) = (self.fft.nx, self.fft.ny);
-        if let Some(pairs) = &self.kernel.pairs {
-            self.fft.forward_mirrored(p, &mut self.tspec);
-            pairs.apply(self.fft.mx / 2, &mut self.tspec);
-            self.fft.inverse_mirrored(&mut self.tspec, out);
-        } else {
-            self.fft.forward(p, nx, ny, &mut self.tspec);
-            for (z, k) in self.tspec.iter_mut().zip(&self.kernel.spectrum) {
-                *z *= *k;
+        match &self.kernel.spectrum {
+            Spectrum::Mirrored(pairs) => {
+                self.fft.forward_mirrored(p, &mut self.tspec);
+                pairs.apply(self.fft.mx / 2, &mut self.tspec);
+                self.fft.inverse_mirrored(&mut self.tspec, out);
             }
-            self.fft.inverse(&mut self.tspec, out);
+            Spectrum::Whole(k) => {
+                self.fft.forward(p, nx, ny, &mut self.tspec);
+                for (z, k) in self.tspec.iter_mut().zip(k) {
+                    *z *= *k;
+                }
+                self.fft.inverse(&mut self.tspec, out);
+            }
         }
     }
 
@@ -157,7 +158,7 @@ impl Convolution {
     pub(super) fn add_point(&self, j: usize, value: f64, out: &mut [f64]) {
         let (nx, ny) = (self.fft.nx, self.fft.ny);
         let (jx, jy) = (j / ny, j % ny);
-        if self.mirrored {
+        if matches!(self.kernel.spectrum, Spectrum::Mirrored(_)) {
             self.add_source(jx, jy, value, out, nx / 2);
             self.add_source(nx - 1 - jx, jy, value, out, nx / 2);
         } else {
