@@ -28,7 +28,8 @@ pub(crate) struct Corner {
     t: f64,
     /// `XY (ρ² + z²) / (ρ (X² + z²)(Y² + z²))`.
     tz: f64,
-    /// `atan(XY (ρ − z) / (X² ρ + z Y²))` and the same with X, Y exchanged.
+    /// `atan(XY (ρ − z) / (X² ρ + z Y²))` and the same with X, Y exchanged (which is
+    /// `t − px`).
     px: f64,
     py: f64,
     /// `ln(ρ + z)`, `1/ρ`.
@@ -70,11 +71,14 @@ impl Corner {
         let rmz = (x2 + y2) / (rho + z);
         let rpz = rho + z;
         let xy = x * y;
+        let t = xy.atan2(z * rho);
+        let px = (xy * rmz).atan2(x2 * rho + z * y2);
         Self {
-            t: xy.atan2(z * rho),
+            t,
             tz: xy * (rho * rho + z2) / (rho * xz * yz),
-            px: (xy * rmz).atan2(x2 * rho + z * y2),
-            py: (xy * rmz).atan2(y2 * rho + z * x2),
+            px,
+            // the two arcs add up to t (H harmonic: H_xx + H_yy = −H_zz, corner by corner)
+            py: t - px,
             l: rpz.ln(),
             inv_r: 1.0 / rho,
             xy_x: xy / (xz * rho),
@@ -215,6 +219,40 @@ pub(crate) fn element_stresses(corners: &[Corner; 4], z: f64, nu: f64) -> [Stres
     let t = traction_x_stress(&sw, z, nu);
     let qy = [t[1], t[0], t[2], t[3], t[5], t[4]];
     [p, qx, qy]
+}
+
+/// The corner functions combined into one lattice function per distinct kernel (the order of
+/// [`super::lattice::DISTINCT`]; the first `out.len()` of them): for an element whose four
+/// corners all lie in the quadrant X < 0, Y < 0 (source minus field), each corner function
+/// there is its value at (|X|, |Y|) (`self`) times the sign of its parity (`ln(Y + ρ)` at
+/// Y < 0 is `ln(X² + z²) − ln(|Y| + ρ)`, whose first term cancels in the corner sum), so the
+/// element's stresses are the corner sums of these combinations — [`pressure_stress`] and
+/// [`traction_x_stress`] rewritten term by term.
+pub(crate) fn corner_potentials(c: &Corner, z: f64, nu: f64, out: &mut [f64]) {
+    let k = 0.5 / PI;
+    let (nu2, m2) = (2.0 * nu, 1.0 - 2.0 * nu);
+    let all = [
+        // pressure: σxx, σyy, σzz, τxy, τxz, τyz
+        k * (-nu2 * c.t - m2 * c.px + z * c.xy_x),
+        k * (-nu2 * c.t - m2 * c.py + z * c.xy_y),
+        k * (-c.t - z * c.tz),
+        -k * (m2 * c.l + z * c.inv_r),
+        k * z * c.zy_x,
+        k * z * c.zx_y,
+        // traction x: σxx, σyy, τxy, τxz, τyz
+        k * (2.0 * c.ly + nu2 * c.y_r + z * c.y_rr - z * c.zy_x),
+        k * (nu2 * c.ly - nu2 * c.y_r - z * c.y_rr),
+        k * (c.lx - nu2 * c.x_r - z * c.x_rr),
+        k * (-c.t + z * c.xy_x),
+        -k * z * c.inv_r,
+        // traction y: σxx, σyy, τxy, τyz
+        k * (nu2 * c.lx - nu2 * c.x_r - z * c.x_rr),
+        k * (2.0 * c.lx + nu2 * c.x_r + z * c.x_rr - z * c.zx_y),
+        k * (c.ly - nu2 * c.y_r - z * c.y_rr),
+        k * (-c.t + z * c.xy_y),
+    ];
+    let n = out.len();
+    out.copy_from_slice(&all[..n]);
 }
 
 /// The stresses at (x, y, z) under uniform unit loads on the rectangle `[x1, x2] × [y1, y2]`
@@ -363,6 +401,24 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_two_arcs_add_up_to_the_third() {
+        // py is taken as t − px: against its own closed form, all four quadrants, z = 0 too
+        for &(x, y, z) in &[
+            (0.7, 1.3, 0.3),
+            (-0.7, 1.3, 0.0),
+            (25.5, -0.5, 0.1),
+            (-0.5, -40.5, 2.0),
+            (3.5, 3.5, 1e-3),
+        ] {
+            let c = Corner::new(x, y, z);
+            let rho = (x * x + y * y + z * z).sqrt();
+            let rmz = (x * x + y * y) / (rho + z);
+            let py = (x * y * rmz).atan2(y * y * rho + z * x * x);
+            assert!((c.py - py).abs() < 1e-15, "{} vs {py} at {x},{y},{z}", c.py);
         }
     }
 

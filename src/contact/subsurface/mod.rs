@@ -22,6 +22,8 @@ pub mod assess;
 pub mod closed_form;
 pub mod fatigue;
 pub mod kernels;
+mod lattice;
+mod layers;
 pub mod plastic;
 
 pub use assess::{assess_patch, traction_grid, PatchAssessment};
@@ -33,7 +35,7 @@ use rustfft::num_complex::Complex64;
 
 use crate::contact::normal::half_space::fft2::Fft2;
 use crate::contact::normal::half_space::GapGrid;
-use kernels::{element_stresses, Corner};
+use layers::Layers;
 
 /// Errors of the subsurface stresses.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -256,83 +258,6 @@ pub fn stress_field_threads(
     })
 }
 
-/// One thread's transforms and buffers for the field's depths.
-struct Layers {
-    fft: Fft2,
-    field: Vec<f64>,
-    /// A kernel's transform, its real or imaginary part (see [`Fft2::forward_kernel`]).
-    kspec: Vec<f64>,
-    /// The kernel transform's working space.
-    work: Vec<Complex64>,
-    acc: Vec<Vec<Complex64>>,
-    out: Vec<f64>,
-}
-
-impl Layers {
-    fn new(fft: Fft2) -> Self {
-        let len = fft.spectrum_len();
-        let zero = Complex64::new(0.0, 0.0);
-        Self {
-            field: vec![0.0; fft.nx * fft.my],
-            kspec: vec![0.0; len],
-            work: vec![zero; len],
-            acc: vec![vec![zero; len]; 6],
-            out: vec![0.0; fft.nx * fft.ny],
-            fft,
-        }
-    }
-
-    /// The stresses at depth `z` under the loads' spectra `loads` (pressure, then the
-    /// tractions along x and y if given).
-    fn layer(&mut self, grid: &GapGrid, loads: &[Vec<Complex64>], z: f64, nu: f64) -> Vec<Stress6> {
-        let quad = quadrant_kernels(grid, z, nu);
-        let zero = Complex64::new(0.0, 0.0);
-        self.acc.iter_mut().for_each(|a| a.fill(zero));
-        for l in 0..loads.len() {
-            for c in 0..6 {
-                if twin_of(l, c).is_some_and(|(l2, _)| l2 < l) {
-                    continue; // the same kernel, already applied
-                }
-                if quad.iter().all(|k| k[l][c] == 0.0) {
-                    continue; // at the surface some kernels vanish
-                }
-                let parity = PARITY[l][c];
-                wrap_kernel(&self.fft, &quad, (l, c), parity.1, &mut self.field);
-                let (f, k) = (&mut self.fft, &mut self.kspec);
-                f.forward_kernel(&self.field, parity, k, &mut self.work);
-                // the kernel's transform is real, or imaginary (one offset's parity odd)
-                let real = parity.0 * parity.1 > 0.0;
-                accumulate(&mut self.acc[c], &self.kspec, &loads[l], real);
-                if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
-                    accumulate(&mut self.acc[c2], &self.kspec, &loads[l2], real);
-                }
-            }
-        }
-        let norm = 1.0 / (self.fft.mx * self.fft.my) as f64;
-        let mut layer = vec![[0.0; 6]; self.fft.nx * self.fft.ny];
-        for (c, a) in self.acc.iter_mut().enumerate() {
-            self.fft.inverse(a, &mut self.out);
-            for (s, v) in layer.iter_mut().zip(&self.out) {
-                s[c] = v * norm;
-            }
-        }
-        layer
-    }
-}
-
-/// `acc += K p` for a kernel transform `K` real (`k`) or imaginary (`i k`).
-fn accumulate(acc: &mut [Complex64], k: &[f64], p: &[Complex64], real: bool) {
-    if real {
-        for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
-            *a += p * *k;
-        }
-    } else {
-        for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
-            *a += Complex64::new(-k * p.im, k * p.re);
-        }
-    }
-}
-
 fn check(
     grid: &GapGrid,
     pressure_pa: &[f64],
@@ -366,115 +291,6 @@ fn check(
         return bad("depth [m]", *z);
     }
     Ok(())
-}
-
-/// The kernels that are one function (`τxz` of the pressure and `σzz` of the traction along x
-/// are both `−z H_xzz / 2π`, H = ∬ ln(ρ + z); likewise along y; `τyz` of the traction along x
-/// and `τxz` of the one along y are both `−z F_xyz / 2π`): `(load, component)` → its twin.
-fn twin_of(l: usize, c: usize) -> Option<(usize, usize)> {
-    match (l, c) {
-        (0, 4) => Some((1, 2)),
-        (1, 2) => Some((0, 4)),
-        (0, 5) => Some((2, 2)),
-        (2, 2) => Some((0, 5)),
-        (1, 5) => Some((2, 4)),
-        (2, 4) => Some((1, 5)),
-        _ => None,
-    }
-}
-
-/// Parity of each kernel in the offset's x and y: `[load][component] = (sx, sy)`, loads
-/// pressure, traction x, traction y (from the loads' mirror symmetries).
-const PARITY: [[(f64, f64); 6]; 3] = [
-    [
-        (1., 1.),
-        (1., 1.),
-        (1., 1.),
-        (-1., -1.),
-        (-1., 1.),
-        (1., -1.),
-    ],
-    [
-        (-1., 1.),
-        (-1., 1.),
-        (-1., 1.),
-        (1., -1.),
-        (1., 1.),
-        (-1., -1.),
-    ],
-    [
-        (1., -1.),
-        (1., -1.),
-        (1., -1.),
-        (-1., 1.),
-        (-1., -1.),
-        (1., 1.),
-    ],
-];
-
-/// The kernels at offsets (field − source) `ox, oy ≥ 0` (in elements), row-major `nx × ny`.
-fn quadrant_kernels(grid: &GapGrid, z: f64, nu: f64) -> Vec<[Stress6; 3]> {
-    let (nx, ny, dx, dy) = (grid.nx, grid.ny, grid.dx, grid.dy);
-    // corner functions at |X| = (m + ½) dx, |Y| = (n + ½) dy
-    let base: Vec<Corner> = (0..nx)
-        .flat_map(|m| {
-            (0..ny).map(move |n| Corner::new((m as f64 + 0.5) * dx, (n as f64 + 0.5) * dy, z))
-        })
-        .collect();
-    let lnq_x: Vec<f64> = (0..nx)
-        .map(|m| (((m as f64 + 0.5) * dx).powi(2) + z * z).ln())
-        .collect();
-    let lnq_y: Vec<f64> = (0..ny)
-        .map(|n| (((n as f64 + 0.5) * dy).powi(2) + z * z).ln())
-        .collect();
-    // the source's edges relative to the field point: X₁ = −(o + ½), X₂ = −(o − ½) elements
-    let edges = |o: usize| -> [(f64, usize); 2] {
-        let lo = (-1.0, o);
-        let hi = if o == 0 { (1.0, 0) } else { (-1.0, o - 1) };
-        [lo, hi]
-    };
-    let mut quad = Vec::with_capacity(nx * ny);
-    for ox in 0..nx {
-        let ex = edges(ox);
-        for oy in 0..ny {
-            let ey = edges(oy);
-            let c = |(sx, m): (f64, usize), (sy, n): (f64, usize)| {
-                base[m * ny + n].signed(sx, sy, lnq_x[m], lnq_y[n])
-            };
-            let corners = [
-                c(ex[0], ey[0]),
-                c(ex[1], ey[0]),
-                c(ex[0], ey[1]),
-                c(ex[1], ey[1]),
-            ];
-            quad.push(element_stresses(&corners, z, nu));
-        }
-    }
-    quad
-}
-
-/// The rows 0 … nx − 1 of kernel `(load l, component c)` on the padded grid, wrapped
-/// circularly in y (`field`, `nx × my`, rows `my` long), from the quadrant kernels `quad`
-/// (offsets `[ox * ny + oy] ≥ 0`) and its parity `py` in y: all that
-/// [`Fft2::forward_kernel`] reads (the rows of negative offsets follow from the parity in x).
-/// Only the kernel's places are written: the columns between them stay zero from the field's
-/// allocation.
-fn wrap_kernel(
-    fft: &Fft2,
-    quad: &[[Stress6; 3]],
-    (l, c): (usize, usize),
-    py: f64,
-    field: &mut [f64],
-) {
-    let (ny, my) = (fft.ny, fft.my);
-    for (out, kernels) in field.chunks_exact_mut(my).zip(quad.chunks_exact(ny)) {
-        out[0] = kernels[0][l][c];
-        for (oy, k) in kernels.iter().enumerate().skip(1) {
-            let v = k[l][c];
-            out[oy] = v;
-            out[my - oy] = py * v;
-        }
-    }
 }
 
 #[cfg(test)]
@@ -523,22 +339,6 @@ mod tests {
                         (got - want).abs() < 10.0,
                         "z {z} element {i} comp {c}: {got} vs {want}"
                     );
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn twin_kernels_are_equal() {
-        let grid = GapGrid::from_fn(6, 5, 1e-3, 1e-3, |_, _| 0.0);
-        for z in [0.0, 0.2e-3, 2e-3] {
-            for k in quadrant_kernels(&grid, z, 0.3) {
-                for l in 0..3 {
-                    for c in 0..6 {
-                        if let Some((l2, c2)) = twin_of(l, c) {
-                            assert!((k[l][c] - k[l2][c2]).abs() < 1e-15, "{l} {c} at {z}");
-                        }
-                    }
                 }
             }
         }

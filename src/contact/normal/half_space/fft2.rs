@@ -271,6 +271,30 @@ impl Fft2 {
         }
     }
 
+    /// The real transform of one padded row (`row`, `my` long; used as scratch) into `out`
+    /// (`cy` long).
+    pub(crate) fn row_forward(&mut self, row: &mut [f64], out: &mut [Complex64]) {
+        // lengths are the plan's: cannot fail
+        let _ = self.r2c.process_with_scratch(row, out, &mut self.scratch);
+    }
+
+    /// The inverse real transform of one row spectrum (`spec`, `cy` long; overwritten) into
+    /// `row` (`my` long), unnormalised (times `my`).
+    pub(crate) fn row_inverse(&mut self, spec: &mut [Complex64], row: &mut [f64]) {
+        let cy = self.cy;
+        // a real signal's transform: the first and the last (Nyquist) terms are real
+        spec[0].im = 0.0;
+        spec[cy - 1].im = 0.0;
+        let _ = self.c2r.process_with_scratch(spec, row, &mut self.scratch);
+    }
+
+    /// The complex transforms along x (forward, or inverse unnormalised) of the columns in
+    /// `cols` (a whole number of `mx`-long columns), in place.
+    pub(crate) fn columns(&mut self, cols: &mut [Complex64], inverse: bool) {
+        let plan = if inverse { &self.col_inv } else { &self.col };
+        plan.process_with_scratch(cols, &mut self.scratch);
+    }
+
     /// The padded position of the offset `(ox, oy)` (each within ±(n − 1)) in a circularly
     /// wrapped `mx × my` kernel field.
     pub(crate) fn wrapped(&self, ox: isize, oy: isize) -> usize {

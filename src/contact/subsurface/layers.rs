@@ -1,0 +1,269 @@
+//! One depth of the stress field at a time: the kernels' transforms, their products with
+//! the loads' spectra and the transforms back, blocked by spectrum column so that a column's
+//! work stays in the first-level cache.
+//!
+//! The kernel `(load l, component c)` at offsets `(ox, oy)` (field − source, in elements) has
+//! a parity in each offset (see [`PARITY`]). Its transform on the padded `mx × my` grid is
+//! then real or imaginary, and so is each row's transform along y: a row's part is one real
+//! number per column `jy`, and two columns share one complex transform along x (their parts
+//! `a + i b`; with the parity `sx` in x each part's transform is real (`sx = 1`) or
+//! imaginary, so the two come apart without a Hermitian split). Per pair of columns: every
+//! kernel's column transform, the six components' sums of kernel × load, and their inverse
+//! transforms along x; last, the six components' rows back along y.
+
+use rustfft::num_complex::Complex64;
+
+use super::kernels::Stress6;
+use super::lattice::{twin_of, Lattice, DISTINCT, PARITY};
+use crate::contact::normal::half_space::fft2::Fft2;
+use crate::contact::normal::half_space::GapGrid;
+
+/// One distinct kernel of a depth: which, its parities, and the factor `i^(odd parities)`
+/// its transform carries beyond the real numbers the column pass gives (`1`, `i`, `−1`).
+#[derive(Clone, Copy)]
+struct Active {
+    /// Its index in [`DISTINCT`].
+    index: usize,
+    lc: (usize, usize),
+    sx: f64,
+    sy: f64,
+    factor: Complex64,
+}
+
+/// One thread's transforms and buffers for the field's depths.
+pub(super) struct Layers {
+    fft: Fft2,
+    /// The depth's kernels at offsets ≥ 0.
+    lattice: Lattice,
+    /// One padded row (`my`) and its spectrum (`cy`).
+    row: Vec<f64>,
+    rspec: Vec<Complex64>,
+    /// Per active kernel, its rows' transforms' parts, `[jy * nx + ix]`.
+    krows: Vec<f64>,
+    /// Per active kernel, one packed column pair (`mx`), and the pair's two columns' real
+    /// factors (`2 mx`).
+    kcols: Vec<Complex64>,
+    kv: Vec<f64>,
+    /// Per component, per column of the pair, the products' sums (`mx`).
+    acc: Vec<Complex64>,
+    /// Per component, the rows' spectra after the pass along x, `[ix * cy + jy]`.
+    ospec: Vec<Complex64>,
+}
+
+impl Layers {
+    /// The buffers for `fft`'s grid.
+    pub(super) fn new(fft: Fft2) -> Self {
+        let (nx, ny, mx, my, cy) = (fft.nx, fft.ny, fft.mx, fft.my, fft.cy);
+        let zero = Complex64::new(0.0, 0.0);
+        Self {
+            lattice: Lattice::new(nx, ny),
+            row: vec![0.0; my],
+            rspec: vec![zero; cy],
+            krows: vec![0.0; 15 * cy * nx],
+            kcols: vec![zero; 15 * mx],
+            kv: vec![0.0; 30 * mx],
+            acc: vec![zero; 12 * mx],
+            ospec: vec![zero; 6 * nx * cy],
+            fft,
+        }
+    }
+
+    /// The stresses at depth `z` under the loads' spectra `loads` (pressure, then the
+    /// tractions along x and y if given; `[jy * mx + jx]`) with Poisson's ratio `nu`.
+    pub(super) fn layer(
+        &mut self,
+        grid: &GapGrid,
+        loads: &[Vec<Complex64>],
+        z: f64,
+        nu: f64,
+    ) -> Vec<Stress6> {
+        let count = if loads.len() > 1 { DISTINCT.len() } else { 6 };
+        self.lattice.fill(grid, z, nu, count);
+        let active = self.active(count);
+        // each output component's terms: (active kernel, load)
+        let mut terms: [Vec<(usize, usize)>; 6] = Default::default();
+        for (k, a) in active.iter().enumerate() {
+            let (l, c) = a.lc;
+            terms[c].push((k, l));
+            if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
+                terms[c2].push((k, l2));
+            }
+        }
+        for (k, a) in active.iter().enumerate() {
+            self.kernel_rows(k, a);
+        }
+        let cy = self.fft.cy;
+        for jy0 in (0..cy).step_by(2) {
+            self.column_pair(jy0, &active, &terms, loads);
+        }
+        self.rows_back()
+    }
+
+    /// The first `count` distinct kernels that do not vanish (some do at the surface).
+    fn active(&self, count: usize) -> Vec<Active> {
+        let mut active = Vec::with_capacity(count);
+        for (index, &(l, c)) in DISTINCT[..count].iter().enumerate() {
+            if self.lattice.kernel(index).iter().all(|v| *v == 0.0) {
+                continue;
+            }
+            let (sx, sy) = PARITY[l][c];
+            let factor = match (sx < 0.0, sy < 0.0) {
+                (false, false) => Complex64::new(1.0, 0.0),
+                (true, true) => Complex64::new(-1.0, 0.0),
+                _ => Complex64::new(0.0, 1.0),
+            };
+            active.push(Active {
+                index,
+                lc: (l, c),
+                sx,
+                sy,
+                factor,
+            });
+        }
+        active
+    }
+
+    /// Active kernel `k`'s rows 0 … nx − 1 wrapped circularly in y and transformed along y:
+    /// their real (even in y) or imaginary (odd) parts into `krows`.
+    fn kernel_rows(&mut self, k: usize, a: &Active) {
+        let (nx, ny, my, cy) = (self.fft.nx, self.fft.ny, self.fft.my, self.fft.cy);
+        let kernel = self.lattice.kernel(a.index);
+        let krows = &mut self.krows[k * cy * nx..(k + 1) * cy * nx];
+        for (ix, q) in kernel.chunks_exact(ny).enumerate() {
+            self.row[..ny].copy_from_slice(q);
+            self.row[ny..=my - ny].fill(0.0);
+            for (oy, v) in q.iter().enumerate().skip(1) {
+                self.row[my - oy] = a.sy * v;
+            }
+            self.fft.row_forward(&mut self.row, &mut self.rspec);
+            if a.sy > 0.0 {
+                for (jy, z) in self.rspec.iter().enumerate() {
+                    krows[jy * nx + ix] = z.re;
+                }
+            } else {
+                for (jy, z) in self.rspec.iter().enumerate() {
+                    krows[jy * nx + ix] = z.im;
+                }
+            }
+        }
+    }
+
+    /// Columns `jy0` and `jy0 + 1` (if there is one) of every active kernel's transform,
+    /// times the loads, summed per component and transformed back along x into `ospec`.
+    fn column_pair(
+        &mut self,
+        jy0: usize,
+        active: &[Active],
+        terms: &[Vec<(usize, usize)>; 6],
+        loads: &[Vec<Complex64>],
+    ) {
+        let (nx, mx, cy) = (self.fft.nx, self.fft.mx, self.fft.cy);
+        let two = jy0 + 1 < cy;
+        let zero = Complex64::new(0.0, 0.0);
+        for (k, a) in active.iter().enumerate() {
+            let rows = &self.krows[k * cy * nx..(k + 1) * cy * nx];
+            let (ra, rb) = (
+                &rows[jy0 * nx..(jy0 + 1) * nx],
+                two.then(|| &rows[(jy0 + 1) * nx..]),
+            );
+            let col = &mut self.kcols[k * mx..(k + 1) * mx];
+            for j in 0..nx {
+                let v = Complex64::new(ra[j], rb.map_or(0.0, |r| r[j]));
+                col[j] = v;
+                if j > 0 {
+                    col[mx - j] = v * a.sx;
+                }
+            }
+            col[nx..=mx - nx].fill(zero);
+        }
+        self.fft
+            .columns(&mut self.kcols[..active.len() * mx], false);
+        // each column's real factor, the transform's 1, i or −1 folded in as ±1
+        // (a = Re, b = Im where sx = 1; a = Im, b = −Re where sx = −1)
+        for (k, a) in active.iter().enumerate() {
+            let col = &self.kcols[k * mx..(k + 1) * mx];
+            let s = if a.factor.im != 0.0 { 1.0 } else { a.factor.re };
+            let (ka, kb) = self.kv[2 * k * mx..(2 * k + 2) * mx].split_at_mut(mx);
+            if a.sx > 0.0 {
+                for ((z, u), v) in col.iter().zip(ka).zip(kb) {
+                    (*u, *v) = (s * z.re, s * z.im);
+                }
+            } else {
+                for ((z, u), v) in col.iter().zip(ka).zip(kb) {
+                    (*u, *v) = (s * z.im, -s * z.re);
+                }
+            }
+        }
+        let pairs = if two { 2 } else { 1 };
+        for half in 0..pairs {
+            let jy = jy0 + half;
+            for (c, t) in terms.iter().enumerate() {
+                let acc = &mut self.acc[(2 * c + half) * mx..(2 * c + half + 1) * mx];
+                for (n, &(k, l)) in t.iter().enumerate() {
+                    let kv = &self.kv[(2 * k + half) * mx..(2 * k + half + 1) * mx];
+                    let p = &loads[l][jy * mx..(jy + 1) * mx];
+                    let times_i = active[k].factor.im != 0.0;
+                    match (n == 0, times_i) {
+                        (true, false) => product::<true, false>(acc, kv, p),
+                        (true, true) => product::<true, true>(acc, kv, p),
+                        (false, false) => product::<false, false>(acc, kv, p),
+                        (false, true) => product::<false, true>(acc, kv, p),
+                    }
+                }
+                if t.is_empty() {
+                    acc.fill(zero);
+                }
+            }
+        }
+        self.fft.columns(&mut self.acc, true);
+        for c in 0..6 {
+            for half in 0..pairs {
+                let acc = &self.acc[(2 * c + half) * mx..];
+                let out = &mut self.ospec[c * nx * cy..(c + 1) * nx * cy];
+                for (ix, v) in acc[..nx].iter().enumerate() {
+                    out[ix * cy + jy0 + half] = *v;
+                }
+            }
+        }
+    }
+
+    /// The six components' rows transformed back along y, normalised.
+    fn rows_back(&mut self) -> Vec<Stress6> {
+        let (nx, ny, mx, my, cy) = (
+            self.fft.nx,
+            self.fft.ny,
+            self.fft.mx,
+            self.fft.my,
+            self.fft.cy,
+        );
+        let norm = 1.0 / (mx * my) as f64;
+        let mut layer = vec![[0.0; 6]; nx * ny];
+        for c in 0..6 {
+            for ix in 0..nx {
+                let spec = &mut self.ospec[(c * nx + ix) * cy..(c * nx + ix + 1) * cy];
+                self.fft.row_inverse(spec, &mut self.row);
+                for (s, v) in layer[ix * ny..(ix + 1) * ny].iter_mut().zip(&self.row) {
+                    s[c] = v * norm;
+                }
+            }
+        }
+        layer
+    }
+}
+
+/// `acc (=|+=) k p`, or `i k p` (`TIMES_I`), `k` real.
+#[inline(always)]
+fn product<const FIRST: bool, const TIMES_I: bool>(
+    acc: &mut [Complex64],
+    k: &[f64],
+    p: &[Complex64],
+) {
+    for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
+        let v = if TIMES_I {
+            Complex64::new(-k * p.im, k * p.re)
+        } else {
+            p * *k
+        };
+        *a = if FIRST { v } else { *a + v };
+    }
+}
