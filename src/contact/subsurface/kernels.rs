@@ -67,30 +67,38 @@ impl Corner {
         let (x2, y2, z2) = (x * x, y * y, z * z);
         let rho = (x2 + y2 + z2).sqrt();
         let (xz, yz) = (x2 + z2, y2 + z2);
-        // ρ − z without cancellation
-        let rmz = (x2 + y2) / (rho + z);
         let rpz = rho + z;
+        // four divisions, the rest products
+        let (inv_r, i_xz, i_yz, i_rpz) = (1.0 / rho, 1.0 / xz, 1.0 / yz, 1.0 / rpz);
+        // ρ − z without cancellation
+        let rmz = (x2 + y2) * i_rpz;
         let xy = x * y;
-        let t = xy.atan2(z * rho);
-        let px = (xy * rmz).atan2(x2 * rho + z * y2);
+        // the quotients' denominators are ≥ 0: atan, not atan2 (t = ±π/2 at z = 0)
+        let t = if z > 0.0 {
+            (xy * inv_r / z).atan()
+        } else {
+            std::f64::consts::FRAC_PI_2.copysign(xy)
+        };
+        let px = (xy * rmz / (x2 * rho + z * y2)).atan();
+        let (r_xz, r_yz) = (inv_r * i_xz, inv_r * i_yz);
         Self {
             t,
-            tz: xy * (rho * rho + z2) / (rho * xz * yz),
+            tz: xy * (rho * rho + z2) * r_xz * i_yz,
             px,
             // the two arcs add up to t (H harmonic: H_xx + H_yy = −H_zz, corner by corner)
             py: t - px,
             l: rpz.ln(),
-            inv_r: 1.0 / rho,
-            xy_x: xy / (xz * rho),
-            xy_y: xy / (yz * rho),
-            zy_x: z * y / (xz * rho),
-            zx_y: z * x / (yz * rho),
+            inv_r,
+            xy_x: xy * r_xz,
+            xy_y: xy * r_yz,
+            zy_x: z * y * r_xz,
+            zx_y: z * x * r_yz,
             ly: ln_plus(y, rho, xz),
             lx: ln_plus(x, rho, yz),
-            y_rr: y / (rho * rpz),
-            x_rr: x / (rho * rpz),
-            y_r: y / rpz,
-            x_r: x / rpz,
+            y_rr: y * inv_r * i_rpz,
+            x_rr: x * inv_r * i_rpz,
+            y_r: y * i_rpz,
+            x_r: x * i_rpz,
         }
     }
 
@@ -116,6 +124,23 @@ impl Corner {
             x_rr: sx * self.x_rr,
             y_r: sy * self.y_r,
             x_r: sx * self.x_r,
+        }
+    }
+
+    /// The corner with the functions negated whose sign [`corner_potentials`] takes for the
+    /// quadrant X < 0, Y < 0 (the odd ones in one coordinate, the two logarithms): its
+    /// potentials are then those of the corner's own (signed) values, anywhere.
+    pub(crate) fn presigned(&self) -> Self {
+        Self {
+            zy_x: -self.zy_x,
+            zx_y: -self.zx_y,
+            ly: -self.ly,
+            lx: -self.lx,
+            y_rr: -self.y_rr,
+            x_rr: -self.x_rr,
+            y_r: -self.y_r,
+            x_r: -self.x_r,
+            ..*self
         }
     }
 
@@ -222,16 +247,17 @@ pub(crate) fn element_stresses(corners: &[Corner; 4], z: f64, nu: f64) -> [Stres
 }
 
 /// The corner functions combined into one lattice function per distinct kernel (the order of
-/// [`super::lattice::DISTINCT`]; the first `out.len()` of them): for an element whose four
+/// [`super::lattice::DISTINCT`]): for an element whose four
 /// corners all lie in the quadrant X < 0, Y < 0 (source minus field), each corner function
 /// there is its value at (|X|, |Y|) (`self`) times the sign of its parity (`ln(Y + ρ)` at
 /// Y < 0 is `ln(X² + z²) − ln(|Y| + ρ)`, whose first term cancels in the corner sum), so the
 /// element's stresses are the corner sums of these combinations — [`pressure_stress`] and
 /// [`traction_x_stress`] rewritten term by term.
-pub(crate) fn corner_potentials(c: &Corner, z: f64, nu: f64, out: &mut [f64]) {
+#[inline]
+pub(crate) fn corner_potentials(c: &Corner, z: f64, nu: f64) -> [f64; 15] {
     let k = 0.5 / PI;
     let (nu2, m2) = (2.0 * nu, 1.0 - 2.0 * nu);
-    let all = [
+    [
         // pressure: σxx, σyy, σzz, τxy, τxz, τyz
         k * (-nu2 * c.t - m2 * c.px + z * c.xy_x),
         k * (-nu2 * c.t - m2 * c.py + z * c.xy_y),
@@ -250,9 +276,7 @@ pub(crate) fn corner_potentials(c: &Corner, z: f64, nu: f64, out: &mut [f64]) {
         k * (2.0 * c.lx + nu2 * c.x_r + z * c.x_rr - z * c.zx_y),
         k * (c.ly - nu2 * c.y_r - z * c.y_rr),
         k * (-c.t + z * c.xy_y),
-    ];
-    let n = out.len();
-    out.copy_from_slice(&all[..n]);
+    ]
 }
 
 /// The stresses at (x, y, z) under uniform unit loads on the rectangle `[x1, x2] × [y1, y2]`
@@ -405,7 +429,7 @@ mod tests {
     }
 
     #[test]
-    fn the_two_arcs_add_up_to_the_third() {
+    fn the_arcs_are_their_closed_forms() {
         // py is taken as t − px: against its own closed form, all four quadrants, z = 0 too
         for &(x, y, z) in &[
             (0.7, 1.3, 0.3),
@@ -419,6 +443,10 @@ mod tests {
             let rmz = (x * x + y * y) / (rho + z);
             let py = (x * y * rmz).atan2(y * y * rho + z * x * x);
             assert!((c.py - py).abs() < 1e-15, "{} vs {py} at {x},{y},{z}", c.py);
+            // and t, px by atan of the quotients: their atan2 forms
+            let t = (x * y).atan2(z * rho);
+            let px = (x * y * rmz).atan2(x * x * rho + z * y * y);
+            assert!((c.t - t).abs() < 1e-15 && (c.px - px).abs() < 1e-15);
         }
     }
 

@@ -8,7 +8,7 @@
 //! function's second difference, `G(ox−1, oy−1) − G(ox, oy−1) − G(ox−1, oy) + G(ox, oy)`.
 //! The elements on the axes straddle two quadrants and are summed corner by corner.
 
-use super::kernels::{corner_potentials, element_stresses, Corner};
+use super::kernels::{corner_potentials, Corner};
 use crate::contact::normal::half_space::GapGrid;
 
 /// The distinct kernels, `(load, component)`, loads pressure, traction x, traction y: the
@@ -85,6 +85,8 @@ pub(super) struct Lattice {
     /// The corners `(m + ½, ½)` and `(½, n + ½)` (elements), for the elements on the axes.
     row0: Vec<Corner>,
     col0: Vec<Corner>,
+    /// One row's differences.
+    tmp: Vec<f64>,
 }
 
 impl Lattice {
@@ -96,6 +98,7 @@ impl Lattice {
             kern: vec![0.0; DISTINCT.len() * nx * ny],
             row0: vec![Corner::default(); nx],
             col0: vec![Corner::default(); ny],
+            tmp: vec![0.0; ny],
         }
     }
 
@@ -110,13 +113,11 @@ impl Lattice {
     pub(super) fn fill(&mut self, grid: &GapGrid, z: f64, nu: f64, count: usize) {
         let (nx, ny, dx, dy) = (self.nx, self.ny, grid.dx, grid.dy);
         let n = nx * ny;
-        let mut g = [0.0; 15];
-        let g = &mut g[..count];
         for m in 0..nx {
             for j in 0..ny {
                 let c = Corner::new((m as f64 + 0.5) * dx, (j as f64 + 0.5) * dy, z);
-                corner_potentials(&c, z, nu, g);
-                for (k, v) in g.iter().enumerate() {
+                let g = corner_potentials(&c, z, nu);
+                for (k, v) in g[..count].iter().enumerate() {
                     self.kern[k * n + m * ny + j] = *v;
                 }
                 if j == 0 {
@@ -128,12 +129,15 @@ impl Lattice {
             }
         }
         for k in 0..count {
-            second_difference(&mut self.kern[k * n..(k + 1) * n], ny);
+            second_difference(&mut self.kern[k * n..(k + 1) * n], ny, &mut self.tmp);
         }
         self.axes(z, nu, count, (dx, dy));
     }
 
-    /// The kernels of the elements on the axes (`ox = 0` or `oy = 0`), corner by corner.
+    /// The kernels of the elements on the axes (`ox = 0` or `oy = 0`), whose corners straddle
+    /// two quadrants: corner sums of the potentials of the signed corners. Neighbours share
+    /// a pair of corners: along `ox = 0` the pair's difference `A(j) = P(½, −(j + ½)) −
+    /// P(−½, −(j + ½))` gives `K(0, oy) = A(oy − 1) − A(oy)`, along `oy = 0` likewise.
     fn axes(&mut self, z: f64, nu: f64, count: usize, (dx, dy): (f64, f64)) {
         let Self {
             nx,
@@ -141,62 +145,60 @@ impl Lattice {
             kern,
             row0,
             col0,
+            ..
         } = self;
         let (nx, ny) = (*nx, *ny);
+        let n = nx * ny;
         let lnq_x = |m: usize| (((m as f64 + 0.5) * dx).powi(2) + z * z).ln();
         let lnq_y = |j: usize| (((j as f64 + 0.5) * dy).powi(2) + z * z).ln();
-        // the source's edges relative to the field point: X₁ = −(o + ½), X₂ = −(o − ½)
-        // elements, as (sign, lattice index)
-        let edges = |o: usize| -> [(f64, usize); 2] {
-            [(-1.0, o), if o == 0 { (1.0, 0) } else { (-1.0, o - 1) }]
+        // P(sx ½ or sx (m + ½), sy (j + ½)) of a lattice corner − P of its mirror in `flip`
+        let pair = |c: &Corner, (sx, sy): (f64, f64), flip_x: bool, lq: (f64, f64)| {
+            let (sx2, sy2) = if flip_x { (-sx, sy) } else { (sx, -sy) };
+            let mut a = corner_potentials(&c.signed(sx, sy, lq.0, lq.1).presigned(), z, nu);
+            let b = corner_potentials(&c.signed(sx2, sy2, lq.0, lq.1).presigned(), z, nu);
+            a.iter_mut().zip(b).for_each(|(a, b)| *a -= b);
+            a
         };
-        let mut put =
-            |ox: usize, oy: usize, corner: &dyn Fn((f64, usize), (f64, usize)) -> Corner| {
-                let (ex, ey) = (edges(ox), edges(oy));
-                let corners = [
-                    corner(ex[0], ey[0]),
-                    corner(ex[1], ey[0]),
-                    corner(ex[0], ey[1]),
-                    corner(ex[1], ey[1]),
-                ];
-                let s = element_stresses(&corners, z, nu);
-                for (k, &(l, c)) in DISTINCT[..count].iter().enumerate() {
-                    kern[k * nx * ny + ox * ny + oy] = s[l][c];
-                }
-            };
-        let (lx0, ly0) = (lnq_x(0), lnq_y(0));
-        // ox = 0: the corners' lattice index in x is 0
-        for oy in 0..ny {
-            put(0, oy, &|(sx, _), (sy, j)| {
-                col0[j].signed(sx, sy, lx0, lnq_y(j))
-            });
+        let lx0 = lnq_x(0);
+        // ox = 0 (the corners' x lattice index 0)
+        let a: Vec<[f64; 15]> = (0..ny)
+            .map(|j| pair(&col0[j], (1.0, -1.0), true, (lx0, lnq_y(j))))
+            .collect();
+        let a_up = pair(&col0[0], (1.0, 1.0), true, (lx0, lnq_y(0)));
+        for k in 0..count {
+            kern[k * n] = a_up[k] - a[0][k];
+            for oy in 1..ny {
+                kern[k * n + oy] = a[oy - 1][k] - a[oy][k];
+            }
         }
-        // oy = 0: the corners' lattice index in y is 0
-        for ox in 1..nx {
-            put(ox, 0, &|(sx, m), (sy, _)| {
-                row0[m].signed(sx, sy, lnq_x(m), ly0)
-            });
+        // oy = 0 (the corners' y lattice index 0)
+        let ly0 = lnq_y(0);
+        let b: Vec<[f64; 15]> = (0..nx)
+            .map(|m| pair(&row0[m], (-1.0, 1.0), false, (lnq_x(m), ly0)))
+            .collect();
+        for k in 0..count {
+            for ox in 1..nx {
+                kern[k * n + ox * ny] = b[ox - 1][k] - b[ox][k];
+            }
         }
     }
 }
 
 /// `G(ox−1, oy−1) − G(ox, oy−1) − G(ox−1, oy) + G(ox, oy)` in place for `ox, oy ≥ 1` (`g`
-/// row-major, rows `ny` long); the rows and columns at 0 keep partial differences (the axes
-/// are written afterwards).
-fn second_difference(g: &mut [f64], ny: usize) {
-    // along y, each row from its end
-    for row in g.chunks_exact_mut(ny) {
-        for j in (1..ny).rev() {
-            row[j] -= row[j - 1];
-        }
-    }
-    // along x, from the last row
+/// row-major, rows `ny` long, `tmp` one row); the rows and columns at 0 keep other values
+/// (the axes are written afterwards).
+fn second_difference(g: &mut [f64], ny: usize, tmp: &mut [f64]) {
     let rows = g.len() / ny;
     for m in (1..rows).rev() {
         let (before, at) = g.split_at_mut(m * ny);
-        let prev = &before[(m - 1) * ny..];
-        for (a, b) in at[..ny].iter_mut().zip(prev) {
-            *a -= b;
+        let (prev, at) = (&before[(m - 1) * ny..], &mut at[..ny]);
+        // along x, then along y
+        for ((t, a), b) in tmp.iter_mut().zip(&*at).zip(prev) {
+            *t = a - b;
+        }
+        at[0] = tmp[0];
+        for (a, t) in at[1..].iter_mut().zip(tmp.windows(2)) {
+            *a = t[1] - t[0];
         }
     }
 }

@@ -77,16 +77,19 @@ impl Layers {
         z: f64,
         nu: f64,
     ) -> Vec<Stress6> {
-        let count = if loads.len() > 1 { DISTINCT.len() } else { 6 };
+        let n_loads = loads.len();
+        let count = if n_loads > 1 { DISTINCT.len() } else { 6 };
         self.lattice.fill(grid, z, nu, count);
         let active = self.active(count);
-        // each output component's terms: (active kernel, load)
-        let mut terms: [Vec<(usize, usize)>; 6] = Default::default();
+        // each output component's terms (active kernel, load), those whose kernel transform
+        // is real, then those where it is imaginary
+        let mut terms: [Terms; 6] = Default::default();
         for (k, a) in active.iter().enumerate() {
             let (l, c) = a.lc;
-            terms[c].push((k, l));
-            if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < loads.len()) {
-                terms[c2].push((k, l2));
+            let imaginary = a.factor.im != 0.0;
+            terms[c].add((k, l), imaginary);
+            if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < n_loads) {
+                terms[c2].add((k, l2), imaginary);
             }
         }
         for (k, a) in active.iter().enumerate() {
@@ -154,7 +157,7 @@ impl Layers {
         &mut self,
         jy0: usize,
         active: &[Active],
-        terms: &[Vec<(usize, usize)>; 6],
+        terms: &[Terms; 6],
         loads: &[Vec<Complex64>],
     ) {
         let (nx, mx, cy) = (self.fft.nx, self.fft.mx, self.fft.cy);
@@ -182,6 +185,7 @@ impl Layers {
         // (a = Re, b = Im where sx = 1; a = Im, b = −Re where sx = −1)
         for (k, a) in active.iter().enumerate() {
             let col = &self.kcols[k * mx..(k + 1) * mx];
+            // (a factor i is applied in the products)
             let s = if a.factor.im != 0.0 { 1.0 } else { a.factor.re };
             let (ka, kb) = self.kv[2 * k * mx..(2 * k + 2) * mx].split_at_mut(mx);
             if a.sx > 0.0 {
@@ -199,19 +203,37 @@ impl Layers {
             let jy = jy0 + half;
             for (c, t) in terms.iter().enumerate() {
                 let acc = &mut self.acc[(2 * c + half) * mx..(2 * c + half + 1) * mx];
-                for (n, &(k, l)) in t.iter().enumerate() {
-                    let kv = &self.kv[(2 * k + half) * mx..(2 * k + half + 1) * mx];
-                    let p = &loads[l][jy * mx..(jy + 1) * mx];
-                    let times_i = active[k].factor.im != 0.0;
-                    match (n == 0, times_i) {
-                        (true, false) => product::<true, false>(acc, kv, p),
-                        (true, true) => product::<true, true>(acc, kv, p),
-                        (false, false) => product::<false, false>(acc, kv, p),
-                        (false, true) => product::<false, true>(acc, kv, p),
+                let col = |(k, l): (usize, usize)| {
+                    (
+                        &self.kv[(2 * k + half) * mx..(2 * k + half + 1) * mx],
+                        &loads[l][jy * mx..(jy + 1) * mx],
+                    )
+                };
+                let (re, im) = (&t.real[..], &t.imaginary[..]);
+                match (re, im) {
+                    ([a], []) => product(acc, [col(*a)], []),
+                    ([], [a]) => product(acc, [], [col(*a)]),
+                    ([a], [b, c]) => product(acc, [col(*a)], [col(*b), col(*c)]),
+                    ([a, b], [c]) => product(acc, [col(*a), col(*b)], [col(*c)]),
+                    _ => {
+                        // (not reached with the kernels' parities; kept general)
+                        acc.fill(zero);
+                        for (&a, times_i) in re
+                            .iter()
+                            .map(|a| (a, false))
+                            .chain(im.iter().map(|a| (a, true)))
+                        {
+                            let (k, p) = col(a);
+                            for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
+                                let v = p * *k;
+                                *a += if times_i {
+                                    Complex64::new(-v.im, v.re)
+                                } else {
+                                    v
+                                };
+                            }
+                        }
                     }
-                }
-                if t.is_empty() {
-                    acc.fill(zero);
                 }
             }
         }
@@ -251,19 +273,43 @@ impl Layers {
     }
 }
 
-/// `acc (=|+=) k p`, or `i k p` (`TIMES_I`), `k` real.
-#[inline(always)]
-fn product<const FIRST: bool, const TIMES_I: bool>(
-    acc: &mut [Complex64],
-    k: &[f64],
-    p: &[Complex64],
-) {
-    for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
-        let v = if TIMES_I {
-            Complex64::new(-k * p.im, k * p.re)
+/// One output component's terms `(active kernel, load)`: those whose kernel transform is
+/// real and those where it is imaginary.
+#[derive(Default)]
+struct Terms {
+    real: Vec<(usize, usize)>,
+    imaginary: Vec<(usize, usize)>,
+}
+
+impl Terms {
+    fn add(&mut self, term: (usize, usize), imaginary: bool) {
+        if imaginary {
+            self.imaginary.push(term);
         } else {
-            p * *k
-        };
-        *a = if FIRST { v } else { *a + v };
+            self.real.push(term);
+        }
+    }
+}
+
+/// `acc = Σ k p + i Σ k' p'` over the `R` terms `(k, p)` and the `I` terms `(k', p')` (`k`,
+/// `k'` real).
+#[inline(always)]
+fn product<const R: usize, const I: usize>(
+    acc: &mut [Complex64],
+    real: [(&[f64], &[Complex64]); R],
+    imaginary: [(&[f64], &[Complex64]); I],
+) {
+    let n = acc.len();
+    let real = real.map(|(k, p)| (&k[..n], &p[..n]));
+    let imaginary = imaginary.map(|(k, p)| (&k[..n], &p[..n]));
+    for (j, a) in acc.iter_mut().enumerate() {
+        let (mut r, mut i) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        for (k, p) in &real {
+            r += p[j] * k[j];
+        }
+        for (k, p) in &imaginary {
+            i += p[j] * k[j];
+        }
+        *a = Complex64::new(r.re - i.im, r.im + i.re);
     }
 }

@@ -196,14 +196,17 @@ pub fn stress_field_threads(
     let mut fft = Fft2::new(nx, ny);
     let len = fft.spectrum_len();
     let zero = Complex64::new(0.0, 0.0);
-    let mut loads = vec![vec![zero; len]];
-    fft.forward(pressure_pa, nx, ny, &mut loads[0]);
+    let mut loads = Vec::with_capacity(3);
+    let mut add = |field: &[f64]| {
+        let mut s = vec![zero; len];
+        fft.forward(field, nx, ny, &mut s);
+        loads.push(s);
+    };
+    add(pressure_pa);
     if let Some(t) = traction_pa {
         for c in 0..2 {
             let q: Vec<f64> = t.iter().map(|v| if c == 0 { v.0 } else { v.1 }).collect();
-            let mut s = vec![zero; len];
-            fft.forward(&q, nx, ny, &mut s);
-            loads.push(s);
+            add(&q);
         }
     }
     let threads = threads.clamp(1, depths_m.len().max(1));
