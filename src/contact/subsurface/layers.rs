@@ -15,6 +15,7 @@ use rustfft::num_complex::Complex64;
 
 use super::kernels::Stress6;
 use super::lattice::{twin_of, Lattice, DISTINCT, PARITY};
+use super::symmetric::Symmetric;
 use crate::contact::normal::half_space::fft2::Fft2;
 use crate::contact::normal::half_space::GapGrid;
 
@@ -35,9 +36,12 @@ pub(super) struct Layers {
     fft: Fft2,
     /// The depth's kernels at offsets ≥ 0.
     lattice: Lattice,
-    /// One padded row (`my`) and its spectrum (`cy`).
+    /// One padded row (`my`), its spectrum (`cy`) and the spectrum's real or imaginary part.
     row: Vec<f64>,
     rspec: Vec<Complex64>,
+    part: Vec<f64>,
+    /// The kernels' rows' transforms by their parity in y (where `my / 2` is even).
+    symmetric: Option<Symmetric>,
     /// Per active kernel, its rows' transforms' parts, `[jy * nx + ix]`.
     krows: Vec<f64>,
     /// Per active kernel, one packed column pair (`mx`), and the pair's two columns' real
@@ -59,6 +63,8 @@ impl Layers {
             lattice: Lattice::new(nx, ny),
             row: vec![0.0; my],
             rspec: vec![zero; cy],
+            part: vec![0.0; cy],
+            symmetric: Symmetric::new(my / 2),
             krows: vec![0.0; 15 * cy * nx],
             kcols: vec![zero; 15 * mx],
             kv: vec![0.0; 30 * mx],
@@ -127,26 +133,32 @@ impl Layers {
     }
 
     /// Active kernel `k`'s rows 0 … nx − 1 wrapped circularly in y and transformed along y:
-    /// their real (even in y) or imaginary (odd) parts into `krows`.
+    /// their real (even in y) or imaginary (odd) parts into `krows` — by the cosine or sine
+    /// transform of half length where `my / 2` is even, else by the whole row's.
     fn kernel_rows(&mut self, k: usize, a: &Active) {
         let (nx, ny, my, cy) = (self.fft.nx, self.fft.ny, self.fft.my, self.fft.cy);
         let kernel = self.lattice.kernel(a.index);
         let krows = &mut self.krows[k * cy * nx..(k + 1) * cy * nx];
         for (ix, q) in kernel.chunks_exact(ny).enumerate() {
-            self.row[..ny].copy_from_slice(q);
-            self.row[ny..=my - ny].fill(0.0);
-            for (oy, v) in q.iter().enumerate().skip(1) {
-                self.row[my - oy] = a.sy * v;
-            }
-            self.fft.row_forward(&mut self.row, &mut self.rspec);
-            if a.sy > 0.0 {
-                for (jy, z) in self.rspec.iter().enumerate() {
-                    krows[jy * nx + ix] = z.re;
+            if let Some(sym) = &mut self.symmetric {
+                if a.sy > 0.0 {
+                    sym.even(q, &mut self.part);
+                } else {
+                    sym.odd(q, &mut self.part);
                 }
             } else {
-                for (jy, z) in self.rspec.iter().enumerate() {
-                    krows[jy * nx + ix] = z.im;
+                self.row[..ny].copy_from_slice(q);
+                self.row[ny..=my - ny].fill(0.0);
+                for (oy, v) in q.iter().enumerate().skip(1) {
+                    self.row[my - oy] = a.sy * v;
                 }
+                self.fft.row_forward(&mut self.row, &mut self.rspec);
+                for (p, z) in self.part.iter_mut().zip(&self.rspec) {
+                    *p = if a.sy > 0.0 { z.re } else { z.im };
+                }
+            }
+            for (jy, p) in self.part.iter().enumerate() {
+                krows[jy * nx + ix] = *p;
             }
         }
     }

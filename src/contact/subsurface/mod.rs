@@ -25,6 +25,7 @@ pub mod kernels;
 mod lattice;
 mod layers;
 pub mod plastic;
+mod symmetric;
 
 pub use assess::{assess_patch, traction_grid, PatchAssessment};
 pub use fatigue::{shakedown_region, surface_fatigue_index, ShakedownRegion, Steel};
@@ -217,24 +218,26 @@ pub fn stress_field_threads(
             stress_pa[k] = w.layer(grid, &loads, z, poisson);
         }
     } else {
-        // depth k on thread k mod threads, each with its own transforms and buffers
+        // depth k on worker k mod threads, each with its own transforms and buffers, planned
+        // here (this thread's planners are warm); worker 0 is this thread
         let loads = &loads;
-        let parts: Vec<Vec<(usize, Vec<Stress6>)>> = std::thread::scope(|sc| {
-            let handles: Vec<_> = (0..threads)
-                .map(|t| {
-                    sc.spawn(move || {
-                        let mut w = Layers::new(Fft2::new(nx, ny));
-                        (t..depths_m.len())
-                            .step_by(threads)
-                            .map(|k| (k, w.layer(grid, loads, depths_m[k], poisson)))
-                            .collect()
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().unwrap_or_default())
+        let mut workers: Vec<Layers> = (1..threads)
+            .map(|_| Layers::new(Fft2::new(nx, ny)))
+            .collect();
+        workers.insert(0, Layers::new(fft));
+        let run = move |t: usize, mut w: Layers| -> Vec<(usize, Vec<Stress6>)> {
+            (t..depths_m.len())
+                .step_by(threads)
+                .map(|k| (k, w.layer(grid, loads, depths_m[k], poisson)))
                 .collect()
+        };
+        let parts: Vec<Vec<(usize, Vec<Stress6>)>> = std::thread::scope(|sc| {
+            let mut workers = workers.into_iter().enumerate();
+            let mine = workers.next();
+            let handles: Vec<_> = workers.map(|(t, w)| sc.spawn(move || run(t, w))).collect();
+            let mut parts: Vec<_> = mine.map(|(t, w)| run(t, w)).into_iter().collect();
+            parts.extend(handles.into_iter().map(|h| h.join().unwrap_or_default()));
+            parts
         });
         for (k, layer) in parts.into_iter().flatten() {
             stress_pa[k] = layer;
@@ -302,9 +305,17 @@ mod tests {
 
     #[test]
     fn fft_field_equals_the_direct_sum() {
-        // a small grid with arbitrary loads: the FFT convolution (with mirrored quadrant
-        // kernels) against the direct sum of every element's closed-form stresses
-        let (nx, ny, dx, dy) = (5, 4, 1e-3, 0.7e-3);
+        // small grids with arbitrary loads: the FFT convolution (with mirrored quadrant
+        // kernels) against the direct sum of every element's closed-form stresses; rows
+        // padded to 8 (the kernels' rows by cosine and sine transforms of length 4) and to 6
+        // (half length 3: by the whole rows' transforms)
+        for (nx, ny) in [(5, 4), (4, 3)] {
+            field_equals_the_direct_sum(nx, ny);
+        }
+    }
+
+    fn field_equals_the_direct_sum(nx: usize, ny: usize) {
+        let (dx, dy) = (1e-3, 0.7e-3);
         let grid = GapGrid::from_fn(nx, ny, dx, dy, |_, _| 0.0);
         let p: Vec<f64> = (0..nx * ny).map(|i| ((i * 37) % 11) as f64 * 1e6).collect();
         let t: Vec<(f64, f64)> = (0..nx * ny)

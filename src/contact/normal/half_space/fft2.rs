@@ -37,6 +37,17 @@ fn smooth_even(n: usize) -> usize {
     m
 }
 
+thread_local! {
+    /// Planners cache their plans: one per thread, kept across solves.
+    static PLANNERS: std::cell::RefCell<(realfft::RealFftPlanner<f64>, FftPlanner<f64>)> =
+        std::cell::RefCell::new((realfft::RealFftPlanner::new(), FftPlanner::new()));
+}
+
+/// The forward real transform of length `n`, from this thread's planner.
+pub(crate) fn real_forward_plan(n: usize) -> Arc<dyn realfft::RealToComplex<f64>> {
+    PLANNERS.with(|p| p.borrow_mut().0.plan_fft_forward(n))
+}
+
 /// Real-to-complex transforms along the rows (length `my`), complex ones along the columns
 /// (length `mx`), of an `nx × ny` grid padded to `mx × my ≥ 2nx × 2ny`. Spectra are kept in
 /// transposed layout `[jy * mx + jx]`, `cy = my/2 + 1` by `mx`.
@@ -78,11 +89,6 @@ impl Fft2 {
     fn with_sizes(nx: usize, ny: usize, mx: usize, mirrored: bool) -> Self {
         let my = smooth_even(2 * ny);
         let cy = my / 2 + 1;
-        // planners cache their plans: one per thread, kept across solves
-        thread_local! {
-            static PLANNERS: std::cell::RefCell<(realfft::RealFftPlanner<f64>, FftPlanner<f64>)> =
-                std::cell::RefCell::new((realfft::RealFftPlanner::new(), FftPlanner::new()));
-        }
         let (r2c, c2r, col, col_inv, cosine) = PLANNERS.with(|p| {
             let mut p = p.borrow_mut();
             let (rp, cp) = &mut *p;
