@@ -31,6 +31,14 @@ struct Active {
     factor: Complex64,
 }
 
+/// How many finished workers a thread keeps for later fields (about 1 MB each for a
+/// 28 × 84 grid).
+const SPARES: usize = 4;
+
+thread_local! {
+    static SPARE: std::cell::RefCell<Vec<Layers>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// One thread's transforms and buffers for the field's depths.
 pub(super) struct Layers {
     fft: Fft2,
@@ -55,8 +63,35 @@ pub(super) struct Layers {
 }
 
 impl Layers {
+    /// A worker for an `nx × ny` grid: one this thread kept from an earlier field of that
+    /// grid if there is one (its buffers and transforms), else a new one.
+    pub(super) fn take(nx: usize, ny: usize) -> Self {
+        let kept = SPARE.with(|s| {
+            let mut s = s.borrow_mut();
+            let at = s.iter().position(|w| (w.fft.nx, w.fft.ny) == (nx, ny));
+            at.map(|i| s.swap_remove(i))
+        });
+        kept.unwrap_or_else(|| Self::new(Fft2::new(nx, ny)))
+    }
+
+    /// Keeps the worker for a later field on this thread (the last [`SPARES`]).
+    pub(super) fn keep(self) {
+        SPARE.with(|s| {
+            let mut s = s.borrow_mut();
+            if s.len() == SPARES {
+                s.remove(0);
+            }
+            s.push(self);
+        });
+    }
+
+    /// The worker's transforms.
+    pub(super) fn fft(&mut self) -> &mut Fft2 {
+        &mut self.fft
+    }
+
     /// The buffers for `fft`'s grid.
-    pub(super) fn new(fft: Fft2) -> Self {
+    fn new(fft: Fft2) -> Self {
         let (nx, ny, mx, my, cy) = (fft.nx, fft.ny, fft.mx, fft.my, fft.cy);
         let zero = Complex64::new(0.0, 0.0);
         Self {

@@ -34,7 +34,6 @@ pub use plastic::{first_yield_load, solve_plastic, PlasticSolution};
 
 use rustfft::num_complex::Complex64;
 
-use crate::contact::normal::half_space::fft2::Fft2;
 use crate::contact::normal::half_space::GapGrid;
 use layers::Layers;
 
@@ -194,7 +193,11 @@ pub fn stress_field_threads(
 ) -> Result<StressField, SubsurfaceError> {
     check(grid, pressure_pa, traction_pa, poisson, depths_m)?;
     let (nx, ny) = (grid.nx, grid.ny);
-    let mut fft = Fft2::new(nx, ny);
+    let threads = threads.clamp(1, depths_m.len().max(1));
+    // one worker per thread (each its own transforms and buffers), made here: this thread's
+    // planners are warm, and it keeps them for its next field
+    let mut workers: Vec<Layers> = (0..threads).map(|_| Layers::take(nx, ny)).collect();
+    let fft = workers[0].fft();
     let len = fft.spectrum_len();
     let zero = Complex64::new(0.0, 0.0);
     let mut loads = Vec::with_capacity(3);
@@ -210,35 +213,32 @@ pub fn stress_field_threads(
             add(&q);
         }
     }
-    let threads = threads.clamp(1, depths_m.len().max(1));
     let mut stress_pa: Vec<Vec<Stress6>> = vec![Vec::new(); depths_m.len()];
     if threads == 1 {
-        let mut w = Layers::new(fft);
+        let mut w = workers.remove(0);
         for (k, &z) in depths_m.iter().enumerate() {
             stress_pa[k] = w.layer(grid, &loads, z, poisson);
         }
+        w.keep();
     } else {
-        // depth k on worker k mod threads, each with its own transforms and buffers, planned
-        // here (this thread's planners are warm); worker 0 is this thread
+        // depth k on worker k mod threads; worker 0 is this thread
         let loads = &loads;
-        let mut workers: Vec<Layers> = (1..threads)
-            .map(|_| Layers::new(Fft2::new(nx, ny)))
-            .collect();
-        workers.insert(0, Layers::new(fft));
-        let run = move |t: usize, mut w: Layers| -> Vec<(usize, Vec<Stress6>)> {
-            (t..depths_m.len())
+        let run = move |t: usize, mut w: Layers| {
+            let part: Vec<(usize, Vec<Stress6>)> = (t..depths_m.len())
                 .step_by(threads)
                 .map(|k| (k, w.layer(grid, loads, depths_m[k], poisson)))
-                .collect()
+                .collect();
+            (part, w)
         };
-        let parts: Vec<Vec<(usize, Vec<Stress6>)>> = std::thread::scope(|sc| {
+        let (parts, done): (Vec<_>, Vec<_>) = std::thread::scope(|sc| {
             let mut workers = workers.into_iter().enumerate();
             let mine = workers.next();
             let handles: Vec<_> = workers.map(|(t, w)| sc.spawn(move || run(t, w))).collect();
             let mut parts: Vec<_> = mine.map(|(t, w)| run(t, w)).into_iter().collect();
-            parts.extend(handles.into_iter().map(|h| h.join().unwrap_or_default()));
-            parts
+            parts.extend(handles.into_iter().filter_map(|h| h.join().ok()));
+            parts.into_iter().unzip()
         });
+        done.into_iter().for_each(Layers::keep);
         for (k, layer) in parts.into_iter().flatten() {
             stress_pa[k] = layer;
         }
@@ -331,6 +331,14 @@ mod tests {
         // the threads share the depths: the same field to the bit
         let f2 = stress_field_threads(&grid, &p, Some(&t), 0.3, &depths, 2).expect("field");
         assert_eq!(f, f2);
+        // a kept worker gives the same field again, also after one of another grid and a
+        // frictionless field (fewer kernels) on this one
+        let other = GapGrid::from_fn(nx + 2, ny, dx, dy, |_, _| 0.0);
+        let po = vec![1e6; other.nx * other.ny];
+        stress_field_threads(&other, &po, None, 0.3, &depths, 1).expect("field");
+        stress_field_threads(&grid, &p, None, 0.25, &[0.5e-3], 1).expect("field");
+        let f3 = stress_field_threads(&grid, &p, Some(&t), 0.3, &depths, 1).expect("field");
+        assert_eq!(f, f3);
         for (k, &z) in depths.iter().enumerate() {
             for i in 0..nx * ny {
                 let (x, y) = grid.centre(i / ny, i % ny);
