@@ -169,8 +169,8 @@ pub fn default_depths(s_m: f64, count: usize) -> Vec<f64> {
 /// The stress field at `depths_m` below the surface loads on `grid`'s elements: the pressure
 /// `pressure_pa` and, if given, the tangential traction `traction_pa` (qx, qy) on the body
 /// (row-major like the grid), Poisson's ratio `poisson`. The depths are shared among the
-/// machine's cores (at most 4 threads; [`stress_field_threads`] to choose); the result does
-/// not depend on how many.
+/// machine's cores (at most 4 threads, each taking the next depth; [`stress_field_threads`]
+/// to choose); the result does not depend on how many.
 pub fn stress_field(
     grid: &GapGrid,
     pressure_pa: &[f64],
@@ -221,20 +221,23 @@ pub fn stress_field_threads(
         }
         w.keep();
     } else {
-        // depth k on worker k mod threads; worker 0 is this thread
-        let loads = &loads;
-        let run = move |t: usize, mut w: Layers| {
-            let part: Vec<(usize, Vec<Stress6>)> = (t..depths_m.len())
-                .step_by(threads)
-                .map(|k| (k, w.layer(grid, loads, depths_m[k], poisson)))
-                .collect();
+        // each worker takes the next depth not yet taken (a worker whose core the machine
+        // holds back delays the field by at most one depth); worker 0 is this thread
+        let (loads, next) = (&loads, &std::sync::atomic::AtomicUsize::new(0));
+        let run = move |mut w: Layers| {
+            let mut part: Vec<(usize, Vec<Stress6>)> = Vec::new();
+            loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&z) = depths_m.get(k) else { break };
+                part.push((k, w.layer(grid, loads, z, poisson)));
+            }
             (part, w)
         };
         let (parts, done): (Vec<_>, Vec<_>) = std::thread::scope(|sc| {
-            let mut workers = workers.into_iter().enumerate();
+            let mut workers = workers.into_iter();
             let mine = workers.next();
-            let handles: Vec<_> = workers.map(|(t, w)| sc.spawn(move || run(t, w))).collect();
-            let mut parts: Vec<_> = mine.map(|(t, w)| run(t, w)).into_iter().collect();
+            let handles: Vec<_> = workers.map(|w| sc.spawn(move || run(w))).collect();
+            let mut parts: Vec<_> = mine.map(run).into_iter().collect();
             parts.extend(handles.into_iter().filter_map(|h| h.join().ok()));
             parts.into_iter().unzip()
         });
