@@ -19,8 +19,9 @@ use super::symmetric::Symmetric;
 use crate::contact::normal::half_space::fft2::Fft2;
 use crate::contact::normal::half_space::GapGrid;
 
-/// One distinct kernel of a depth: which, its parities, and the factor `i^(odd parities)`
-/// its transform carries beyond the real numbers the column pass gives (`1`, `i`, `−1`).
+/// One distinct kernel of a depth: which, and its parities. Its transform is the column
+/// pass's real numbers times `i^(odd parities)`: `sign` ±1 where that is real (1 or −1),
+/// `imaginary` where it is i.
 #[derive(Clone, Copy)]
 struct Active {
     /// Its index in [`DISTINCT`].
@@ -28,7 +29,8 @@ struct Active {
     lc: (usize, usize),
     sx: f64,
     sy: f64,
-    factor: Complex64,
+    sign: f64,
+    imaginary: bool,
 }
 
 /// How many finished workers a thread keeps for later fields (about 1 MB each for a
@@ -127,10 +129,9 @@ impl Layers {
         let mut terms: [Terms; 6] = Default::default();
         for (k, a) in active.iter().enumerate() {
             let (l, c) = a.lc;
-            let imaginary = a.factor.im != 0.0;
-            terms[c].add((k, l), imaginary);
+            terms[c].add((k, l), a.imaginary);
             if let Some((l2, c2)) = twin_of(l, c).filter(|t| t.0 < n_loads) {
-                terms[c2].add((k, l2), imaginary);
+                terms[c2].add((k, l2), a.imaginary);
             }
         }
         for (k, a) in active.iter().enumerate() {
@@ -151,17 +152,14 @@ impl Layers {
                 continue;
             }
             let (sx, sy) = PARITY[l][c];
-            let factor = match (sx < 0.0, sy < 0.0) {
-                (false, false) => Complex64::new(1.0, 0.0),
-                (true, true) => Complex64::new(-1.0, 0.0),
-                _ => Complex64::new(0.0, 1.0),
-            };
             active.push(Active {
                 index,
                 lc: (l, c),
                 sx,
                 sy,
-                factor,
+                // i · i = −1 where both parities are odd
+                sign: if sx < 0.0 && sy < 0.0 { -1.0 } else { 1.0 },
+                imaginary: sx * sy < 0.0,
             });
         }
         active
@@ -207,15 +205,35 @@ impl Layers {
         terms: &[Terms; 6],
         loads: &[Vec<Complex64>],
     ) {
+        let columns = if jy0 + 1 < self.fft.cy { 2 } else { 1 };
+        self.kernel_columns(jy0, columns, active);
+        for half in 0..columns {
+            for (c, t) in terms.iter().enumerate() {
+                self.products(c, half, jy0 + half, t, loads);
+            }
+        }
         let (nx, mx, cy) = (self.fft.nx, self.fft.mx, self.fft.cy);
-        let two = jy0 + 1 < cy;
-        let zero = Complex64::new(0.0, 0.0);
+        self.fft.columns(&mut self.acc, true);
+        for c in 0..6 {
+            for half in 0..columns {
+                let acc = &self.acc[(2 * c + half) * mx..];
+                let out = &mut self.ospec[c * nx * cy..(c + 1) * nx * cy];
+                for (ix, v) in acc[..nx].iter().enumerate() {
+                    out[ix * cy + jy0 + half] = *v;
+                }
+            }
+        }
+    }
+
+    /// The active kernels' columns `jy0` (and `jy0 + 1`) transformed along x, two to one
+    /// complex transform, as real factors into `kv` (the kernel's sign folded in; a factor i
+    /// is left to the products).
+    fn kernel_columns(&mut self, jy0: usize, columns: usize, active: &[Active]) {
+        let (nx, mx, cy) = (self.fft.nx, self.fft.mx, self.fft.cy);
         for (k, a) in active.iter().enumerate() {
             let rows = &self.krows[k * cy * nx..(k + 1) * cy * nx];
-            let (ra, rb) = (
-                &rows[jy0 * nx..(jy0 + 1) * nx],
-                two.then(|| &rows[(jy0 + 1) * nx..]),
-            );
+            let ra = &rows[jy0 * nx..(jy0 + 1) * nx];
+            let rb = (columns == 2).then(|| &rows[(jy0 + 1) * nx..(jy0 + 2) * nx]);
             let col = &mut self.kcols[k * mx..(k + 1) * mx];
             for j in 0..nx {
                 let v = Complex64::new(ra[j], rb.map_or(0.0, |r| r[j]));
@@ -224,16 +242,14 @@ impl Layers {
                     col[mx - j] = v * a.sx;
                 }
             }
-            col[nx..=mx - nx].fill(zero);
+            col[nx..=mx - nx].fill(Complex64::new(0.0, 0.0));
         }
         self.fft
             .columns(&mut self.kcols[..active.len() * mx], false);
-        // each column's real factor, the transform's 1, i or −1 folded in as ±1
-        // (a = Re, b = Im where sx = 1; a = Im, b = −Re where sx = −1)
+        // a = Re, b = Im where sx = 1; a = Im, b = −Re where sx = −1
         for (k, a) in active.iter().enumerate() {
             let col = &self.kcols[k * mx..(k + 1) * mx];
-            // (a factor i is applied in the products)
-            let s = if a.factor.im != 0.0 { 1.0 } else { a.factor.re };
+            let s = a.sign;
             let (ka, kb) = self.kv[2 * k * mx..(2 * k + 2) * mx].split_at_mut(mx);
             if a.sx > 0.0 {
                 for ((z, u), v) in col.iter().zip(ka).zip(kb) {
@@ -245,52 +261,39 @@ impl Layers {
                 }
             }
         }
-        let pairs = if two { 2 } else { 1 };
-        for half in 0..pairs {
-            let jy = jy0 + half;
-            for (c, t) in terms.iter().enumerate() {
-                let acc = &mut self.acc[(2 * c + half) * mx..(2 * c + half + 1) * mx];
-                let col = |(k, l): (usize, usize)| {
-                    (
-                        &self.kv[(2 * k + half) * mx..(2 * k + half + 1) * mx],
-                        &loads[l][jy * mx..(jy + 1) * mx],
-                    )
-                };
-                let (re, im) = (&t.real[..], &t.imaginary[..]);
-                match (re, im) {
-                    ([a], []) => product(acc, [col(*a)], []),
-                    ([], [a]) => product(acc, [], [col(*a)]),
-                    ([a], [b, c]) => product(acc, [col(*a)], [col(*b), col(*c)]),
-                    ([a, b], [c]) => product(acc, [col(*a), col(*b)], [col(*c)]),
-                    _ => {
-                        // (not reached with the kernels' parities; kept general)
-                        acc.fill(zero);
-                        for (&a, times_i) in re
-                            .iter()
-                            .map(|a| (a, false))
-                            .chain(im.iter().map(|a| (a, true)))
-                        {
-                            let (k, p) = col(a);
-                            for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
-                                let v = p * *k;
-                                *a += if times_i {
-                                    Complex64::new(-v.im, v.re)
-                                } else {
-                                    v
-                                };
-                            }
-                        }
+    }
+
+    /// Component `c`'s sum of kernel × load at spectrum column `jy` (the pair's column
+    /// `half`) into its accumulator.
+    fn products(&mut self, c: usize, half: usize, jy: usize, t: &Terms, loads: &[Vec<Complex64>]) {
+        let mx = self.fft.mx;
+        let acc = &mut self.acc[(2 * c + half) * mx..(2 * c + half + 1) * mx];
+        let col = |&(k, l): &(usize, usize)| {
+            (
+                &self.kv[(2 * k + half) * mx..(2 * k + half + 1) * mx],
+                &loads[l][jy * mx..(jy + 1) * mx],
+            )
+        };
+        match (&t.real[..], &t.imaginary[..]) {
+            ([], []) => acc.fill(Complex64::new(0.0, 0.0)),
+            ([a], []) => product(acc, [col(a)], []),
+            ([], [a]) => product(acc, [], [col(a)]),
+            ([a], [b, c]) => product(acc, [col(a)], [col(b), col(c)]),
+            ([a, b], [c]) => product(acc, [col(a), col(b)], [col(c)]),
+            (re, im) => {
+                // other counts do not occur with these kernels' parities: term by term
+                acc.fill(Complex64::new(0.0, 0.0));
+                let all = re.iter().map(|a| (a, false));
+                for (a, times_i) in all.chain(im.iter().map(|a| (a, true))) {
+                    let (k, p) = col(a);
+                    for ((a, k), p) in acc.iter_mut().zip(k).zip(p) {
+                        let v = p * *k;
+                        *a += if times_i {
+                            Complex64::new(-v.im, v.re)
+                        } else {
+                            v
+                        };
                     }
-                }
-            }
-        }
-        self.fft.columns(&mut self.acc, true);
-        for c in 0..6 {
-            for half in 0..pairs {
-                let acc = &self.acc[(2 * c + half) * mx..];
-                let out = &mut self.ospec[c * nx * cy..(c + 1) * nx * cy];
-                for (ix, v) in acc[..nx].iter().enumerate() {
-                    out[ix * cy + jy0 + half] = *v;
                 }
             }
         }

@@ -197,63 +197,37 @@ pub fn stress_field_threads(
     // one worker per thread (each its own transforms and buffers), made here: this thread's
     // planners are warm, and it keeps them for its next field
     let mut workers: Vec<Layers> = (0..threads).map(|_| Layers::take(nx, ny)).collect();
-    let fft = workers[0].fft();
-    let len = fft.spectrum_len();
-    let zero = Complex64::new(0.0, 0.0);
-    let mut loads = Vec::with_capacity(3);
-    let mut add = |field: &[f64]| {
-        let mut s = vec![zero; len];
-        fft.forward(field, nx, ny, &mut s);
-        loads.push(s);
+    let loads = load_spectra(&mut workers[0], pressure_pa, traction_pa);
+    // each worker takes the next depth not yet taken (a worker whose core the machine holds
+    // back delays the field by at most one depth); worker 0 is this thread
+    let (loads, next) = (&loads, &std::sync::atomic::AtomicUsize::new(0));
+    let run = move |mut w: Layers| {
+        let mut part: Vec<(usize, Vec<Stress6>)> = Vec::new();
+        loop {
+            let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let Some(&z) = depths_m.get(k) else { break };
+            part.push((k, w.layer(grid, loads, z, poisson)));
+        }
+        (part, w)
     };
-    add(pressure_pa);
-    if let Some(t) = traction_pa {
-        for c in 0..2 {
-            let q: Vec<f64> = t.iter().map(|v| if c == 0 { v.0 } else { v.1 }).collect();
-            add(&q);
-        }
-    }
+    let (parts, done): (Vec<_>, Vec<_>) = std::thread::scope(|sc| {
+        let mut workers = workers.into_iter();
+        let mine = workers.next();
+        let handles: Vec<_> = workers.map(|w| sc.spawn(move || run(w))).collect();
+        let mut parts: Vec<_> = mine.map(run).into_iter().collect();
+        parts.extend(handles.into_iter().filter_map(|h| h.join().ok()));
+        parts.into_iter().unzip()
+    });
+    done.into_iter().for_each(Layers::keep);
     let mut stress_pa: Vec<Vec<Stress6>> = vec![Vec::new(); depths_m.len()];
-    if threads == 1 {
-        let mut w = workers.remove(0);
-        for (k, &z) in depths_m.iter().enumerate() {
-            stress_pa[k] = w.layer(grid, &loads, z, poisson);
-        }
-        w.keep();
-    } else {
-        // each worker takes the next depth not yet taken (a worker whose core the machine
-        // holds back delays the field by at most one depth); worker 0 is this thread
-        let (loads, next) = (&loads, &std::sync::atomic::AtomicUsize::new(0));
-        let run = move |mut w: Layers| {
-            let mut part: Vec<(usize, Vec<Stress6>)> = Vec::new();
-            loop {
-                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(&z) = depths_m.get(k) else { break };
-                part.push((k, w.layer(grid, loads, z, poisson)));
-            }
-            (part, w)
-        };
-        let (parts, done): (Vec<_>, Vec<_>) = std::thread::scope(|sc| {
-            let mut workers = workers.into_iter();
-            let mine = workers.next();
-            let handles: Vec<_> = workers.map(|w| sc.spawn(move || run(w))).collect();
-            let mut parts: Vec<_> = mine.map(run).into_iter().collect();
-            parts.extend(handles.into_iter().filter_map(|h| h.join().ok()));
-            parts.into_iter().unzip()
+    for (k, layer) in parts.into_iter().flatten() {
+        stress_pa[k] = layer;
+    }
+    if let Some(k) = stress_pa.iter().position(|l| l.len() != nx * ny) {
+        return Err(SubsurfaceError::Invalid {
+            what: "a worker thread failed at depth index",
+            value: k as f64,
         });
-        done.into_iter().for_each(Layers::keep);
-        for (k, layer) in parts.into_iter().flatten() {
-            stress_pa[k] = layer;
-        }
-        if stress_pa.iter().any(|l| l.len() != nx * ny) {
-            return Err(SubsurfaceError::Invalid {
-                what: "a worker thread failed at depth index",
-                value: stress_pa
-                    .iter()
-                    .position(|l| l.len() != nx * ny)
-                    .unwrap_or(0) as f64,
-            });
-        }
     }
     Ok(StressField {
         nx,
@@ -265,6 +239,31 @@ pub fn stress_field_threads(
         depths_m: depths_m.to_vec(),
         stress_pa,
     })
+}
+
+/// The loads' spectra by `worker`'s transforms: the pressure, then the tractions along x
+/// and y if given.
+fn load_spectra(
+    worker: &mut Layers,
+    pressure_pa: &[f64],
+    traction_pa: Option<&[(f64, f64)]>,
+) -> Vec<Vec<Complex64>> {
+    let fft = worker.fft();
+    let (nx, ny, len) = (fft.nx, fft.ny, fft.spectrum_len());
+    let mut loads = Vec::with_capacity(3);
+    let mut add = |field: &[f64]| {
+        let mut s = vec![Complex64::new(0.0, 0.0); len];
+        fft.forward(field, nx, ny, &mut s);
+        loads.push(s);
+    };
+    add(pressure_pa);
+    if let Some(t) = traction_pa {
+        for c in 0..2 {
+            let q: Vec<f64> = t.iter().map(|v| if c == 0 { v.0 } else { v.1 }).collect();
+            add(&q);
+        }
+    }
+    loads
 }
 
 fn check(
