@@ -246,11 +246,11 @@ pub(crate) fn element_stresses(corners: &[Corner; 4], z: f64, nu: f64) -> [Stres
     [p, qx, qy]
 }
 
-/// The corner functions combined into one lattice function per distinct kernel (the order of
-/// [`super::lattice::DISTINCT`]): for an element whose four
-/// corners all lie in the quadrant X < 0, Y < 0 (source minus field), each corner function
-/// there is its value at (|X|, |Y|) (`self`) times the sign of its parity (`ln(Y + ρ)` at
-/// Y < 0 is `ln(X² + z²) − ln(|Y| + ρ)`, whose first term cancels in the corner sum), so the
+/// The corner functions `c` combined into one lattice function per distinct kernel (the
+/// order of [`super::lattice::DISTINCT`]): for an element whose four corners all lie in the
+/// quadrant X < 0, Y < 0 (source minus field), each corner function there is its value at
+/// (|X|, |Y|) (`c`) times the sign of its parity (`ln(Y + ρ)` at Y < 0 is
+/// `ln(X² + z²) − ln(|Y| + ρ)`, whose first term cancels in the corner sum), so the
 /// element's stresses are the corner sums of these combinations — [`pressure_stress`] and
 /// [`traction_x_stress`] rewritten term by term.
 #[inline]

@@ -266,13 +266,8 @@ impl Fft2 {
     fn rows_inverse(&mut self, out: &mut [f64], rows: usize) {
         let (ny, cy) = (self.ny, self.cy);
         for ix in 0..rows {
-            let row = &mut self.spec[ix * cy..(ix + 1) * cy];
-            // a real signal's transform: the first and the last (Nyquist) terms are real
-            row[0].im = 0.0;
-            row[cy - 1].im = 0.0;
-            let _ = self
-                .c2r
-                .process_with_scratch(row, &mut self.row, &mut self.scratch);
+            let spec = &mut self.spec[ix * cy..(ix + 1) * cy];
+            real_inverse(&*self.c2r, spec, &mut self.row, &mut self.scratch);
             out[ix * ny..(ix + 1) * ny].copy_from_slice(&self.row[..ny]);
         }
     }
@@ -287,11 +282,7 @@ impl Fft2 {
     /// The inverse real transform of one row spectrum (`spec`, `cy` long; overwritten) into
     /// `row` (`my` long), unnormalised (times `my`).
     pub(crate) fn row_inverse(&mut self, spec: &mut [Complex64], row: &mut [f64]) {
-        let cy = self.cy;
-        // a real signal's transform: the first and the last (Nyquist) terms are real
-        spec[0].im = 0.0;
-        spec[cy - 1].im = 0.0;
-        let _ = self.c2r.process_with_scratch(spec, row, &mut self.scratch);
+        real_inverse(&*self.c2r, spec, row, &mut self.scratch);
     }
 
     /// The complex transforms along x (forward, or inverse unnormalised) of the columns in
@@ -308,6 +299,21 @@ impl Fft2 {
         let jy = oy.rem_euclid(self.my as isize) as usize;
         jx * self.my + jy
     }
+}
+
+/// The inverse real transform `c2r` of one row spectrum `spec` (overwritten) into `row`.
+fn real_inverse(
+    c2r: &dyn realfft::ComplexToReal<f64>,
+    spec: &mut [Complex64],
+    row: &mut [f64],
+    scratch: &mut [Complex64],
+) {
+    // a real signal's transform: the first and the last (Nyquist) terms are real
+    let cy = spec.len();
+    spec[0].im = 0.0;
+    spec[cy - 1].im = 0.0;
+    // lengths are the plan's: cannot fail
+    let _ = c2r.process_with_scratch(spec, row, scratch);
 }
 
 /// The two columns' transforms A = (Z + Z̄(−k))/2 and B = (Z − Z̄(−k))/(2i) of each packed
