@@ -296,3 +296,23 @@ fn cli_prints_the_error_and_exits_non_zero() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_closed_output_pipe_is_no_panic() {
+    // `rapier-rail … | head -1`: the reader closes the pipe before the output is written
+    // (the conicity sweep takes milliseconds, the pipe's read end is dropped at once); the
+    // process ends quietly instead of panicking in `println!`
+    for _ in 0..3 {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+            .args(["conicity", "--json"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(out.status.success(), "{:?}: {stderr}", out.status);
+    }
+}

@@ -306,8 +306,16 @@ pub enum Command {
 pub fn run(cli: Cli) -> i32 {
     match execute(cli) {
         Ok(text) => {
-            println!("{text}");
-            0
+            use std::io::Write;
+            match writeln!(std::io::stdout().lock(), "{text}") {
+                Ok(()) => 0,
+                // the reader went away (`rapier-rail … | head`): nothing left to tell it
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
+                Err(e) => {
+                    eprintln!("rapier-rail: error: writing the output: {e}");
+                    1
+                }
+            }
         }
         Err(e) => {
             eprintln!("rapier-rail: error: {e}");
