@@ -68,12 +68,26 @@ impl Layers {
     /// A worker for an `nx × ny` grid: one this thread kept from an earlier field of that
     /// grid if there is one (its buffers and transforms), else a new one.
     pub(super) fn take(nx: usize, ny: usize) -> Self {
-        let kept = SPARE.with(|s| {
+        Self::kept(nx, ny).unwrap_or_else(|| Self::new(Fft2::new(nx, ny)))
+    }
+
+    /// A worker for another thread: one this thread kept for an `nx × ny` grid, or else the
+    /// transforms for a new one, planned here where the planners are warm
+    /// ([`Prepared::ready`] makes its buffers on the thread that will use them).
+    pub(super) fn prepare(nx: usize, ny: usize) -> Prepared {
+        match Self::kept(nx, ny) {
+            Some(w) => Prepared::Kept(Box::new(w)),
+            None => Prepared::Planned(Box::new(Fft2::new(nx, ny))),
+        }
+    }
+
+    /// A worker this thread kept for an `nx × ny` grid.
+    fn kept(nx: usize, ny: usize) -> Option<Self> {
+        SPARE.with(|s| {
             let mut s = s.borrow_mut();
             let at = s.iter().position(|w| (w.fft.nx, w.fft.ny) == (nx, ny));
             at.map(|i| s.swap_remove(i))
-        });
-        kept.unwrap_or_else(|| Self::new(Fft2::new(nx, ny)))
+        })
     }
 
     /// Keeps the worker for a later field on this thread (the last [`SPARES`]).
@@ -92,7 +106,7 @@ impl Layers {
         &mut self.fft
     }
 
-    /// The buffers for `fft`'s grid.
+    /// A worker with the transforms `fft` and new buffers for its grid.
     fn new(fft: Fft2) -> Self {
         let (nx, ny, mx, my, cy) = (fft.nx, fft.ny, fft.mx, fft.my, fft.cy);
         let zero = Complex64::new(0.0, 0.0);
@@ -111,16 +125,10 @@ impl Layers {
         }
     }
 
-    /// The stresses at depth `z` under the loads' spectra `loads` (pressure, then the
-    /// tractions along x and y if given; `[jy * mx + jx]`) with Poisson's ratio `nu`.
-    pub(super) fn layer(
-        &mut self,
-        grid: &GapGrid,
-        loads: &[Vec<Complex64>],
-        z: f64,
-        nu: f64,
-    ) -> Vec<Stress6> {
-        let n_loads = loads.len();
+    /// The first stage of depth `z` (Poisson's ratio `nu`), which needs no loads: the
+    /// kernels for `n_loads` loads (the pressure; 3: also the tractions along x and y) and
+    /// their rows' transforms along y. [`Self::apply`] finishes the depth.
+    pub(super) fn kernels(&mut self, grid: &GapGrid, z: f64, nu: f64, n_loads: usize) -> Stage {
         let count = if n_loads > 1 { DISTINCT.len() } else { 6 };
         self.lattice.fill(grid, z, nu, count);
         let active = self.active(count);
@@ -137,9 +145,15 @@ impl Layers {
         for (k, a) in active.iter().enumerate() {
             self.kernel_rows(k, a);
         }
+        Stage { active, terms }
+    }
+
+    /// The stresses of the depth whose kernels `stage` holds under the loads' spectra
+    /// `loads` (pressure, then the tractions along x and y if given; `[jy * mx + jx]`).
+    pub(super) fn apply(&mut self, stage: &Stage, loads: &[Vec<Complex64>]) -> Vec<Stress6> {
         let cy = self.fft.cy;
         for jy0 in (0..cy).step_by(2) {
-            self.column_pair(jy0, &active, &terms, loads);
+            self.column_pair(jy0, &stage.active, &stage.terms, loads);
         }
         self.rows_back()
     }
@@ -321,6 +335,29 @@ impl Layers {
         }
         layer
     }
+}
+
+/// A worker made on one thread for another: kept from an earlier field, or its transforms
+/// alone.
+pub(super) enum Prepared {
+    Kept(Box<Layers>),
+    Planned(Box<Fft2>),
+}
+
+impl Prepared {
+    /// The worker, its buffers made now if it has none yet.
+    pub(super) fn ready(self) -> Layers {
+        match self {
+            Prepared::Kept(w) => *w,
+            Prepared::Planned(fft) => Layers::new(*fft),
+        }
+    }
+}
+
+/// A depth's kernels after [`Layers::kernels`]: the active ones and each component's terms.
+pub(super) struct Stage {
+    active: Vec<Active>,
+    terms: [Terms; 6],
 }
 
 /// One output component's terms `(active kernel, load)`: those whose kernel transform is

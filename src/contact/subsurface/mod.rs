@@ -194,27 +194,42 @@ pub fn stress_field_threads(
     check(grid, pressure_pa, traction_pa, poisson, depths_m)?;
     let (nx, ny) = (grid.nx, grid.ny);
     let threads = threads.clamp(1, depths_m.len().max(1));
-    // one worker per thread (each its own transforms and buffers), made here: this thread's
-    // planners are warm, and it keeps them for its next field
-    let mut workers: Vec<Layers> = (0..threads).map(|_| Layers::take(nx, ny)).collect();
-    let loads = load_spectra(&mut workers[0], pressure_pa, traction_pa);
+    let n_loads = if traction_pa.is_some() { 3 } else { 1 };
+    // this thread's worker, and the others': kept ones, or their transforms planned here
+    // (this thread's planners are warm) with their buffers made on their own threads
+    let mut first = Layers::take(nx, ny);
+    let others: Vec<_> = (1..threads).map(|_| Layers::prepare(nx, ny)).collect();
     // each worker takes the next depth not yet taken (a worker whose core the machine holds
-    // back delays the field by at most one depth); worker 0 is this thread
-    let (loads, next) = (&loads, &std::sync::atomic::AtomicUsize::new(0));
-    let run = move |mut w: Layers| {
+    // back delays the field by at most one depth); a depth's kernels need no loads, so the
+    // other threads start on them while this one transforms the loads
+    let next = &std::sync::atomic::AtomicUsize::new(0);
+    let run = move |mut w: Layers, mut loads: Loads| {
         let mut part: Vec<(usize, Vec<Stress6>)> = Vec::new();
         loop {
             let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let Some(&z) = depths_m.get(k) else { break };
-            part.push((k, w.layer(grid, loads, z, poisson)));
+            let stage = w.kernels(grid, z, poisson, n_loads);
+            let Some(l) = loads.get() else { break };
+            part.push((k, w.apply(&stage, l)));
         }
         (part, w)
     };
     let (parts, done): (Vec<_>, Vec<_>) = std::thread::scope(|sc| {
-        let mut workers = workers.into_iter();
-        let mine = workers.next();
-        let handles: Vec<_> = workers.map(|w| sc.spawn(move || run(w))).collect();
-        let mut parts: Vec<_> = mine.map(run).into_iter().collect();
+        let mut senders = Vec::with_capacity(others.len());
+        let handles: Vec<_> = others
+            .into_iter()
+            .map(|w| {
+                let (tx, rx) = std::sync::mpsc::channel();
+                senders.push(tx);
+                sc.spawn(move || run(w.ready(), Loads::later(rx)))
+            })
+            .collect();
+        let loads = std::sync::Arc::new(load_spectra(&mut first, pressure_pa, traction_pa));
+        for tx in senders {
+            // a thread that has ended needs none
+            let _ = tx.send(loads.clone());
+        }
+        let mut parts = vec![run(first, Loads::now(loads))];
         parts.extend(handles.into_iter().filter_map(|h| h.join().ok()));
         parts.into_iter().unzip()
     });
@@ -264,6 +279,37 @@ fn load_spectra(
         }
     }
     loads
+}
+
+/// The loads' spectra as a worker has them: at once (the caller's thread) or, on another
+/// thread, once the caller has sent them.
+struct Loads {
+    pending: Option<std::sync::mpsc::Receiver<std::sync::Arc<Vec<Vec<Complex64>>>>>,
+    got: Option<std::sync::Arc<Vec<Vec<Complex64>>>>,
+}
+
+impl Loads {
+    fn now(loads: std::sync::Arc<Vec<Vec<Complex64>>>) -> Self {
+        Self {
+            pending: None,
+            got: Some(loads),
+        }
+    }
+
+    fn later(rx: std::sync::mpsc::Receiver<std::sync::Arc<Vec<Vec<Complex64>>>>) -> Self {
+        Self {
+            pending: Some(rx),
+            got: None,
+        }
+    }
+
+    /// The spectra, waiting for them the first time (`None` if the caller sent none).
+    fn get(&mut self) -> Option<&[Vec<Complex64>]> {
+        if self.got.is_none() {
+            self.got = self.pending.take()?.recv().ok();
+        }
+        self.got.as_deref().map(|v| &v[..])
+    }
 }
 
 fn check(
@@ -341,6 +387,10 @@ mod tests {
         stress_field_threads(&grid, &p, None, 0.25, &[0.5e-3], 1).expect("field");
         let f3 = stress_field_threads(&grid, &p, Some(&t), 0.3, &depths, 1).expect("field");
         assert_eq!(f, f3);
+        // two threads again: the other thread's worker now a kept one (before: new buffers
+        // made on that thread)
+        let f4 = stress_field_threads(&grid, &p, Some(&t), 0.3, &depths, 2).expect("field");
+        assert_eq!(f, f4);
         for (k, &z) in depths.iter().enumerate() {
             for i in 0..nx * ny {
                 let (x, y) = grid.centre(i / ny, i % ny);
