@@ -58,7 +58,7 @@ fn circular_hertz_von_mises_on_the_axis() {
     // and along the axis at every depth
     let centre = (f.nx / 2) * f.ny + f.ny / 2;
     for (k, &z) in f.depths_m.iter().enumerate().skip(5) {
-        let got = von_mises(&f.stress_pa[k][centre]);
+        let got = von_mises(&f.layer(k)[centre]);
         let want = circular_axis_von_mises(z / a, NU);
         assert!((got - want).abs() < 0.01, "z {} a: {got} vs {want}", z / a);
     }
@@ -166,7 +166,7 @@ fn strip_errors(ny: usize) -> (f64, f64) {
                 if z < 0.2 * a && x.abs() > 0.85 * a {
                     continue;
                 }
-                let got = f.stress_pa[k][ix * ny + ny / 2];
+                let got = f.layer(k)[ix * ny + ny / 2];
                 let want = line_contact(x / a, z / a, mu, NU);
                 normal = normal
                     .max((got[2] - want[2]).abs())

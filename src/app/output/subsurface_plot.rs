@@ -36,7 +36,7 @@ fn section_cells(
     let cells = (0..g.nx)
         .flat_map(|ix| depths.iter().enumerate().map(move |(k, &z)| (ix, k, z)))
         .map(|(ix, k, z)| {
-            let v = von_mises(&field.stress_pa[k][ix * g.ny + iy]);
+            let v = von_mises(&field.layer(k)[ix * g.ny + iy]);
             (g.x0 + ix as f64 * g.dx, z, v)
         })
         .collect();

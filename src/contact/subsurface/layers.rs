@@ -149,13 +149,14 @@ impl Layers {
     }
 
     /// The stresses of the depth whose kernels `stage` holds under the loads' spectra
-    /// `loads` (pressure, then the tractions along x and y if given; `[jy * mx + jx]`).
-    pub(super) fn apply(&mut self, stage: &Stage, loads: &[Vec<Complex64>]) -> Vec<Stress6> {
+    /// `loads` (pressure, then the tractions along x and y if given; `[jy * mx + jx]`) into
+    /// `out` (the grid's elements, row-major).
+    pub(super) fn apply(&mut self, stage: &Stage, loads: &[Vec<Complex64>], out: &mut [Stress6]) {
         let cy = self.fft.cy;
         for jy0 in (0..cy).step_by(2) {
             self.column_pair(jy0, &stage.active, &stage.terms, loads);
         }
-        self.rows_back()
+        self.rows_back(out);
     }
 
     /// The first `count` distinct kernels that do not vanish (some do at the surface).
@@ -313,8 +314,8 @@ impl Layers {
         }
     }
 
-    /// The six components' rows transformed back along y, normalised.
-    fn rows_back(&mut self) -> Vec<Stress6> {
+    /// The six components' rows transformed back along y, normalised, into `layer`.
+    fn rows_back(&mut self, layer: &mut [Stress6]) {
         let (nx, ny, mx, my, cy) = (
             self.fft.nx,
             self.fft.ny,
@@ -323,7 +324,6 @@ impl Layers {
             self.fft.cy,
         );
         let norm = 1.0 / (mx * my) as f64;
-        let mut layer = vec![[0.0; 6]; nx * ny];
         for c in 0..6 {
             for ix in 0..nx {
                 let spec = &mut self.ospec[(c * nx + ix) * cy..(c * nx + ix + 1) * cy];
@@ -333,7 +333,6 @@ impl Layers {
                 }
             }
         }
-        layer
     }
 }
 

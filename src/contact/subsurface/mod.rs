@@ -80,9 +80,12 @@ pub struct StressField {
     pub y0_m: f64,
     /// The depths \[m\].
     pub depths_m: Vec<f64>,
-    /// Per depth, per element (row-major as the surface grid): `[σxx, σyy, σzz, τxy, τxz, τyz]`
-    /// \[Pa\].
-    pub stress_pa: Vec<Vec<Stress6>>,
+    /// Per depth, per element: `[σxx, σyy, σzz, τxy, τxz, τyz]` \[Pa\], depth after depth, each
+    /// row-major as the surface grid (`[k * nx * ny + ix * ny + iy]`; [`Self::layer`] gives
+    /// one depth's). One allocation for the whole field: freed and made again, as a loop of
+    /// fields does, it stays in the allocator's heap instead of returning to the system and
+    /// being faulted in afresh (about 2.5 µs a page on the machines here).
+    pub stress_pa: Vec<Stress6>,
 }
 
 /// Von Mises equivalent stress of `s` \[Pa\].
@@ -94,11 +97,18 @@ pub fn von_mises(s: &Stress6) -> f64 {
 }
 
 impl StressField {
+    /// Depth `k`'s stresses, row-major as the surface grid (empty beyond the last depth).
+    pub fn layer(&self, k: usize) -> &[Stress6] {
+        let n = self.nx * self.ny;
+        self.stress_pa.get(k * n..(k + 1) * n).unwrap_or(&[])
+    }
+
     /// The peak of `measure` over the field, its depth refined by a parabola through the
     /// depths either side at the same element.
     pub fn peak(&self, measure: impl Fn(&Stress6) -> f64) -> StressPeak {
         let (mut best, mut at) = (f64::NEG_INFINITY, (0, 0));
-        for (k, layer) in self.stress_pa.iter().enumerate() {
+        let n = (self.nx * self.ny).max(1);
+        for (k, layer) in self.stress_pa.chunks_exact(n).enumerate() {
             for (i, s) in layer.iter().enumerate() {
                 let v = measure(s);
                 if v > best {
@@ -112,9 +122,9 @@ impl StressField {
         if k > 0 && k + 1 < self.depths_m.len() {
             let z = [self.depths_m[k - 1], self.depths_m[k], self.depths_m[k + 1]];
             let f = [
-                measure(&self.stress_pa[k - 1][i]),
+                measure(&self.stress_pa[(k - 1) * n + i]),
                 best,
-                measure(&self.stress_pa[k + 1][i]),
+                measure(&self.stress_pa[(k + 1) * n + i]),
             ];
             if let Some((zv, fv)) = parabola_vertex(z, f) {
                 depth = zv;
@@ -203,18 +213,26 @@ pub fn stress_field_threads(
     // back delays the field by at most one depth); a depth's kernels need no loads, so the
     // other threads start on them while this one transforms the loads
     let next = &std::sync::atomic::AtomicUsize::new(0);
+    let n = nx * ny;
+    let mut stress_pa = vec![[0.0; 6]; depths_m.len() * n];
+    // each depth's part of the field, taken by the worker that takes the depth
+    let slots = &std::sync::Mutex::new(stress_pa.chunks_exact_mut(n).map(Some).collect::<Vec<_>>());
     let run = move |mut w: Layers, mut loads: Loads| {
-        let mut part: Vec<(usize, Vec<Stress6>)> = Vec::new();
+        let mut finished = 0;
         loop {
             let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let Some(&z) = depths_m.get(k) else { break };
             let stage = w.kernels(grid, z, poisson, n_loads);
             let Some(l) = loads.get() else { break };
-            part.push((k, w.apply(&stage, l)));
+            let Some(out) = slots.lock().ok().and_then(|mut s| s[k].take()) else {
+                break;
+            };
+            w.apply(&stage, l, out);
+            finished += 1;
         }
-        (part, w)
+        (finished, w)
     };
-    let (parts, done): (Vec<_>, Vec<_>) = std::thread::scope(|sc| {
+    let (finished, done): (Vec<usize>, Vec<_>) = std::thread::scope(|sc| {
         let mut senders = Vec::with_capacity(others.len());
         let handles: Vec<_> = others
             .into_iter()
@@ -234,14 +252,11 @@ pub fn stress_field_threads(
         parts.into_iter().unzip()
     });
     done.into_iter().for_each(Layers::keep);
-    let mut stress_pa: Vec<Vec<Stress6>> = vec![Vec::new(); depths_m.len()];
-    for (k, layer) in parts.into_iter().flatten() {
-        stress_pa[k] = layer;
-    }
-    if let Some(k) = stress_pa.iter().position(|l| l.len() != nx * ny) {
+    let finished: usize = finished.iter().sum();
+    if finished != depths_m.len() {
         return Err(SubsurfaceError::Invalid {
-            what: "a worker thread failed at depth index",
-            value: k as f64,
+            what: "depths a worker thread left unfinished",
+            value: (depths_m.len() - finished) as f64,
         });
     }
     Ok(StressField {
@@ -408,7 +423,7 @@ mod tests {
                     }
                 }
                 for (c, want) in d.iter().enumerate() {
-                    let got = f.stress_pa[k][i][c];
+                    let got = f.layer(k)[i][c];
                     assert!(
                         (got - want).abs() < 10.0,
                         "z {z} element {i} comp {c}: {got} vs {want}"
