@@ -15,8 +15,8 @@ use rustfft::num_complex::Complex64;
 
 use super::kernels::Stress6;
 use super::lattice::{twin_of, Lattice, DISTINCT, PARITY};
-use super::symmetric::Symmetric;
 use crate::contact::normal::half_space::fft2::Fft2;
+use crate::contact::normal::half_space::symmetric::Symmetric;
 use crate::contact::normal::half_space::GapGrid;
 
 /// One distinct kernel of a depth: which, and its parities. Its transform is the column

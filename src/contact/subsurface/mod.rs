@@ -25,7 +25,6 @@ pub mod kernels;
 mod lattice;
 mod layers;
 pub mod plastic;
-mod symmetric;
 
 pub use assess::{assess_patch, traction_grid, PatchAssessment};
 pub use fatigue::{shakedown_region, surface_fatigue_index, ShakedownRegion, Steel};

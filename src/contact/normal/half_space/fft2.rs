@@ -291,14 +291,6 @@ impl Fft2 {
         let plan = if inverse { &self.col_inv } else { &self.col };
         plan.process_with_scratch(cols, &mut self.scratch);
     }
-
-    /// The padded position of the offset `(ox, oy)` (each within ±(n − 1)) in a circularly
-    /// wrapped `mx × my` kernel field.
-    pub(crate) fn wrapped(&self, ox: isize, oy: isize) -> usize {
-        let jx = ox.rem_euclid(self.mx as isize) as usize;
-        let jy = oy.rem_euclid(self.my as isize) as usize;
-        jx * self.my + jy
-    }
 }
 
 /// The inverse real transform `c2r` of one row spectrum `spec` (overwritten) into `row`.

@@ -8,6 +8,7 @@ use rustfft::num_complex::Complex64;
 
 use super::cosine::PairKernel;
 use super::fft2::Fft2;
+use super::symmetric::Symmetric;
 
 /// Displacement of both surfaces at (x, y) under a unit pressure on the rectangle of half sizes
 /// a × b centred at the origin, times π E* [m/Pa · Pa] (Love).
@@ -43,8 +44,9 @@ pub(super) struct Convolution {
 struct Kernel {
     /// The kernel's transform in the form the convolution's column pass takes.
     spectrum: Spectrum,
-    /// The kernel itself on the padded grid, wrapped circularly (for sparse loads).
-    field: Vec<f64>,
+    /// The kernel itself at offsets ≥ 0, `[ox * ny + oy]` (it is even in both; for sparse
+    /// loads).
+    quadrant: Vec<f64>,
 }
 
 /// A kernel's transform (real: the kernel is even), scaled by 1/(mx my).
@@ -99,18 +101,22 @@ impl Convolution {
                 .map(|(_, v)| v.clone())
         });
         let kernel = cached.unwrap_or_else(|| {
-            let field = kernel_field(nx, ny, dx, dy, e_star, mx, my);
+            let quadrant = kernel_quadrant(nx, ny, dx, dy, e_star);
             // the kernel is even in x and y: its transform is real
-            let len = fft.full_spectrum_len();
-            let (mut full, mut work) = (vec![0.0; len], vec![Complex64::new(0.0, 0.0); len]);
-            fft.forward_kernel(&field, (1.0, 1.0), &mut full, &mut work);
+            let full = even_spectrum(&quadrant, nx, ny, mx, my).unwrap_or_else(|| {
+                let len = fft.full_spectrum_len();
+                let (mut full, mut work) = (vec![0.0; len], vec![Complex64::new(0.0, 0.0); len]);
+                let field = wrapped(&quadrant, nx, ny, mx, my);
+                fft.forward_kernel(&field, (1.0, 1.0), &mut full, &mut work);
+                full
+            });
             let norm = 1.0 / (mx * my) as f64;
             let spectrum = if mirrored {
                 Spectrum::Mirrored(PairKernel::new(mx / 2, &full, norm))
             } else {
                 Spectrum::Whole(full.iter().map(|z| z * norm).collect())
             };
-            let kernel = Rc::new(Kernel { spectrum, field });
+            let kernel = Rc::new(Kernel { spectrum, quadrant });
             KERNELS.with(|k| {
                 let mut k = k.borrow_mut();
                 if k.len() >= KERNELS_KEPT {
@@ -169,14 +175,14 @@ impl Convolution {
     /// Adds the displacements of the load `value` on element (jx, jy) to the first `rows`
     /// rows of `out`.
     fn add_source(&self, jx: usize, jy: usize, value: f64, out: &mut [f64], rows: usize) {
-        let (ny, my) = (self.fft.ny, self.fft.my);
+        let ny = self.fft.ny;
         for ix in 0..rows {
-            let start = self.fft.wrapped(ix as isize - jx as isize, 0);
-            let krow = &self.kernel.field[start..start + my];
+            let ox = ix.abs_diff(jx);
+            let krow = &self.kernel.quadrant[ox * ny..(ox + 1) * ny];
             let o = &mut out[ix * ny..(ix + 1) * ny];
-            // offsets iy − jy: negative ones wrapped to the row's end
+            // offsets iy − jy: below jy the row backwards
             let (below, above) = o.split_at_mut(jy);
-            for (v, k) in below.iter_mut().zip(&krow[my - jy..]) {
+            for (v, k) in below.iter_mut().zip(krow[1..=jy].iter().rev()) {
                 *v += value * k;
             }
             for (v, k) in above.iter_mut().zip(krow) {
@@ -194,22 +200,14 @@ fn love_h_positive(x: f64, y: f64) -> f64 {
     x * ((y + rho) / x).ln() + y * ((x + rho) / y).ln()
 }
 
-/// The influence kernel of an `nx × ny` grid of `dx × dy` elements (times 1/(π E*)) on the
-/// padded `mx × my` grid, wrapped circularly: offsets −(n−1) … n−1, the rest zero.
-fn kernel_field(
-    nx: usize,
-    ny: usize,
-    dx: f64,
-    dy: f64,
-    e_star: f64,
-    mx: usize,
-    my: usize,
-) -> Vec<f64> {
+/// The influence kernel of an `nx × ny` grid of `dx × dy` elements (times 1/(π E*)) at the
+/// offsets `0 … nx − 1` × `0 … ny − 1` (`[ox * ny + oy]`; it is even in each offset).
+fn kernel_quadrant(nx: usize, ny: usize, dx: f64, dy: f64, e_star: f64) -> Vec<f64> {
     let scale = 1.0 / (std::f64::consts::PI * e_star);
-    // the kernel is even in each offset: one quadrant, mirrored; and Love's h is odd in
-    // each argument, so the corners (k + ½) dx, (l + ½) dy of the quadrant's elements give
-    // every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) + H(i−1, j−1), H(−1, ·) = −H(0, ·).
-    // H on rows −1 … nx − 1 and columns −1 … ny − 1, stored from index 0
+    // Love's h is odd in each argument, so the corners (k + ½) dx, (l + ½) dy of the
+    // quadrant's elements give every term: K(i, j) = H(i, j) − H(i, j−1) − H(i−1, j) +
+    // H(i−1, j−1), H(−1, ·) = −H(0, ·). H on rows −1 … nx − 1 and columns −1 … ny − 1,
+    // stored from index 0
     let w = ny + 1;
     let mut corner = vec![0.0; (nx + 1) * w];
     for k in 0..nx {
@@ -224,23 +222,61 @@ fn kernel_field(
     for (v, c) in first.iter_mut().zip(&rest[..w]) {
         *v = -c;
     }
-    // the quadrant's offsets (i, j) ≥ 0 placed at (±i, ±j) on the circularly wrapped field
-    let mut field = vec![0.0; mx * my];
-    for i in 0..nx {
+    let mut quadrant = vec![0.0; nx * ny];
+    for (i, q) in quadrant.chunks_exact_mut(ny).enumerate() {
         let (hi, lo) = (
             &corner[(i + 1) * w..(i + 2) * w],
             &corner[i * w..(i + 1) * w],
         );
-        let rows = [i, (mx - i) % mx];
-        for j in 0..ny {
-            let v = scale * (hi[j + 1] - hi[j] - lo[j + 1] + lo[j]);
-            for r in rows {
-                field[r * my + j] = v;
-                field[r * my + (my - j) % my] = v;
+        for (j, v) in q.iter_mut().enumerate() {
+            *v = scale * (hi[j + 1] - hi[j] - lo[j + 1] + lo[j]);
+        }
+    }
+    quadrant
+}
+
+/// The even kernel whose offsets ≥ 0 `quadrant` holds, placed at (±i, ±j) on the circularly
+/// wrapped `mx × my` field.
+fn wrapped(quadrant: &[f64], nx: usize, ny: usize, mx: usize, my: usize) -> Vec<f64> {
+    let mut field = vec![0.0; mx * my];
+    for (i, q) in quadrant.chunks_exact(ny).enumerate().take(nx) {
+        for r in [i, (mx - i) % mx] {
+            for (j, v) in q.iter().enumerate() {
+                field[r * my + j] = *v;
+                field[r * my + (my - j) % my] = *v;
             }
         }
     }
     field
+}
+
+/// The transform on the padded `mx × my` grid (transposed, `[jy * mx + jx]`, jy ≤ my / 2, all
+/// jx; real) of the even kernel whose offsets ≥ 0 `quadrant` holds: along y and then x by
+/// cosine transforms of type I of half the length, as [`Fft2::forward_kernel`] gives it by
+/// whole transforms. `None` where mx / 2 or my / 2 is odd.
+fn even_spectrum(quadrant: &[f64], nx: usize, ny: usize, mx: usize, my: usize) -> Option<Vec<f64>> {
+    if mx % 2 == 1 || my % 2 == 1 {
+        return None;
+    }
+    let (mut along_y, mut along_x) = (Symmetric::new(my / 2)?, Symmetric::new(mx / 2)?);
+    let (cy, h) = (my / 2 + 1, mx / 2);
+    let mut rows = vec![0.0; nx * cy];
+    for (q, out) in quadrant.chunks_exact(ny).zip(rows.chunks_exact_mut(cy)) {
+        along_y.even(q, out);
+    }
+    let mut full = vec![0.0; cy * mx];
+    let (mut col, mut spec) = (vec![0.0; nx], vec![0.0; h + 1]);
+    for (jy, out) in full.chunks_exact_mut(mx).enumerate() {
+        for (c, r) in col.iter_mut().zip(rows.chunks_exact(cy)) {
+            *c = r[jy];
+        }
+        along_x.even(&col, &mut spec);
+        out[..=h].copy_from_slice(&spec);
+        for (k, v) in out.iter_mut().enumerate().skip(h + 1) {
+            *v = spec[mx - k];
+        }
+    }
+    Some(full)
 }
 
 #[cfg(test)]
@@ -270,7 +306,13 @@ mod tests {
     #[test]
     fn the_mirrored_convolution_is_the_whole_one() {
         // nx = 22: the whole grid pads x to 45, the mirrored one to 2 · 24
-        for (nx, ny, dx, dy) in [(22, 9, 1e-3, 2e-3), (8, 13, 2e-3, 1e-3), (2, 4, 1e-3, 1e-3)] {
+        // (12, 10): both halves even, the kernel's transform by cosine transforms
+        for (nx, ny, dx, dy) in [
+            (22, 9, 1e-3, 2e-3),
+            (8, 13, 2e-3, 1e-3),
+            (2, 4, 1e-3, 1e-3),
+            (12, 10, 1e-3, 1.5e-3),
+        ] {
             let half: Vec<f64> = (0..nx / 2 * ny).map(|i| ((i * 7919) % 13) as f64).collect();
             let whole: Vec<f64> = (0..nx)
                 .flat_map(|ix| {
@@ -292,6 +334,43 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_cosine_kernel_transform_is_the_whole_one() {
+        // the kernel's transform by cosine transforms of half length against the 2-D FFT of
+        // the wrapped field
+        for (nx, ny, mirrored) in [
+            (12, 10, true),
+            (8, 6, false),
+            (28, 84, true),
+            (10, 4, false),
+        ] {
+            let mut fft = if mirrored {
+                Fft2::mirrored(nx, ny)
+            } else {
+                Fft2::new(nx, ny)
+            };
+            let (mx, my) = (fft.mx, fft.my);
+            let q = kernel_quadrant(nx, ny, 2e-4, 3e-4, 1.0);
+            let Some(fast) = even_spectrum(&q, nx, ny, mx, my) else {
+                panic!("{nx} x {ny}: padded {mx} x {my} has odd halves");
+            };
+            let len = fft.full_spectrum_len();
+            let (mut full, mut work) = (vec![0.0; len], vec![Complex64::new(0.0, 0.0); len]);
+            fft.forward_kernel(
+                &wrapped(&q, nx, ny, mx, my),
+                (1.0, 1.0),
+                &mut full,
+                &mut work,
+            );
+            let peak = full.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (i, (a, b)) in fast.iter().zip(&full).enumerate() {
+                assert!((a - b).abs() < 1e-13 * peak, "{nx}x{ny} {i}: {a} vs {b}");
+            }
+        }
+        // an odd half (x padded to 15) takes the whole transforms
+        assert!(even_spectrum(&kernel_quadrant(7, 5, 1.0, 1.0, 1.0), 7, 5, 15, 10).is_none());
     }
 
     #[test]

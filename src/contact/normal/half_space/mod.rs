@@ -36,6 +36,7 @@ pub mod grid;
 pub mod influence;
 pub mod patches;
 mod solver;
+pub(crate) mod symmetric;
 
 pub use gap::{gap_from_profiles, ProfileGap};
 pub use grid::GapGrid;

@@ -16,10 +16,10 @@ use std::sync::Arc;
 
 use rustfft::num_complex::Complex64;
 
-use crate::contact::normal::half_space::fft2::real_forward_plan;
+use super::fft2::real_forward_plan;
 
 /// The even and odd transforms of half length `n` (even).
-pub(super) struct Symmetric {
+pub(crate) struct Symmetric {
     n: usize,
     r2c: Arc<dyn realfft::RealToComplex<f64>>,
     /// `cos(πj/n)`, `sin(πj/n)`, j = 0 … n/2.
@@ -34,7 +34,7 @@ pub(super) struct Symmetric {
 
 impl Symmetric {
     /// The transforms of half length `n`; `None` unless `n` is even and at least 2.
-    pub(super) fn new(n: usize) -> Option<Self> {
+    pub(crate) fn new(n: usize) -> Option<Self> {
         if n < 2 || n % 2 == 1 {
             return None;
         }
@@ -63,7 +63,7 @@ impl Symmetric {
     /// `out[k] = f_0 + (−1)^k f_n + 2 Σ_{j=1}^{n−1} f_j cos(πjk/n)`, k = 0 … n: the transform
     /// of the even sequence of length 2n. `f` holds `f_0, f_1, …` (at most n + 1 terms, zero
     /// beyond); `out` n + 1 long.
-    pub(super) fn even(&mut self, f: &[f64], out: &mut [f64]) {
+    pub(crate) fn even(&mut self, f: &[f64], out: &mut [f64]) {
         self.pad(f);
         let (n, h) = (self.n, self.n / 2);
         let (at, g) = (&self.f, &mut self.g);
@@ -95,7 +95,7 @@ impl Symmetric {
     /// `out[k] = −2 Σ_{j=1}^{n−1} f_j sin(πjk/n)`, k = 0 … n: the imaginary part of the
     /// transform of the odd sequence of length 2n (its real part is zero). `f` holds
     /// `f_0, f_1, …` (`f_0` is not used; at most n terms, zero beyond); `out` n + 1 long.
-    pub(super) fn odd(&mut self, f: &[f64], out: &mut [f64]) {
+    pub(crate) fn odd(&mut self, f: &[f64], out: &mut [f64]) {
         self.pad(f);
         let (n, h) = (self.n, self.n / 2);
         let (at, g) = (&self.f, &mut self.g);
