@@ -83,34 +83,63 @@ struct Factors {
     ln_k: f64,
 }
 
+/// The curvature ratio of parameter `m` (0 < m < 1) and its derivative, both from one
+/// evaluation of K and E: with dK/dm = K (m − s) / (2m (1 − m)) and dE/dm = −K s / (2m)
+/// (s = 1 − E/K), ds/dm = s / (2m) + (1 − s)(m − s) / (2m (1 − m)).
+fn ratio_and_slope(m: f64) -> (f64, f64) {
+    let (_, _, s) = elliptic_ke(m);
+    let q = 1.0 - m;
+    let ds = s / (2.0 * m) + (1.0 - s) * (m - s) / (2.0 * m * q);
+    // ratio = (m − s) / ((1 − m) s)
+    let (num, den) = (m - s, q * s);
+    let slope = ((1.0 - ds) * den - num * (q * ds - s)) / (den * den);
+    (num / den, slope)
+}
+
 /// The parameter m of curvature ratio `rho` by safeguarded Newton from `guess` (a neighbour's
-/// m): the table's nodes follow each other closely, so a few steps replace the bisection's 64.
-/// Falls back to the bisection if it does not settle.
+/// m) with the exact slope ([`ratio_and_slope`]): the table's nodes follow each other closely,
+/// so three or four steps replace the bisection's 64. Falls back to the bisection if it does
+/// not settle.
 fn eccentricity_parameter_near(rho: f64, guess: f64) -> f64 {
     if rho <= 1.0 {
         return 0.0;
     }
+    newton_near(rho, guess).map_or_else(|| eccentricity_parameter(rho), |(m, _)| m)
+}
+
+/// [`eccentricity_parameter_near`]'s Newton steps for `rho` > 1: the parameter and the number
+/// of evaluations, `None` if it does not settle in 40.
+fn newton_near(rho: f64, guess: f64) -> Option<(f64, usize)> {
     let (mut lo, mut hi) = (0.0f64, 1.0 - 1e-15);
     let mut m = guess.clamp(1e-12, hi);
-    for _ in 0..40 {
-        let f = ratio_of(m) - rho;
+    for evaluations in 1..=40 {
+        let (r, slope) = ratio_and_slope(m);
+        let f = r - rho;
+        // the ratio is exact to a few rounding errors: there m cannot be told from the root
+        // (without this the last steps swap two neighbouring values of m)
+        if f.abs() <= 4.0 * f64::EPSILON * rho {
+            return Some((m, evaluations));
+        }
         if f < 0.0 {
             lo = m;
         } else {
             hi = m;
         }
-        let h = 1e-7 * (1.0 - m).max(1e-9);
-        let slope = (ratio_of((m + h).min(1.0 - 1e-15)) - ratio_of(m)) / h;
-        let mut next = m - f / slope;
+        // settled to a few units in the last place of m: the step (tested before the
+        // safeguard, which would turn a settled step onto the bracket's end into a bisection
+        // step) or the bracket
+        let ulps = (4.0 * f64::EPSILON * m).max(2e-16);
+        let step = f / slope;
+        if step.abs() <= ulps || hi - lo <= ulps {
+            return Some((m - step, evaluations));
+        }
+        let mut next = m - step;
         if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
-        if (next - m).abs() <= 2e-16 || hi - lo < 1e-16 {
-            return next;
-        }
         m = next;
     }
-    eccentricity_parameter(rho)
+    None
 }
 
 fn factors_exact(rho: f64) -> Factors {
@@ -328,6 +357,34 @@ pub fn exact(geom: &HertzGeometry, n: f64) -> HertzContact {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_ratios_slope_is_its_difference_quotient() {
+        for m in [1e-4, 0.01, 0.3, 0.7, 0.99, 0.999_99] {
+            let (r, slope) = ratio_and_slope(m);
+            assert!((r - ratio_of(m)).abs() <= 1e-14 * r, "{m}");
+            let h = 1e-4 * m.min(1.0 - m);
+            let fd = (ratio_of(m + h) - ratio_of(m - h)) / (2.0 * h);
+            assert!((slope / fd - 1.0).abs() < 1e-6, "{m}: {slope} vs {fd}");
+        }
+    }
+
+    #[test]
+    fn every_table_node_settles_in_a_few_newton_steps() {
+        // the symptom before: the last steps swapped neighbouring values of m until the
+        // bisection took over, 16–20 evaluations a node and 24 ms for the table at a
+        // process's first Hertz contact
+        let mut m = 0.0;
+        let mut most = 0;
+        for i in 1..=TABLE_N {
+            let rho = (TABLE_MAX_LN * i as f64 / TABLE_N as f64).exp();
+            let Some((next, evaluations)) = newton_near(rho, m) else {
+                panic!("node {i} (ρ = {rho}) did not settle");
+            };
+            (m, most) = (next, most.max(evaluations));
+        }
+        assert!(most <= 6, "{most} evaluations at a node");
+    }
 
     #[test]
     fn the_newton_table_is_the_bisections() {

@@ -110,35 +110,98 @@ pub struct KalkerCoefficients {
     pub c33: f64,
 }
 
-/// Natural cubic spline in x through nodes, evaluated at `x`.
-fn spline(xs: &[f64; 19], ys: &[f64; 19], x: f64) -> f64 {
-    // second derivatives (computed each call; 19 nodes: cheap, but hot paths use `KalkerTable`)
-    let n = xs.len();
-    let mut m = [0.0; 19];
-    let mut b = [0.0; 19];
-    let mut d = [0.0; 19];
-    for i in 1..n - 1 {
-        let h0 = xs[i] - xs[i - 1];
-        let h1 = xs[i + 1] - xs[i];
-        b[i] = 2.0 * (h0 + h1);
-        d[i] = 6.0 * ((ys[i + 1] - ys[i]) / h1 - (ys[i] - ys[i - 1]) / h0);
-        if i > 1 {
-            let w = h0 / b[i - 1];
-            b[i] -= w * h0;
-            d[i] -= w * d[i - 1];
+/// A natural cubic spline in x through Kalker's 19 nodes (its second derivatives solved once).
+struct Spline19 {
+    xs: [f64; 19],
+    ys: [f64; 19],
+    /// Second derivatives at the nodes (zero at both ends).
+    m: [f64; 19],
+}
+
+impl Spline19 {
+    fn new(xs: &[f64; 19], ys: &[f64; 19]) -> Self {
+        let n = xs.len();
+        let mut m = [0.0; 19];
+        let mut b = [0.0; 19];
+        let mut d = [0.0; 19];
+        for i in 1..n - 1 {
+            let h0 = xs[i] - xs[i - 1];
+            let h1 = xs[i + 1] - xs[i];
+            b[i] = 2.0 * (h0 + h1);
+            d[i] = 6.0 * ((ys[i + 1] - ys[i]) / h1 - (ys[i] - ys[i - 1]) / h0);
+            if i > 1 {
+                let w = h0 / b[i - 1];
+                b[i] -= w * h0;
+                d[i] -= w * d[i - 1];
+            }
+        }
+        m[n - 2] = d[n - 2] / b[n - 2];
+        for i in (1..n - 2).rev() {
+            m[i] = (d[i] - (xs[i + 1] - xs[i]) * m[i + 1]) / b[i];
+        }
+        Self {
+            xs: *xs,
+            ys: *ys,
+            m,
         }
     }
-    m[n - 2] = d[n - 2] / b[n - 2];
-    for i in (1..n - 2).rev() {
-        m[i] = (d[i] - (xs[i + 1] - xs[i]) * m[i + 1]) / b[i];
+
+    /// The spline at `x` (clamped to the nodes' range).
+    fn at(&self, x: f64) -> f64 {
+        let (xs, ys, m) = (&self.xs, &self.ys, &self.m);
+        let n = xs.len();
+        let x = x.clamp(xs[0], xs[n - 1]);
+        let i = (0..n - 1).find(|&i| x <= xs[i + 1]).unwrap_or(n - 2);
+        let h = xs[i + 1] - xs[i];
+        let (a, bb) = ((xs[i + 1] - x) / h, (x - xs[i]) / h);
+        a * ys[i]
+            + bb * ys[i + 1]
+            + ((a * a * a - a) * m[i] + (bb * bb * bb - bb) * m[i + 1]) * h * h / 6.0
     }
-    let x = x.clamp(xs[0], xs[n - 1]);
-    let i = (0..n - 1).find(|&i| x <= xs[i + 1]).unwrap_or(n - 2);
-    let h = xs[i + 1] - xs[i];
-    let (a, bb) = ((xs[i + 1] - x) / h, (x - xs[i]) / h);
-    a * ys[i]
-        + bb * ys[i + 1]
-        + ((a * a * a - a) * m[i] + (bb * bb * bb - bb) * m[i + 1]) * h * h / 6.0
+}
+
+/// The splines of Kalker's coefficients for one ν: c11, c22, c23 each at the two tabulated
+/// ν either side of it, and c33 (independent of ν), with the weight of the upper ν.
+struct KalkerSplines {
+    t: f64,
+    c11: [Spline19; 2],
+    c22: [Spline19; 2],
+    c23: [Spline19; 2],
+    c33: Spline19,
+}
+
+impl KalkerSplines {
+    fn new(nu: f64) -> Self {
+        let xs = ln_nodes();
+        let nu = nu.clamp(0.0, 0.5);
+        let (j, t) = if nu <= 0.25 {
+            (0, nu / 0.25)
+        } else {
+            (1, (nu - 0.25) / 0.25)
+        };
+        let pair =
+            |tab: &[[f64; 19]; 3]| [Spline19::new(&xs, &tab[j]), Spline19::new(&xs, &tab[j + 1])];
+        Self {
+            t,
+            c11: pair(&C11),
+            c22: pair(&C22),
+            c23: pair(&C23),
+            c33: Spline19::new(&xs, &C33),
+        }
+    }
+
+    /// The coefficients at `a_over_b`.
+    fn at(&self, a_over_b: f64) -> KalkerCoefficients {
+        let x = a_over_b.max(1e-12).ln();
+        let t = self.t;
+        let mix = |s: &[Spline19; 2]| (1.0 - t) * s[0].at(x) + t * s[1].at(x);
+        KalkerCoefficients {
+            c11: mix(&self.c11),
+            c22: mix(&self.c22),
+            c23: mix(&self.c23),
+            c33: self.c33.at(x),
+        }
+    }
 }
 
 fn ln_nodes() -> [f64; 19] {
@@ -148,23 +211,7 @@ fn ln_nodes() -> [f64; 19] {
 /// Kalker's coefficients at `a_over_b` (rolling over lateral semi-axis) and Poisson's ratio
 /// `nu` in [0, 0.5].
 pub fn coefficients(a_over_b: f64, nu: f64) -> KalkerCoefficients {
-    let x = a_over_b.max(1e-12).ln();
-    let xs = ln_nodes();
-    let nu = nu.clamp(0.0, 0.5);
-    let (j, t) = if nu <= 0.25 {
-        (0, nu / 0.25)
-    } else {
-        (1, (nu - 0.25) / 0.25)
-    };
-    let mix = |tab: &[[f64; 19]; 3]| {
-        (1.0 - t) * spline(&xs, &tab[j], x) + t * spline(&xs, &tab[j + 1], x)
-    };
-    KalkerCoefficients {
-        c11: mix(&C11),
-        c22: mix(&C22),
-        c23: mix(&C23),
-        c33: spline(&xs, &C33, x),
-    }
+    KalkerSplines::new(nu).at(a_over_b)
 }
 
 /// Kalker's coefficients for one ν, pre-tabulated in ln(a/b) for the time loop.
@@ -181,8 +228,10 @@ impl KalkerTable {
     pub fn new(nu: f64) -> Self {
         let (x0, x1) = (0.1f64.ln(), 10.0f64.ln());
         let n = 2000;
+        // the splines once, not at each of the 2001 points
+        let splines = KalkerSplines::new(nu);
         let values = (0..=n)
-            .map(|i| coefficients((x0 + (x1 - x0) * i as f64 / n as f64).exp(), nu))
+            .map(|i| splines.at((x0 + (x1 - x0) * i as f64 / n as f64).exp()))
             .collect();
         KalkerTable {
             nu,
