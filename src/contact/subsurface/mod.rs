@@ -82,8 +82,9 @@ pub struct StressField {
     /// Per depth, per element: `[σxx, σyy, σzz, τxy, τxz, τyz]` \[Pa\], depth after depth, each
     /// row-major as the surface grid (`[k * nx * ny + ix * ny + iy]`; [`Self::layer`] gives
     /// one depth's). One allocation for the whole field: freed and made again, as a loop of
-    /// fields does, it stays in the allocator's heap instead of returning to the system and
-    /// being faulted in afresh (about 2.5 µs a page on the machines here).
+    /// fields does, it stays in the allocator's heap (from a process's third field on, with
+    /// glibc) instead of returning to the system and being faulted in afresh (about 2.5 µs a
+    /// page on the machines here).
     pub stress_pa: Vec<Stress6>,
 }
 
@@ -295,22 +296,25 @@ fn load_spectra(
     loads
 }
 
+/// The loads' spectra ([`load_spectra`]), shared by the workers.
+type Spectra = std::sync::Arc<Vec<Vec<Complex64>>>;
+
 /// The loads' spectra as a worker has them: at once (the caller's thread) or, on another
 /// thread, once the caller has sent them.
 struct Loads {
-    pending: Option<std::sync::mpsc::Receiver<std::sync::Arc<Vec<Vec<Complex64>>>>>,
-    got: Option<std::sync::Arc<Vec<Vec<Complex64>>>>,
+    pending: Option<std::sync::mpsc::Receiver<Spectra>>,
+    got: Option<Spectra>,
 }
 
 impl Loads {
-    fn now(loads: std::sync::Arc<Vec<Vec<Complex64>>>) -> Self {
+    fn now(loads: Spectra) -> Self {
         Self {
             pending: None,
             got: Some(loads),
         }
     }
 
-    fn later(rx: std::sync::mpsc::Receiver<std::sync::Arc<Vec<Vec<Complex64>>>>) -> Self {
+    fn later(rx: std::sync::mpsc::Receiver<Spectra>) -> Self {
         Self {
             pending: Some(rx),
             got: None,
