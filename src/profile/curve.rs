@@ -433,15 +433,16 @@ fn solve_pentadiagonal(d: &[f64], e: &[f64], f: &[f64], b: &[f64]) -> Vec<f64> {
     x
 }
 
-/// A natural cubic spline through (t_i, v_i).
-struct Spline {
+/// A natural cubic spline through (t_i, v_i) (also Kalker's coefficients' interpolation).
+pub(crate) struct Spline {
     t: Vec<f64>,
     v: Vec<f64>,
     m: Vec<f64>, // second derivatives
 }
 
 impl Spline {
-    fn natural(t: &[f64], v: &[f64]) -> Self {
+    /// The spline through `v` at the increasing `t`, zero second derivative at both ends.
+    pub(crate) fn natural(t: &[f64], v: &[f64]) -> Self {
         let n = t.len();
         let mut m = vec![0.0; n];
         if n > 2 {
@@ -474,6 +475,12 @@ impl Spline {
             v: v.to_vec(),
             m,
         }
+    }
+
+    /// The value at `u`, clamped to the nodes' range.
+    pub(crate) fn at_clamped(&self, u: f64) -> f64 {
+        let n = self.t.len();
+        self.eval(u.clamp(self.t[0], self.t[n - 1])).0
     }
 
     /// value, first and second derivative at u

@@ -22,6 +22,7 @@
 //! `F' = μN (β − β²/3 + β³/27)` for β ≤ 3 and `F' = μN` beyond.
 
 use super::Creepages;
+use crate::profile::curve::Spline;
 
 /// Nodes of Kalker's table: a/b.
 pub const A_OVER_B: [f64; 19] = [
@@ -110,64 +111,14 @@ pub struct KalkerCoefficients {
     pub c33: f64,
 }
 
-/// A natural cubic spline in x through Kalker's 19 nodes (its second derivatives solved once).
-struct Spline19 {
-    xs: [f64; 19],
-    ys: [f64; 19],
-    /// Second derivatives at the nodes (zero at both ends).
-    m: [f64; 19],
-}
-
-impl Spline19 {
-    fn new(xs: &[f64; 19], ys: &[f64; 19]) -> Self {
-        let n = xs.len();
-        let mut m = [0.0; 19];
-        let mut b = [0.0; 19];
-        let mut d = [0.0; 19];
-        for i in 1..n - 1 {
-            let h0 = xs[i] - xs[i - 1];
-            let h1 = xs[i + 1] - xs[i];
-            b[i] = 2.0 * (h0 + h1);
-            d[i] = 6.0 * ((ys[i + 1] - ys[i]) / h1 - (ys[i] - ys[i - 1]) / h0);
-            if i > 1 {
-                let w = h0 / b[i - 1];
-                b[i] -= w * h0;
-                d[i] -= w * d[i - 1];
-            }
-        }
-        m[n - 2] = d[n - 2] / b[n - 2];
-        for i in (1..n - 2).rev() {
-            m[i] = (d[i] - (xs[i + 1] - xs[i]) * m[i + 1]) / b[i];
-        }
-        Self {
-            xs: *xs,
-            ys: *ys,
-            m,
-        }
-    }
-
-    /// The spline at `x` (clamped to the nodes' range).
-    fn at(&self, x: f64) -> f64 {
-        let (xs, ys, m) = (&self.xs, &self.ys, &self.m);
-        let n = xs.len();
-        let x = x.clamp(xs[0], xs[n - 1]);
-        let i = (0..n - 1).find(|&i| x <= xs[i + 1]).unwrap_or(n - 2);
-        let h = xs[i + 1] - xs[i];
-        let (a, bb) = ((xs[i + 1] - x) / h, (x - xs[i]) / h);
-        a * ys[i]
-            + bb * ys[i + 1]
-            + ((a * a * a - a) * m[i] + (bb * bb * bb - bb) * m[i + 1]) * h * h / 6.0
-    }
-}
-
 /// The splines of Kalker's coefficients for one ν: c11, c22, c23 each at the two tabulated
 /// ν either side of it, and c33 (independent of ν), with the weight of the upper ν.
 struct KalkerSplines {
     t: f64,
-    c11: [Spline19; 2],
-    c22: [Spline19; 2],
-    c23: [Spline19; 2],
-    c33: Spline19,
+    c11: [Spline; 2],
+    c22: [Spline; 2],
+    c23: [Spline; 2],
+    c33: Spline,
 }
 
 impl KalkerSplines {
@@ -179,14 +130,18 @@ impl KalkerSplines {
         } else {
             (1, (nu - 0.25) / 0.25)
         };
-        let pair =
-            |tab: &[[f64; 19]; 3]| [Spline19::new(&xs, &tab[j]), Spline19::new(&xs, &tab[j + 1])];
+        let pair = |tab: &[[f64; 19]; 3]| {
+            [
+                Spline::natural(&xs, &tab[j]),
+                Spline::natural(&xs, &tab[j + 1]),
+            ]
+        };
         Self {
             t,
             c11: pair(&C11),
             c22: pair(&C22),
             c23: pair(&C23),
-            c33: Spline19::new(&xs, &C33),
+            c33: Spline::natural(&xs, &C33),
         }
     }
 
@@ -194,12 +149,12 @@ impl KalkerSplines {
     fn at(&self, a_over_b: f64) -> KalkerCoefficients {
         let x = a_over_b.max(1e-12).ln();
         let t = self.t;
-        let mix = |s: &[Spline19; 2]| (1.0 - t) * s[0].at(x) + t * s[1].at(x);
+        let mix = |s: &[Spline; 2]| (1.0 - t) * s[0].at_clamped(x) + t * s[1].at_clamped(x);
         KalkerCoefficients {
             c11: mix(&self.c11),
             c22: mix(&self.c22),
             c23: mix(&self.c23),
-            c33: self.c33.at(x),
+            c33: self.c33.at_clamped(x),
         }
     }
 }
