@@ -126,7 +126,9 @@ def modes(urdf_path: "os.PathLike[str] | str", vertical: bool = False) -> List[D
 
 class Simulation:
     """A finished run: ``summary`` (the summary.json dict) and ``wheels`` (column name →
-    NumPy array of ``wheels.csv``; text columns as lists)."""
+    column of ``wheels.csv``): numbers as float64 arrays (NaN where a wheel has no such
+    patch), ``n_patches`` as an int64 array, the names, sides and patch rails as lists of
+    str."""
 
     def __init__(self, summary: Dict[str, Any], wheels: Dict[str, Any]):
         self.summary = summary

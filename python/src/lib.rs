@@ -73,10 +73,38 @@ fn py_error(e: ScenarioError) -> PyErr {
     }
 }
 
-/// One column of `wheels.csv`: numbers, or text (names, sides).
+/// One column of `wheels.csv`: real numbers (NaN where a cell is empty: a patch the wheel
+/// does not have), counts, or text (names, sides, rails).
 enum Column {
     Numbers(Vec<f64>),
+    Counts(Vec<i64>),
     Text(Vec<String>),
+}
+
+/// What a `wheels.csv` column holds, by its name (the file's documented layout): the names,
+/// the side and each patch's rail are text, `n_patches` a count, every other column a number.
+fn column_kind(name: &str) -> Column {
+    if matches!(name, "wheel" | "wheelset" | "side") || name.ends_with("_rail") {
+        Column::Text(Vec::new())
+    } else if name == "n_patches" {
+        Column::Counts(Vec::new())
+    } else {
+        Column::Numbers(Vec::new())
+    }
+}
+
+impl Column {
+    /// Appends one cell; a number or count that does not parse is an error naming its row.
+    fn push(&mut self, cell: &str, name: &str, row: usize) -> Result<(), String> {
+        let bad = || format!("wheels.csv row {row}, column {name}: not a number: {cell:?}");
+        match self {
+            Column::Text(v) => v.push(cell.to_string()),
+            Column::Numbers(v) if cell.is_empty() => v.push(f64::NAN),
+            Column::Numbers(v) => v.push(cell.parse().map_err(|_| bad())?),
+            Column::Counts(v) => v.push(cell.parse().map_err(|_| bad())?),
+        }
+        Ok(())
+    }
 }
 
 /// The columns of `wheels.csv`, read without the GIL (a long run's file is tens of MB).
@@ -88,29 +116,24 @@ fn read_columns(file: &Path) -> Result<Vec<(String, Column)>, String> {
         .iter()
         .map(str::to_string)
         .collect();
-    let mut cols: Vec<Vec<String>> = vec![Vec::new(); names.len()];
-    for rec in r.records() {
+    let mut cols: Vec<Column> = names.iter().map(|n| column_kind(n)).collect();
+    for (i, rec) in r.records().enumerate() {
         let rec = rec.map_err(|e| e.to_string())?;
-        for (c, v) in cols.iter_mut().zip(rec.iter()) {
-            c.push(v.to_string());
+        for ((c, v), name) in cols.iter_mut().zip(rec.iter()).zip(&names) {
+            c.push(v, name, i + 2)?;
         }
     }
-    Ok(names
-        .into_iter()
-        .zip(cols)
-        .map(|(name, col)| {
-            let nums: Option<Vec<f64>> = col.iter().map(|v| v.parse().ok()).collect();
-            (name, nums.map_or(Column::Text(col), Column::Numbers))
-        })
-        .collect())
+    Ok(names.into_iter().zip(cols).collect())
 }
 
-/// The columns as Python objects: numbers as float arrays, text as lists.
+/// The columns as Python objects: numbers as float64 arrays, counts as int64 arrays, text as
+/// lists of str.
 fn to_python(py: Python<'_>, cols: Vec<(String, Column)>) -> PyResult<Vec<(String, PyObject)>> {
     cols.into_iter()
         .map(|(name, col)| {
             let obj: PyObject = match col {
                 Column::Numbers(v) => PyArray1::from_vec(py, v).into_any().unbind(),
+                Column::Counts(v) => PyArray1::from_vec(py, v).into_any().unbind(),
                 Column::Text(v) => PyList::new(py, v)?.into_any().unbind(),
             };
             Ok((name, obj))

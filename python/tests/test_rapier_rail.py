@@ -187,3 +187,30 @@ def test_two_simulations_run_concurrently_in_threads(tmp_path):
             break
     print("two in threads against one: " + ", ".join(f"{r:.2f}×" for r in ratios))
     assert min(ratios) < 1.6, f"two runs took {min(ratios):.2f}× one at best"
+
+
+def test_every_numeric_column_has_a_numeric_dtype_and_equals_read_csv(tmp_path):
+    # Through the switch panel the transfer-side wheel has one patch or two, so the p2_…
+    # columns have empty cells: they must still be float64 with NaN there, not strings.
+    pd = pytest.importorskip("pandas")
+    out = tmp_path / "out"
+    s = rr.simulate(REPO / "tracks" / "scenarios" / "turnout_through.toml", out_dir=out)
+    df = s.to_pandas()
+    ref = pd.read_csv(out / "wheels.csv")
+    assert list(df.columns) == list(ref.columns)
+    text = {"wheel", "wheelset", "side"} | {c for c in ref.columns if c.endswith("_rail")}
+    assert df["n_patches"].dtype == np.int64
+    partly_empty = 0
+    for c in ref.columns:
+        if c in text:
+            assert all(isinstance(v, str) for v in s.wheels[c]), c
+            continue
+        assert df[c].dtype in (np.float64, np.int64), f"{c}: {df[c].dtype}"
+        a, b = df[c].to_numpy(dtype=float), ref[c].to_numpy(dtype=float)
+        assert np.array_equal(np.isnan(a), np.isnan(b)), c
+        assert np.array_equal(a[~np.isnan(a)], b[~np.isnan(b)]), c
+        partly_empty += bool(np.isnan(a).any() and not np.isnan(a).all())
+    # the case the fix is for is present: columns with some cells empty
+    assert partly_empty > 0
+    assert df["p2_normal_force_n"].max() == ref["p2_normal_force_n"].max()
+    assert np.isfinite(df["p2_normal_force_n"].mean())
