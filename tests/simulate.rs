@@ -472,3 +472,56 @@ fn the_benchmark_coach_writes_its_elements_through_a_curve() {
     assert!(summary_torsion >= max_torsion && summary_torsion < 1.2 * max_torsion);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Nadal's criterion only where it means something: on `curve_r400` the outer wheels run on
+/// their treads near the flange root, where Nadal's limit tan(γ − arctan μ) passes through zero
+/// and Y/Q over it reached 4012 on `wheelset_1_right`. The limit (and the ratio) is now given on
+/// flange contact only — the largest contact angle at least 15° above arctan μ — and empty
+/// elsewhere, never negative.
+#[test]
+fn nadal_ratio_and_limit_only_on_flange_contact() {
+    let dir = scratch("nadal");
+    let out = dir.join("out");
+    let (ok, err) = simulate(&common::repo("tracks/scenarios/curve_r400.toml"), &out, &[]);
+    assert!(ok, "{err}");
+    let summary = read_json(&out.join("summary.json"));
+    for w in summary["wheels"].as_array().expect("wheels") {
+        let r = &w["nadal_ratio_max"];
+        assert!(
+            r.is_null() || r.as_f64().is_some_and(|r| (0.0..2.0).contains(&r.abs())),
+            "{}: {r}",
+            w["id"]
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("wheels.csv")).expect("wheels.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let nadal = col("nadal_limit");
+    let angles: Vec<usize> = (1..=4)
+        .map(|i| col(&format!("p{i}_contact_angle_rad")))
+        .collect();
+    let margin = 0.3f64.atan() + 15f64.to_radians();
+    let (mut blank, mut given) = (0, 0);
+    for l in lines {
+        let r: Vec<&str> = l.split(',').collect();
+        let gamma = angles
+            .iter()
+            .filter_map(|&c| r[c].parse::<f64>().ok())
+            .fold(f64::NEG_INFINITY, f64::max);
+        if r[nadal].is_empty() {
+            blank += 1;
+            assert!(gamma < margin, "no limit at a flange angle {gamma}");
+        } else {
+            given += 1;
+            let n: f64 = r[nadal].parse().expect("a number");
+            assert!(
+                gamma >= margin && n >= 15f64.to_radians().tan() - 1e-12,
+                "{n} at {gamma}"
+            );
+        }
+    }
+    // the run has tread contact everywhere and flange contact on the outer wheels in the curve
+    assert!(blank > 0, "no tread samples");
+    println!("nadal_limit: {given} samples on the flange, {blank} blank");
+}

@@ -1,6 +1,7 @@
 //! One wheel at one instant: its forces, safety quantities and patches, with the wear model.
 
 use crate::contact::geometry::{RailKind, Side};
+use crate::contact::quasi_static::climb::flange_nadal_limit;
 use crate::contact::Patch;
 use crate::sim::ContactWheelset;
 
@@ -68,8 +69,9 @@ pub struct WheelSample<'a> {
     pub lateral_force_n: f64,
     /// Y/Q (zero when the wheel is lifted).
     pub y_q: f64,
-    /// Nadal's limit of Y/Q at the largest contact angle (infinite when lifted).
-    pub nadal_limit: f64,
+    /// Nadal's limit of Y/Q at the largest contact angle where that is flange contact (see
+    /// [`flange_nadal_limit`]); None on the tread or lifted.
+    pub nadal_limit: Option<f64>,
     /// Wheel unloading ΔQ/Q₀.
     pub delta_q_q: f64,
     /// Vertical rail deflection under the axle \[m\] (zero on rigid rails).
@@ -115,10 +117,9 @@ impl<'a> WheelSample<'a> {
             .fold(f64::NEG_INFINITY, f64::max);
         let lifted = q <= 0.0 || patches.is_empty();
         let nadal = if lifted {
-            f64::INFINITY
+            None
         } else {
-            let t = gamma.tan();
-            (t - friction) / (1.0 + friction * t)
+            flange_nadal_limit(gamma, friction)
         };
         let q0 = ws.static_wheel_load_n();
         let d = ws.rail_deflection(k);

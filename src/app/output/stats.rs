@@ -219,8 +219,8 @@ impl WheelStats {
         self.vertical_force.push(s.vertical_force_n);
         self.lateral_force.push(s.lateral_force_n);
         self.y_q.push(s.y_q);
-        if s.nadal_limit.is_finite() && s.nadal_limit > 0.0 {
-            self.derailment_ratio.push(s.y_q / s.nadal_limit);
+        if let Some(limit) = s.nadal_limit {
+            self.derailment_ratio.push(s.y_q / limit);
         }
         self.delta_q_q.push(s.delta_q_q);
         let (a, b, p0) = s.main_patch();
@@ -260,8 +260,11 @@ pub struct WheelSummary {
     pub lateral_force_n: Stats,
     /// Y/Q.
     pub y_q: Stats,
-    /// Largest Y/Q over Nadal's limit at the same instant (derailment at ≥ 1).
-    pub nadal_ratio_max: f64,
+    /// Largest Y/Q over Nadal's limit at the same instant, over the samples with flange
+    /// contact (the largest contact angle 15° or more above arctan μ); flange climb at ≥ 1.
+    /// None (null) when the wheel never ran on its flange: on the tread the limit is near
+    /// zero or negative and the ratio means nothing.
+    pub nadal_ratio_max: Option<f64>,
     /// Wheel unloading ΔQ/Q₀.
     pub delta_q_q: Stats,
     /// Semi-axis a of the most loaded patch \[m\].
@@ -314,7 +317,7 @@ impl WheelSummary {
             vertical_force_n: s.vertical_force.stats(),
             lateral_force_n: s.lateral_force.stats(),
             y_q: s.y_q.stats(),
-            nadal_ratio_max: s.derailment_ratio.stats().max.max(0.0),
+            nadal_ratio_max: (s.derailment_ratio.n > 0).then(|| s.derailment_ratio.stats().max),
             delta_q_q: s.delta_q_q.stats(),
             a_m: s.a.stats(),
             b_m: s.b.stats(),

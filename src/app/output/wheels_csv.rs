@@ -203,11 +203,7 @@ impl CsvWriter {
                 s.vertical_force_n,
                 s.lateral_force_n,
                 s.y_q,
-                if s.nadal_limit.is_finite() {
-                    s.nadal_limit
-                } else {
-                    f64::NAN
-                },
+                s.nadal_limit.unwrap_or(f64::NAN),
                 s.delta_q_q,
                 s.rail_deflection_m,
                 s.rail_lateral_deflection_m,

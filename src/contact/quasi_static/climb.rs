@@ -117,6 +117,18 @@ pub fn nadal_limit(angle_rad: f64, mu: f64) -> f64 {
     (t - mu) / (1.0 + mu * t)
 }
 
+/// How far above arctan μ a contact angle must be to count as flange contact for Nadal's
+/// criterion \[rad\] (15°). Nadal's limit is tan(γ − arctan μ): it goes through zero at
+/// γ = arctan μ (16.7° at μ = 0.3) and is negative on the tread, where Y/Q over it means
+/// nothing; 15° above it the limit is at least tan 15° ≈ 0.27 (a 70° flange at μ = 0.3: 1.34).
+pub const NADAL_FLANGE_MARGIN_RAD: f64 = 15.0 * std::f64::consts::PI / 180.0;
+
+/// Nadal's limit at contact angle `angle_rad` with friction `mu` where the contact is on the
+/// flange (the angle at least [`NADAL_FLANGE_MARGIN_RAD`] above arctan μ); None elsewhere.
+pub fn flange_nadal_limit(angle_rad: f64, mu: f64) -> Option<f64> {
+    (angle_rad >= mu.atan() + NADAL_FLANGE_MARGIN_RAD).then(|| nadal_limit(angle_rad, mu))
+}
+
 /// Axle height, roll and spin of a steady state.
 type Unknowns = [f64; 3];
 
@@ -427,6 +439,19 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nadal_is_defined_on_the_flange_only() {
+        // tread (3°) and flange root near arctan μ: no limit, not a negative or tiny one
+        assert_eq!(flange_nadal_limit(3f64.to_radians(), 0.3), None);
+        assert_eq!(flange_nadal_limit(0.3f64.atan() + 0.01, 0.3), None);
+        let l = flange_nadal_limit(0.3f64.atan() + NADAL_FLANGE_MARGIN_RAD, 0.3);
+        assert!((l.expect("flange") - 15f64.to_radians().tan()).abs() < 1e-12);
+        assert_eq!(
+            flange_nadal_limit(70f64.to_radians(), 0.3),
+            Some(nadal_limit(70f64.to_radians(), 0.3))
+        );
+    }
 
     #[test]
     fn nadal_limit_of_a_70_degree_flange() {

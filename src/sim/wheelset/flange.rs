@@ -6,6 +6,7 @@ use rapier3d_f64::math::Vector;
 
 use super::ContactWheelset;
 use crate::contact::geometry::{Side, WheelsetPose};
+use crate::contact::quasi_static::climb::flange_nadal_limit;
 use crate::track::flexible::RailDeflection;
 use crate::track::Track;
 
@@ -120,8 +121,9 @@ impl ContactWheelset {
 
     /// Wheel `k`'s derailment quotient Y/Q now (Y the rails' lateral force towards the track
     /// centre, Q their vertical force; zero when lifted) and Nadal's limit at its largest
-    /// contact angle with friction `mu` (infinite when lifted).
-    pub fn y_q(&self, k: usize, mu: f64) -> (f64, f64) {
+    /// contact angle with friction `mu` where that is flange contact (None on the tread or
+    /// lifted; see [`flange_nadal_limit`]).
+    pub fn y_q(&self, k: usize, mu: f64) -> (f64, Option<f64>) {
         let sg = Side::BOTH[k].sign();
         let (mut y, mut q, mut gamma) = (0.0, 0.0, f64::NEG_INFINITY);
         for p in self.all_patches(k) {
@@ -130,10 +132,9 @@ impl ContactWheelset {
             gamma = gamma.max(p.point.contact_angle_rad);
         }
         if q <= 0.0 {
-            return (0.0, f64::INFINITY);
+            return (0.0, None);
         }
-        let t = gamma.tan();
-        (y / q, (t - mu) / (1.0 + mu * t))
+        (y / q, flange_nadal_limit(gamma, mu))
     }
 
     /// Advances the Y/Q watches by a step of `dt_s` with friction `mu`.
@@ -142,9 +143,8 @@ impl ContactWheelset {
             let (yq, nadal) = self.y_q(k, mu);
             let w = &mut self.y_q_watch[k];
             w.y_q_max = w.y_q_max.max(yq);
-            // (Nadal's limit means something on the flange only: there tan γ > μ and it is
-            // positive; on the tread it is negative)
-            let above = nadal > 0.0 && yq > nadal;
+            // (Nadal's limit means something on the flange only)
+            let above = nadal.is_some_and(|l| yq > l);
             w.above_nadal_s = if above { w.above_nadal_s + dt_s } else { 0.0 };
             w.longest_above_nadal_s = w.longest_above_nadal_s.max(w.above_nadal_s);
         }
