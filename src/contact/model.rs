@@ -6,7 +6,12 @@ use rapier3d_f64::math::Vector;
 use super::geometry::{ContactPoint, PatchModel, SearchOptions};
 use super::normal::{ConformalContact, HertzGeometry};
 use super::patch::{Patch, RailMotion, WheelsetMotion};
-use super::tangential::{CreepForces, Creepages, KalkerTable, TangentialModel};
+use super::tangential::transient::{self, CreepMemory, Sliding, StepSliding};
+use super::tangential::{CreepForces, Creepages, KalkerCoefficients, KalkerTable, TangentialModel};
+
+/// The default rolling-speed floor of the creepages [m/s] (see
+/// [`ContactModel::min_rolling_speed_m_s`]).
+pub const MIN_ROLLING_SPEED_M_S: f64 = 0.1;
 
 /// Material and friction data of the contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,14 +67,15 @@ pub struct ContactModel {
 
 impl ContactModel {
     /// A model for the given material: point patches ([`SearchOptions::default`]), Kalker's
-    /// theory saturated by Shen–Hedrick–Elkins, Hertz everywhere, a 5 m/s rolling-speed floor.
+    /// theory saturated by Shen–Hedrick–Elkins, Hertz everywhere, a 0.1 m/s rolling-speed floor
+    /// ([`MIN_ROLLING_SPEED_M_S`]).
     pub fn new(material: ContactMaterial) -> Self {
         Self {
             material,
             tangential: TangentialModel::default(),
             conformal: None,
             search: SearchOptions::default(),
-            min_rolling_speed_m_s: 5.0,
+            min_rolling_speed_m_s: MIN_ROLLING_SPEED_M_S,
             kalker: KalkerTable::new(material.poisson),
             e_star: material.e_star_pa(),
             shear: material.shear_pa(),
@@ -149,11 +155,12 @@ impl ContactModel {
         self.conformal
     }
 
-    /// Rolling speeds below this are replaced by it in the creepage denominators [m/s]
-    /// (default 5). Linear creep acts on the wheelset like a viscous damper of coefficient
-    /// `G c² C / v`; explicit integration needs `c·dt/I < 2` for the spin (I ≈ 120 kg·m²), so the
-    /// floor keeps a standing or slow vehicle stable at dt = 1e-4 s. Below it creep forces are
-    /// those of the floor speed (weaker than Kalker's).
+    /// Rolling speeds below this are replaced by it in the creepages' denominators [m/s]
+    /// (default [`MIN_ROLLING_SPEED_M_S`], 0.1 m/s, 0.36 km/h: below any speed a run is studied
+    /// at). Above it the creepages are the sliding velocity over the rolling speed. In the time
+    /// loop the creep forces follow the creepages relaxed over the patch's relaxation length
+    /// ([`transient`]), which stays stable and smooth down to standstill; there the floor only
+    /// shapes a patch's first evaluation and the reported creepages.
     pub fn min_rolling_speed_m_s(&self) -> f64 {
         self.min_rolling_speed_m_s
     }
@@ -203,7 +210,8 @@ impl ContactModel {
 
     /// [`ContactModel::patch`] on a flexible rail moving as `rail`: creepages and the approach
     /// rate are taken relative to the rail surface, and the normal approach may be given (the
-    /// implicit one of [`implicit_approaches`](super::normal::implicit_approaches)).
+    /// implicit one of [`implicit_approaches`](super::normal::implicit_approaches)). The creep
+    /// forces are those of steady rolling.
     pub fn patch_on_moving_rail(
         &self,
         point: &ContactPoint,
@@ -212,6 +220,52 @@ impl ContactModel {
         rolling_speed_m_s: f64,
         rail: &RailMotion,
     ) -> Patch {
+        self.patch_with_creep(
+            point,
+            centre_m,
+            motion,
+            rolling_speed_m_s,
+            rail,
+            Creep::Steady,
+        )
+        .0
+    }
+
+    /// [`ContactModel::patch_on_moving_rail`] with transient creep (see [`transient`]): the
+    /// creep forces follow the creepages relaxed from the patch's `memory` of its last
+    /// evaluation over the `dt_s` \[s\] since (None: a patch seen for the first time), with
+    /// the wheelset moving as `motion` now and as `mean` on average over that step. Returns
+    /// the patch (its `creepage` the steady ones of the moment, its forces the relaxed ones)
+    /// and its memory for the next evaluation.
+    #[allow(clippy::too_many_arguments)]
+    pub fn patch_relaxed(
+        &self,
+        point: &ContactPoint,
+        centre_m: Vector,
+        motion: &WheelsetMotion,
+        mean: &WheelsetMotion,
+        rolling_speed_m_s: f64,
+        rail: &RailMotion,
+        memory: Option<&CreepMemory>,
+        dt_s: f64,
+    ) -> (Patch, CreepMemory) {
+        let creep = match memory {
+            Some(m) => Creep::Relaxed(m, mean, dt_s),
+            None => Creep::Fresh,
+        };
+        self.patch_with_creep(point, centre_m, motion, rolling_speed_m_s, rail, creep)
+    }
+
+    /// The patch and its creep memory, its creep forces as `creep` says.
+    fn patch_with_creep(
+        &self,
+        point: &ContactPoint,
+        centre_m: Vector,
+        motion: &WheelsetMotion,
+        rolling_speed_m_s: f64,
+        rail: &RailMotion,
+        creep: Creep<'_>,
+    ) -> (Patch, CreepMemory) {
         let n = point.normal;
         let tx0 = Vector::X - n * n.x;
         let tx = tx0.normalize_or(Vector::X);
@@ -232,19 +286,47 @@ impl ContactModel {
         } else {
             0.0
         };
-        let creepage = Creepages {
-            longitudinal: v_wheel.dot(tx) / v_ref,
-            lateral: v_wheel.dot(ty) / v_ref,
-            spin_1pm: motion.angular_velocity_rad_s.dot(n) / v_ref,
+        let sliding_of = |m: &WheelsetMotion| {
+            let v =
+                m.velocity_m_s + m.angular_velocity_rad_s.cross(q - centre_m) - rail.velocity_m_s;
+            Sliding {
+                longitudinal_m_s: v.dot(tx),
+                lateral_m_s: v.dot(ty),
+                spin_rad_s: m.angular_velocity_rad_s.dot(n),
+            }
+        };
+        let sliding = sliding_of(motion);
+        let creepage = sliding.over(v_ref);
+        let k = self.kalker.at_ln(hertz.ln_a_over_b);
+        let (a, b) = (hertz.a_m, hertz.b_m);
+        let linear = |c: &Creepages| linear_creep_force_n(&k, self.shear, a, b, c);
+        let limit = self.material.friction * normal;
+        let effective = match creep {
+            Creep::Steady => creepage,
+            Creep::Fresh => transient::fresh(
+                &sliding,
+                rolling_speed_m_s,
+                self.min_rolling_speed_m_s,
+                linear,
+                limit,
+            ),
+            Creep::Relaxed(m, mean, dt) if normal > 0.0 => {
+                let lengths = transient::relaxation_lengths_m(&k, a, b, self.material.poisson);
+                let step = StepSliding {
+                    mean: sliding_of(mean),
+                    now: sliding,
+                };
+                transient::relaxed(m, &step, rolling_speed_m_s, lengths, dt, linear, limit)
+            }
+            Creep::Relaxed(..) => Creepages::default(),
         };
         let creep = if normal > 0.0 {
-            let k = self.kalker.at_ln(hertz.ln_a_over_b);
             self.tangential.creep_forces(
                 &k,
                 self.shear,
-                hertz.a_m,
-                hertz.b_m,
-                &creepage,
+                a,
+                b,
+                &effective,
                 self.material.friction,
                 normal,
             )
@@ -254,7 +336,7 @@ impl ContactModel {
                 ..Default::default()
             }
         };
-        Patch {
+        let patch = Patch {
             point: *point,
             hertz,
             normal_force_n: normal,
@@ -264,8 +346,34 @@ impl ContactModel {
             tangent_y: ty,
             force_n: n * normal + tx * creep.fx_n + ty * creep.fy_n,
             moment_nm: n * creep.mz_nm,
-        }
+        };
+        let memory = CreepMemory {
+            s_wheel_m: point.s_wheel_m,
+            creepages: effective,
+        };
+        (patch, memory)
     }
+}
+
+/// Where a patch's creep forces come from.
+#[derive(Clone, Copy)]
+enum Creep<'a> {
+    /// Steady rolling at the moment's creepages.
+    Steady,
+    /// Transient creep, the patch seen for the first time.
+    Fresh,
+    /// Transient creep from the patch's memory, a step of the given length \[s\] ago, the
+    /// wheelset's mean motion over it.
+    Relaxed(&'a CreepMemory, &'a WheelsetMotion, f64),
+}
+
+/// The magnitude of Kalker's linear creep force `|(Fx, Fy)|` \[N\] of creepages `c` on an
+/// ellipse of semi-axes `a`, `b` \[m\] with coefficients `k` and shear modulus `g` \[Pa\].
+fn linear_creep_force_n(k: &KalkerCoefficients, g: f64, a: f64, b: f64, c: &Creepages) -> f64 {
+    let c2 = a * b;
+    let fx = g * c2 * k.c11 * c.longitudinal;
+    let fy = g * c2 * (k.c22 * c.lateral + c2.sqrt() * k.c23 * c.spin_1pm);
+    (fx * fx + fy * fy).sqrt()
 }
 
 impl Default for ContactModel {

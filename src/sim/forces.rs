@@ -111,6 +111,7 @@ impl RailSystem {
                     &self.contact,
                     bodies,
                     self.flexible.as_mut(),
+                    dt_s,
                 );
             }
         }

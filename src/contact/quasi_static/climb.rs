@@ -143,10 +143,8 @@ impl WheelsetOnRails {
         })?;
         // creepages referred to the real speed, however low
         let mut ws = self.clone();
-        ws.model = ws
-            .model
-            .clone()
-            .with_min_rolling_speed_m_s(0.5 * case.speed_m_s);
+        let floor = ws.model.min_rolling_speed_m_s().min(0.5 * case.speed_m_s);
+        ws.model = ws.model.clone().with_min_rolling_speed_m_s(floor);
         let start = ws.loaded_contact(0.0, case.yaw_rad, case.load_n, case.speed_m_s)?;
         let r0 = 0.5 * (ws.radii_m[0] + ws.radii_m[1]);
         let mut x = ws.steady(case, 0.0, [start.z_m, start.roll_rad, case.speed_m_s / r0])?;

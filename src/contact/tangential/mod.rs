@@ -3,9 +3,12 @@
 //! * [`Creepages`]: the one creepage type (longitudinal, lateral, spin), used by every model.
 //! * [`kalker`]: Kalker's linear coefficients, saturated by Shen–Hedrick–Elkins.
 //! * [`fastsim`]: Kalker's simplified theory (traction, stick and slip).
+//! * [`transient`]: transient creep, the creepages relaxed over the patch's relaxation length
+//!   (the time loop's, at any speed down to standstill).
 
 pub mod fastsim;
 pub mod kalker;
+pub mod transient;
 
 pub use kalker::{CreepForces, KalkerCoefficients, KalkerTable};
 

@@ -10,6 +10,7 @@ use super::ContactWheelset;
 use crate::contact::geometry::ContactTracker;
 use crate::contact::geometry::{ContactPoint, PlacedRail, RailKind, Side, Wheel, WheelsetPose};
 use crate::contact::normal::{implicit_approaches, ConformalLaws, HertzContact};
+use crate::contact::tangential::transient::CreepMemory;
 use crate::contact::{ContactModel, RailMotion, WheelsetMotion};
 use crate::track::flexible::{FlexibleTrack, RailDeflection};
 use crate::track::Track;
@@ -21,8 +22,13 @@ type Found = SmallVec<[(ContactPoint, RailKind, Option<HertzContact>); 4]>;
 type Approaches = (SmallVec<[f64; 4]>, SmallVec<[HertzContact; 4]>);
 
 impl ContactWheelset {
-    /// Pose and motion of the wheelset in the local track frame at its station.
-    fn local_state(&mut self, track: &Track, rb: &RigidBody) -> (WheelsetPose, WheelsetMotion) {
+    /// Pose and motion of the wheelset in the local track frame at its station, and its mean
+    /// motion over the step just taken (see [`ContactWheelset::set_step_mean_velocity`]).
+    fn local_state(
+        &mut self,
+        track: &Track,
+        rb: &RigidBody,
+    ) -> (WheelsetPose, WheelsetMotion, WheelsetMotion) {
         let pose = rb.position();
         let centre = pose.translation;
         self.station_m = track.alignment.project(centre, self.station_m);
@@ -36,11 +42,19 @@ impl ContactWheelset {
             velocity_m_s: inv * rb.linvel(),
             angular_velocity_rad_s: inv * rb.angvel(),
         };
-        (local, motion)
+        let mean = match self.step_mean_velocity.take() {
+            Some((lin, ang)) => WheelsetMotion {
+                velocity_m_s: inv * lin,
+                angular_velocity_rad_s: inv * ang,
+            },
+            None => motion,
+        };
+        (local, motion, mean)
     }
 
     /// Evaluates the contact from the body's current state (on the rails of `flexible` when
-    /// given, deflected), stores the patches and returns the total force and torque (about the
+    /// given, deflected), `dt_s` \[s\] after the last evaluation (the patches' transient creep
+    /// relaxes over it), stores the patches and returns the total force and torque (about the
     /// centre of mass) on the wheelset in the world.
     pub fn evaluate(
         &mut self,
@@ -49,9 +63,10 @@ impl ContactWheelset {
         model: &ContactModel,
         bodies: &RigidBodySet,
         flexible: Option<&FlexibleTrack>,
+        dt_s: f64,
     ) -> Option<(Vector, Vector)> {
         let rb = bodies.get(self.body)?;
-        let (pose, motion) = self.local_state(track, rb);
+        let (pose, motion, mean) = self.local_state(track, rb);
         self.axle_local = pose.axle;
         let mut force = Vector::ZERO;
         let mut torque = Vector::ZERO;
@@ -65,14 +80,26 @@ impl ContactWheelset {
             let velocity = d.convective_velocity_m_s(speed);
             self.patches[k].clear();
             self.switch_patches[k].clear();
+            let mut memory: [SmallVec<[CreepMemory; 4]>; 2] = Default::default();
             for (i, (p, on, law)) in found.iter().enumerate() {
                 let rail_motion = RailMotion {
                     velocity_m_s: velocity,
                     approach_m: approaches.as_ref().map(|a| a.0[i]),
                     hertz: approaches.as_ref().map(|a| a.1[i]).or(*law),
                 };
-                let patch =
-                    model.patch_on_moving_rail(p, pose.centre_m, &motion, speed, &rail_motion);
+                let r = *on as usize;
+                let before = same_patch(&self.creep_memory[k][r], p.s_wheel_m);
+                let (patch, now) = model.patch_relaxed(
+                    p,
+                    pose.centre_m,
+                    &motion,
+                    &mean,
+                    speed,
+                    &rail_motion,
+                    before,
+                    dt_s,
+                );
+                memory[r].push(now);
                 force += patch.force_n;
                 torque += (patch.point.rail_point_m - pose.centre_m).cross(patch.force_n)
                     + patch.moment_nm;
@@ -81,6 +108,7 @@ impl ContactWheelset {
                     RailKind::Blade => self.switch_patches[k].push(patch),
                 }
             }
+            self.creep_memory[k] = memory;
         }
         let (f, t) = (self.frame.rotation * force, self.frame.rotation * torque);
         let centre = rb.position().translation;
@@ -209,6 +237,22 @@ impl ContactWheelset {
         (implicit_approaches(&delta, &stiffness, &c), hertz)
     }
 }
+
+/// The memory of the last evaluation's patch at the same place on the wheel profile (the
+/// nearest within [`SAME_PATCH_M`] of `s_wheel_m`), if any.
+fn same_patch(memory: &[CreepMemory], s_wheel_m: f64) -> Option<&CreepMemory> {
+    memory
+        .iter()
+        .map(|m| ((m.s_wheel_m - s_wheel_m).abs(), m))
+        .filter(|(d, _)| *d < SAME_PATCH_M)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, m)| m)
+}
+
+/// How far a patch may move on the wheel profile between two evaluations and still be the
+/// same patch \[m\] (a wheelset moves by well under 0.1 mm a step; a wheel's patches are
+/// centimetres apart).
+const SAME_PATCH_M: f64 = 3e-3;
 
 /// Which rail of which side a search is on.
 #[derive(Clone, Copy)]

@@ -14,9 +14,11 @@ use std::sync::Arc;
 
 use rapier3d_f64::dynamics::{RigidBodyHandle, RigidBodySet};
 use rapier3d_f64::math::Vector;
+use smallvec::SmallVec;
 
 use crate::contact::geometry::ContactTracker;
 use crate::contact::normal::ConformalLaws;
+use crate::contact::tangential::transient::CreepMemory;
 use crate::contact::{ContactModel, Patch};
 use crate::profile::flange::Flange;
 use crate::profile::WheelProfile;
@@ -54,6 +56,11 @@ pub struct ContactWheelset {
     y_q_watch: [YqWatch; 2],
     /// The axle's direction in the local track frame at the last evaluation.
     axle_local: Vector,
+    /// What each wheel's patches remember for their transient creep, per rail (stock, blade).
+    creep_memory: [[SmallVec<[CreepMemory; 4]>; 2]; 2],
+    /// The body's mean velocity over the step just taken for the next evaluation, world frame
+    /// (linear [m/s], angular [rad/s]); None: its velocity now.
+    step_mean_velocity: Option<(Vector, Vector)>,
 }
 
 /// What a [`ContactWheelset`] is made from.
@@ -99,7 +106,17 @@ impl ContactWheelset {
             on_rail: Default::default(),
             y_q_watch: Default::default(),
             axle_local: Vector::Y,
+            creep_memory: Default::default(),
+            step_mean_velocity: None,
         }
+    }
+
+    /// Sets the body's mean velocity over the step just taken (world frame, linear [m/s] and
+    /// angular [rad/s]) for the next evaluation, when the body's own velocity then is another
+    /// (predicted to the instant of the evaluation). The transient creep integrates the sliding
+    /// of that mean motion (see [`crate::contact::tangential::transient`]).
+    pub fn set_step_mean_velocity(&mut self, linear_m_s: Vector, angular_rad_s: Vector) {
+        self.step_mean_velocity = Some((linear_m_s, angular_rad_s));
     }
 
     /// The rapier body.
@@ -213,8 +230,8 @@ impl ContactWheelset {
         [0, 1].map(|k| self.switch_patches[k].iter().map(|p| p.force_n.z).sum())
     }
 
-    /// Evaluates the contact and adds its forces to the wheelset body and, equal and opposite,
-    /// to the flexible rails at the contact points.
+    /// Evaluates the contact `dt_s` \[s\] after the last evaluation and adds its forces to the
+    /// wheelset body and, equal and opposite, to the flexible rails at the contact points.
     pub fn apply(
         &mut self,
         track: &Track,
@@ -222,8 +239,10 @@ impl ContactWheelset {
         model: &ContactModel,
         bodies: &mut RigidBodySet,
         flexible: Option<&mut FlexibleTrack>,
+        dt_s: f64,
     ) {
-        if let Some((f, t)) = self.evaluate(track, origins, model, bodies, flexible.as_deref()) {
+        let flex = flexible.as_deref();
+        if let Some((f, t)) = self.evaluate(track, origins, model, bodies, flex, dt_s) {
             if let Some(rb) = bodies.get_mut(self.body) {
                 rb.add_force(f, false);
                 rb.add_torque(t, false);
