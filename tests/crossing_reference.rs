@@ -322,11 +322,12 @@ fn zone_patches_hold_the_interpenetration_of_nose_and_wing_rail() {
             if ours.is_empty() {
                 continue;
             }
+            // (a zone of several minima yields its parts and itself taken as one, weighted)
             let area: f64 = ours
                 .iter()
                 .map(|p| {
                     let d = -p.gap_m;
-                    4.0 / 3.0 * d * (d / p.b_curv).sqrt()
+                    p.weight * 4.0 / 3.0 * d * (d / p.b_curv).sqrt()
                 })
                 .sum();
             cases += 1;

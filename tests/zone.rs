@@ -65,9 +65,12 @@ fn zone_patches_follow_the_half_space_solution_where_hertz_points_do_not() {
     }
     // S1002 on 60E1 1:40, centred: the tread gap is flat across (B ≈ 0.3 1/m, far from a
     // parabola over the 20 mm band), and S1002 on 60E1 1:20 at 5 mm, where tread and flange
-    // root make one nearly conformal zone
+    // root make one nearly conformal zone. The equivalent ellipse of a flat zone overstates
+    // the force by about 5 % (the flat tread's gap has a second minimum a hair's breadth above
+    // a saddle there; split into two parts it came within 0.5 %, but a zone is one patch until
+    // its minima stand clear of each other, so that its force stays continuous in time)
     let mut results = Vec::new();
-    for (inclination, y, zone_tol, point_off) in [(40.0, 0.0, 0.02, 0.05), (20.0, 5e-3, 0.06, 0.15)]
+    for (inclination, y, zone_tol, point_off) in [(40.0, 0.0, 0.06, 0.05), (20.0, 5e-3, 0.06, 0.15)]
     {
         let (p, z, hs) = three_ways(&WheelProfile::s1002(), inclination, y, load);
         println!(
@@ -169,9 +172,13 @@ fn tracked_normal_force(
 fn zone_nodes_carried_over_a_drift_give_the_fresh_search_force() {
     // the time loop's drift across the rail (irregular or flexible track): the tracker carries
     // the zone's quadrature nodes (the rail to second order under each) instead of searching
-    // the zone again; a fresh tracker searches it from a scan
+    // the zone again; a fresh tracker searches it from a scan (the option, off by default:
+    // its steps at each new search cost the time loop its second order)
     let rail = RailProfile::e60e1().inclined_by((1.0f64 / 40.0).atan());
-    let model = ContactModel::default().with_patches(PatchModel::Zones);
+    let model = ContactModel::default().with_search(rapier_rail::contact::SearchOptions {
+        zone_drift_m: rapier_rail::contact::geometry::zone::ZONE_DRIFT_M,
+        ..rapier_rail::contact::SearchOptions::zones()
+    });
     // tread (two minima in one zone), tread yawed, flange root, and the rail inclined 1:20
     // (nearly conformal)
     let rail20 = RailProfile::e60e1().inclined_by((1.0f64 / 20.0).atan());

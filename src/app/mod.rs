@@ -5,9 +5,11 @@
 //! * [`output`]: results — `wheels.csv`, `summary.json`, statistics — written atomically, and
 //!   the PNG plots ([`output::plot`]).
 //! * [`stability`]: the nonlinear critical speed by simulation.
+//! * [`signal`]: the standards' filters (the 20 Hz force low pass).
 //! * [`cli`]: the command line, one function per subcommand.
 
 pub mod cli;
 pub mod output;
 pub mod scenario;
+pub mod signal;
 pub mod stability;

@@ -30,5 +30,5 @@ pub use geometry::{
 };
 pub use model::{ContactMaterial, ContactModel};
 pub use normal::{ConformalContact, HertzContact, HertzGeometry};
-pub use patch::{Patch, RailMotion, WheelsetMotion};
+pub use patch::{Patch, RailMotion, StepMotion, WheelsetMotion};
 pub use tangential::{CreepForces, Creepages, KalkerTable, TangentialModel};

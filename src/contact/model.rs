@@ -5,8 +5,9 @@ use rapier3d_f64::math::Vector;
 
 use super::geometry::{ContactPoint, PatchModel, SearchOptions};
 use super::normal::{ConformalContact, HertzGeometry};
+use super::patch::StepMotion;
 use super::patch::{Patch, RailMotion, WheelsetMotion};
-use super::tangential::transient::{self, CreepMemory, Sliding, StepSliding};
+use super::tangential::transient::{self, CreepMemory, SlidingFrame, StepSliding};
 use super::tangential::{CreepForces, Creepages, KalkerCoefficients, KalkerTable, TangentialModel};
 
 /// The default rolling-speed floor of the creepages [m/s] (see
@@ -234,7 +235,7 @@ impl ContactModel {
     /// [`ContactModel::patch_on_moving_rail`] with transient creep (see [`transient`]): the
     /// creep forces follow the creepages relaxed from the patch's `memory` of its last
     /// evaluation over the `dt_s` \[s\] since (None: a patch seen for the first time), with
-    /// the wheelset moving as `motion` now and as `mean` on average over that step. Returns
+    /// the wheelset moving as `motion` now and as `step` says over that step. Returns
     /// the patch (its `creepage` the steady ones of the moment, its forces the relaxed ones)
     /// and its memory for the next evaluation.
     #[allow(clippy::too_many_arguments)]
@@ -243,15 +244,15 @@ impl ContactModel {
         point: &ContactPoint,
         centre_m: Vector,
         motion: &WheelsetMotion,
-        mean: &WheelsetMotion,
+        step: &StepMotion,
         rolling_speed_m_s: f64,
         rail: &RailMotion,
         memory: Option<&CreepMemory>,
         dt_s: f64,
     ) -> (Patch, CreepMemory) {
         let creep = match memory {
-            Some(m) => Creep::Relaxed(m, mean, dt_s),
-            None => Creep::Fresh,
+            Some(m) => Creep::Relaxed(m, step, dt_s),
+            None => Creep::Fresh(step),
         };
         self.patch_with_creep(point, centre_m, motion, rolling_speed_m_s, rail, creep)
     }
@@ -280,48 +281,40 @@ impl ContactModel {
             _ => self.hertz_geometry(point).at_approach(delta),
         };
         let approach_rate = -v_wheel.dot(n);
+        // a zone's blended patches carry their share (see ContactPoint::weight)
+        let w = point.weight;
         let normal = if hertz.normal_force_n > 0.0 {
             (hertz.normal_force_n * (1.0 + self.material.normal_damping_s_per_m * approach_rate))
                 .max(0.0)
         } else {
             0.0
         };
-        let sliding_of = |m: &WheelsetMotion| {
-            let v =
-                m.velocity_m_s + m.angular_velocity_rad_s.cross(q - centre_m) - rail.velocity_m_s;
-            Sliding {
-                longitudinal_m_s: v.dot(tx),
-                lateral_m_s: v.dot(ty),
-                spin_rad_s: m.angular_velocity_rad_s.dot(n),
-            }
+        let frame = SlidingFrame {
+            lever_m: q - centre_m,
+            tangent_x: tx,
+            tangent_y: ty,
+            normal: n,
+            rail_velocity_m_s: rail.velocity_m_s,
         };
-        let sliding = sliding_of(motion);
+        let sliding = frame.sliding(motion.velocity_m_s, motion.angular_velocity_rad_s);
         let creepage = sliding.over(v_ref);
         let k = self.kalker.at_ln(hertz.ln_a_over_b);
         let (a, b) = (hertz.a_m, hertz.b_m);
-        let linear = |c: &Creepages| linear_creep_force_n(&k, self.shear, a, b, c);
-        let limit = self.material.friction * normal;
-        let effective = match creep {
-            Creep::Steady => creepage,
-            Creep::Fresh => transient::fresh(
-                &sliding,
-                rolling_speed_m_s,
-                self.min_rolling_speed_m_s,
-                linear,
-                limit,
-            ),
-            Creep::Relaxed(m, mean, dt) if normal > 0.0 => {
-                let lengths = transient::relaxation_lengths_m(&k, a, b, self.material.poisson);
-                let step = StepSliding {
-                    mean: sliding_of(mean),
-                    now: sliding,
-                };
-                transient::relaxed(m, &step, rolling_speed_m_s, lengths, dt, linear, limit)
-            }
-            Creep::Relaxed(..) => Creepages::default(),
+        let world = match creep {
+            Creep::Fresh(s) | Creep::Relaxed(_, s, _) => Some(frame.rotated(s.local_to_world)),
+            Creep::Steady => None,
         };
+        let effective = self.effective_creepages(
+            &k,
+            (a, b),
+            normal,
+            &sliding,
+            rolling_speed_m_s,
+            &creep,
+            world,
+        );
         let creep = if normal > 0.0 {
-            self.tangential.creep_forces(
+            let c = self.tangential.creep_forces(
                 &k,
                 self.shear,
                 a,
@@ -329,13 +322,20 @@ impl ContactModel {
                 &effective,
                 self.material.friction,
                 normal,
-            )
+            );
+            CreepForces {
+                fx_n: w * c.fx_n,
+                fy_n: w * c.fy_n,
+                mz_nm: w * c.mz_nm,
+                ..c
+            }
         } else {
             CreepForces {
                 saturation: 1.0,
                 ..Default::default()
             }
         };
+        let normal = w * normal;
         let patch = Patch {
             point: *point,
             hertz,
@@ -350,8 +350,42 @@ impl ContactModel {
         let memory = CreepMemory {
             s_wheel_m: point.s_wheel_m,
             creepages: effective,
+            frame: world.unwrap_or(frame),
         };
         (patch, memory)
+    }
+
+    /// The creepages the creep forces follow: the steady ones, `sliding` over the rolling
+    /// speed `v_m_s` [m/s] (with its floor), or the transient creep's (see [`transient`]) for an
+    /// ellipse of semi-axes `ab` \[m\] under `normal` \[N\], its frame in the world `world`.
+    #[allow(clippy::too_many_arguments)]
+    fn effective_creepages(
+        &self,
+        k: &KalkerCoefficients,
+        (a, b): (f64, f64),
+        normal: f64,
+        sliding: &transient::Sliding,
+        v_m_s: f64,
+        creep: &Creep<'_>,
+        world: Option<SlidingFrame>,
+    ) -> Creepages {
+        let linear = |c: &Creepages| linear_creep_force_n(k, self.shear, a, b, c);
+        let limit = self.material.friction * normal;
+        let floor = self.min_rolling_speed_m_s;
+        match (creep, world) {
+            (Creep::Relaxed(m, step, dt), Some(w)) if normal > 0.0 => {
+                let length = transient::relaxation_length_m(k, a, b, self.material.poisson);
+                let mean = step.mean_world;
+                let s = StepSliding {
+                    mean: w.mean_sliding(&m.frame, mean.velocity_m_s, mean.angular_velocity_rad_s),
+                    now: *sliding,
+                };
+                transient::relaxed(m, &s, v_m_s, length, *dt, linear, limit)
+            }
+            (Creep::Relaxed(..), _) => Creepages::default(),
+            (Creep::Fresh(_), _) => transient::fresh(sliding, v_m_s, floor, linear, limit),
+            (Creep::Steady, _) => sliding.over(v_m_s.abs().max(floor)),
+        }
     }
 }
 
@@ -361,10 +395,10 @@ enum Creep<'a> {
     /// Steady rolling at the moment's creepages.
     Steady,
     /// Transient creep, the patch seen for the first time.
-    Fresh,
+    Fresh(&'a StepMotion),
     /// Transient creep from the patch's memory, a step of the given length \[s\] ago, the
-    /// wheelset's mean motion over it.
-    Relaxed(&'a CreepMemory, &'a WheelsetMotion, f64),
+    /// wheelset's motion over it.
+    Relaxed(&'a CreepMemory, &'a StepMotion, f64),
 }
 
 /// The magnitude of Kalker's linear creep force `|(Fx, Fy)|` \[N\] of creepages `c` on an

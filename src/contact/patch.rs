@@ -15,6 +15,16 @@ pub struct WheelsetMotion {
     pub angular_velocity_rad_s: Vector,
 }
 
+/// The wheelset's motion over the step just taken, for the transient creep (see
+/// [`crate::contact::tangential::transient`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepMotion {
+    /// The wheelset's mean velocities over the step, world frame.
+    pub mean_world: WheelsetMotion,
+    /// The rotation of the evaluation's local track frame into the world.
+    pub local_to_world: rapier3d_f64::math::Rotation,
+}
+
 /// How a flexible rail moves under a contact point (all zero for a rigid rail).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RailMotion {

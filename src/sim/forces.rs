@@ -16,6 +16,21 @@ pub(crate) enum Placing {
     VelocityOnly,
 }
 
+/// The gyroscopic torque `−ω × (I ω)` of a body with inertia `inertia_local` about its centre
+/// of mass in its link frame [kg·m²], at its angular velocity now, world frame [N·m]: with it
+/// as an external torque rapier's `I ω̇ = τ` is Euler's equation `d(I ω)/dt = τ`. Applied in
+/// the force pass, with the velocity predicted to the instant of the positions (see
+/// [`super::predictor`]); rapier's own explicit term, which lags half a step, is off on the
+/// vehicles' bodies.
+pub(crate) fn gyroscopic_torque(
+    rb: &rapier3d_f64::dynamics::RigidBody,
+    inertia_local: &rapier3d_f64::math::Matrix,
+) -> rapier3d_f64::math::Vector {
+    let r = rapier3d_f64::math::Matrix::from_quat(rb.position().rotation);
+    let w = rb.angvel();
+    -w.cross(r * (*inertia_local * (r.transpose() * w)))
+}
+
 /// Checks that rapier's integration parameters suit the force elements.
 pub(crate) fn check_parameters(params: &IntegrationParameters) -> Result<(), SimError> {
     if params.num_solver_iterations != 1 {
@@ -73,8 +88,12 @@ impl RailSystem {
             flex.follow(rear, front);
             flex.prepare(dt_s);
         }
+        self.predict_velocities(bodies);
         self.apply_forces(bodies, dt_s);
         self.apply_loads(bodies);
+        for veh in &self.vehicles {
+            veh.predictor.restore(bodies, &veh.bodies);
+        }
         if let Some(flex) = &mut self.flexible {
             flex.step(dt_s);
         }
@@ -82,14 +101,39 @@ impl RailSystem {
         Ok(())
     }
 
+    /// Sets every vehicle body to its velocity predicted to now (see [`super::predictor`]) and
+    /// hands each contact wheelset its mean velocity over the last step.
+    fn predict_velocities(&mut self, bodies: &mut RigidBodySet) {
+        for veh in &mut self.vehicles {
+            veh.predictor.predict(bodies, &veh.bodies);
+            for w in &mut veh.contact_wheelsets {
+                if let Some((lin, ang)) = veh.predictor.mean_velocity(w.model_body()) {
+                    w.set_step_mean_velocity(lin, ang);
+                }
+            }
+        }
+    }
+
+    /// Forgets the velocities of earlier steps in the force pass's velocity predictor (see
+    /// [`super::predictor`]): call it after setting a vehicle body's velocity or pose by hand, so
+    /// that the next step does not extrapolate the jump.
+    pub fn reset_predictor(&mut self) {
+        for veh in &mut self.vehicles {
+            veh.predictor.reset();
+        }
+    }
+
     /// Resets the vehicles' body forces and applies the suspension (its series dampers
     /// advanced over the `dt_s` of the step just taken) and the contact.
     fn apply_forces(&mut self, bodies: &mut RigidBodySet, dt_s: f64) {
         for veh in &mut self.vehicles {
-            for &h in &veh.bodies {
+            for (&h, b) in veh.bodies.iter().zip(&veh.model.bodies) {
                 if let Some(rb) = bodies.get_mut(h) {
                     rb.reset_forces(false);
                     rb.reset_torques(false);
+                    if rb.is_dynamic() {
+                        rb.add_torque(gyroscopic_torque(rb, &b.inertia_local_kg_m2), false);
+                    }
                 }
             }
             veh.readings.clear();

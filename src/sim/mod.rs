@@ -15,6 +15,9 @@
 //!   makes stiff force elements gain energy.
 //! * User forces persist in rapier, so every step resets the forces of the vehicle's dynamic
 //!   bodies and re-applies every element from the current poses and velocities.
+//! * Every force element is evaluated with the bodies' velocities predicted to the instant of
+//!   their positions ([`predictor`]): rapier's velocity between steps is the mean over the
+//!   last step, half a step behind, which would make the scheme first order.
 //! * Forces are applied as a force at the centre of mass plus a torque, with the centre of mass
 //!   from the vehicle model, so they are right even before rapier's first step has computed its
 //!   world mass properties.
@@ -39,6 +42,7 @@ pub mod hooks;
 pub mod loads;
 pub mod monitor;
 pub mod placement;
+pub mod predictor;
 pub mod spawn;
 pub mod statics;
 pub mod step_limit;

@@ -25,6 +25,9 @@ impl RailSystem {
     pub fn after_step(&mut self, bodies: &RigidBodySet, dt_s: f64) -> Result<(), SimError> {
         self.time_s += dt_s;
         self.steps += 1;
+        for veh in &mut self.vehicles {
+            veh.predictor.stepped(dt_s);
+        }
         let t = self.time_s;
         for veh in &mut self.vehicles {
             update_station(veh, &self.track, bodies, t);

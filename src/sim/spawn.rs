@@ -181,6 +181,7 @@ impl RailSystem {
             placement,
             readings: Vec::new(),
             anti_roll_readings: Vec::new(),
+            predictor: Default::default(),
         };
         for (i, b) in model.bodies.iter().enumerate() {
             let frame = self.track.frame(x0 + b.pose.translation.x);
@@ -278,6 +279,9 @@ fn insert_body(
         .linvel(tangent * v)
         .angvel(angvel)
         .can_sleep(false)
+        // the force pass applies the gyroscopic torque with the predicted angular velocity
+        // (rapier's explicit term lags half a step: first order in the step)
+        .gyroscopic_forces_enabled(false)
         .user_data(i as u128)
         .build();
     bodies.insert(rb)

@@ -32,6 +32,8 @@ pub struct VehicleInstance {
     pub(crate) placement: VehiclePlacement,
     pub(crate) readings: Vec<SuspensionReading>,
     pub(crate) anti_roll_readings: Vec<AntiRollReading>,
+    /// The force pass's velocity predictor (see [`super::predictor`]).
+    pub(crate) predictor: super::predictor::Predictor,
 }
 
 impl VehicleInstance {

@@ -35,6 +35,11 @@
 //!   "lateral_force_at_climb_n", "wheel_lift_m":[left, right], "path":[…], …}`.
 //! * `rapier-rail conicity [--wheel F] [--rail F] [--gauge G] --json`: EN 15302 equivalent
 //!   conicity, `{"amplitude_m":[…], "conicity":[…]}`.
+//! * `rapier-rail step-study SCENARIO [--speed-kmh V] [--dt LIST] [--reference-dt S] [--out DIR]
+//!   [--json]`: the time-step convergence study, `{"reference_dt_s", "runs": [{"dt_s",
+//!   "real_time_factor", "errors": {"q_20hz", "y_20hz", "q_peaks5", "q_max", "y_q_max"}}],
+//!   "observed_order": {"q_20hz", "y_20hz", "q_peaks5"}, …}` (see
+//!   [`step_study`](crate::app::scenario::step_study)).
 //! * `rapier-rail track --track FILE --load N --speed-kmh V [--foundation continuous] --json`:
 //!   a constant load moving along one rail of the flexible track,
 //!   `{"deflection_under_load_m", "critical_speed_m_s", "ei_n_m2", "mass_per_m_kg",
@@ -46,6 +51,7 @@ mod contact;
 mod pressure;
 mod stability;
 mod statics;
+mod step_study;
 mod study;
 mod subsurface;
 mod track;
@@ -57,6 +63,7 @@ pub use contact::{ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput};
 pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
 pub use statics::{BodyOutput, ElementOutput, StaticsOutput};
+pub use step_study::StepStudyRequest;
 pub use vehicle::{Coordinates, ModesOutput};
 
 use std::path::PathBuf;
@@ -254,6 +261,29 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// The time-step convergence study of a scenario: the run at several steps against one at
+    /// a much finer step (12.5 µs), the errors of the 20 Hz wheel forces, the mean of the five
+    /// largest peaks of Q, the largest Q and Y/Q (worst wheel), each run's speed, and the
+    /// observed order of the errors between successive steps.
+    StepStudy {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Forward speed [km/h] instead of the scenario's.
+        #[arg(long, value_name = "V")]
+        speed_kmh: Option<f64>,
+        /// The steps [s], comma-separated (default: the scenario's dt, dt/2, dt/4 and 2 dt).
+        #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = step_study::parse_dt)]
+        dt: Vec<f64>,
+        /// The reference step [s].
+        #[arg(long, value_name = "S")]
+        reference_dt: Option<f64>,
+        /// Directory of the plot `step_study.png` (default: out/NAME_step_study).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print JSON (otherwise a table, and the plot).
+        #[arg(long)]
+        json: bool,
+    },
     /// Runs a study (default: the seed's, tracks/scenarios/seed_study.toml), its cases in
     /// parallel; `--shard I/N` runs every N-th case from the I-th, and the shards' results are
     /// joined into `study.json` by the last shard to finish or by `--merge`.
@@ -410,6 +440,23 @@ fn execute(cli: Cli) -> CliResult {
             speed_kmh,
             out,
         } => vehicle::simulate(&scenario, speed_kmh, out),
+        Command::StepStudy {
+            scenario,
+            speed_kmh,
+            dt,
+            reference_dt,
+            out,
+            json,
+        } => step_study::step_study(
+            &StepStudyRequest {
+                scenario: &scenario,
+                speed_kmh,
+                dts_s: &dt,
+                reference_dt_s: reference_dt,
+                out,
+            },
+            Format::from_flag(json),
+        ),
         Command::Study {
             study,
             out,

@@ -127,6 +127,83 @@ pub fn line_chart(
     publish(&tmp, path)
 }
 
+/// Draws the positive points of `series` on log–log axes into the PNG file `path`
+/// (1000 × 700 px), with markers at the points.
+pub fn log_log_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<'_>],
+) -> Result<(), OutputError> {
+    register_font();
+    let tmp = temporary_path(path);
+    let fail = |e: String| OutputError::Plot {
+        file: path.display().to_string(),
+        message: e,
+    };
+    let ok = |p: &&(f64, f64)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
+    let all: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().filter(ok).copied())
+        .collect();
+    let range = |v: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = v.fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+        if lo.is_finite() && hi > lo {
+            (lo / 1.5, hi * 1.5)
+        } else if lo.is_finite() {
+            (lo / 10.0, lo * 10.0)
+        } else {
+            (1e-3, 1.0)
+        }
+    };
+    let (x0, x1) = range(&mut all.iter().map(|p| p.0));
+    let (y0, y1) = range(&mut all.iter().map(|p| p.1));
+    {
+        let root = BitMapBackend::new(&tmp, (1000, 700)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(|e| fail(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .draw()
+            .map_err(|e| fail(e.to_string()))?;
+        for (i, s) in series.iter().enumerate() {
+            let c = COLOURS[i % COLOURS.len()];
+            let pts: Vec<(f64, f64)> = s.points.iter().filter(ok).copied().collect();
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?
+                .label(s.label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                .map_err(|e| fail(e.to_string()))?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 16))
+            .draw()
+            .map_err(|e| fail(e.to_string()))?;
+        root.present().map_err(|e| fail(e.to_string()))?;
+    }
+    publish(&tmp, path)
+}
+
 /// Draws the pressure of a solved patch as a colour map into the PNG file `path`: lateral
 /// position across, rolling direction up, both in mm from the patch's contact point and to
 /// the same scale (for aspect ratios between 0.4 and 2); white where there is no contact,

@@ -59,7 +59,10 @@ mod parse;
 pub(crate) use parse::check_speed;
 mod run;
 mod spec;
+pub mod step_study;
 pub mod study;
+
+pub use run::Started;
 
 pub use spec::{LoadSpec, OutputSpec, RailsChoice, ScenarioSpec, Tangential};
 

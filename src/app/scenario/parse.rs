@@ -68,6 +68,15 @@ pub(crate) fn check_speed(v_kmh: f64) -> Result<(), String> {
     }
 }
 
+/// A time step \[s\] a run may take.
+pub(crate) fn check_dt(dt_s: f64) -> Result<(), String> {
+    if dt_s.is_finite() && dt_s > 0.0 && dt_s <= 2e-3 {
+        Ok(())
+    } else {
+        Err("dt_s must be in (0, 2e-3] s".into())
+    }
+}
+
 /// Memory the run's samples keep for the plots and statistics \[bytes per sample\]: two
 /// plot rows of 5 numbers, and per wheelset its track shift force and its wheels' patches on
 /// the shakedown map (up to 2 per wheel).
@@ -148,12 +157,8 @@ fn check_spec(
             d.to_string(),
         ));
     }
-    if !(positive(s.dt_s) && s.dt_s <= 2e-3) {
-        return Err(invalid(
-            "dt_s",
-            "dt_s must be in (0, 2e-3] s",
-            s.dt_s.to_string(),
-        ));
+    if let Err(problem) = check_dt(s.dt_s) {
+        return Err(invalid("dt_s", &problem, s.dt_s.to_string()));
     }
     if !(s.friction.is_finite() && s.friction >= 0.0 && s.friction < 2.0) {
         return Err(invalid(

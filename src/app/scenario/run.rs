@@ -21,6 +21,16 @@ use rapier3d_f64::math::Vector;
 
 use crate::contact::subsurface::Steel;
 
+/// A scenario's world at its start (see [`Scenario::start`]).
+pub struct Started {
+    /// The world, the vehicle inserted.
+    pub world: RailWorld,
+    /// The vehicle.
+    pub vehicle: VehicleHandle,
+    /// `rigid` or `flexible`.
+    pub rails: &'static str,
+}
+
 /// Plot points of one wheel: distance \[m\], normal force \[N\], a, b \[m\], p₀ \[Pa\].
 type PlotRow = [f64; 5];
 
@@ -222,35 +232,12 @@ impl Scenario {
         out_dir: &Path,
         mut progress: impl FnMut(Progress),
     ) -> Result<Summary, ScenarioError> {
-        let s = &self.spec;
         crate::app::output::create_dir(out_dir)?;
-        let track = self.build_track()?;
-        let rails = if track.flexible.is_some() {
-            "flexible"
-        } else {
-            "rigid"
-        };
-        let mut world = self.world(track)?;
-        let h = world
-            .add_vehicle(
-                &self.vehicle,
-                VehiclePlacement::at_m(s.start_m)
-                    .speed_m_s(s.speed_kmh / 3.6)
-                    .without_colliders(),
-            )
-            .map_err(|e| self.sim_error(e))?;
-        for l in &s.loads {
-            let load = BodyLoad {
-                force_n: Vector::new(l.force_n[0], l.force_n[1], l.force_n[2]),
-                from_s: l.from_s,
-                ramp_s: l.ramp_s,
-                until_s: l.until_s.unwrap_or(f64::INFINITY),
-            };
-            world
-                .rail
-                .add_load(h, &l.body, load)
-                .map_err(|e| self.sim_error(e))?;
-        }
+        let Started {
+            mut world,
+            vehicle: h,
+            rails,
+        } = self.start()?;
         let mut rec = self.recorder(&world, h, out_dir)?;
         let wall = Instant::now();
         let ran = world.run_until(self.duration_s(), |w| {
@@ -340,7 +327,45 @@ impl Scenario {
         Ok(summary)
     }
 
-    fn sim_error(&self, e: SimError) -> ScenarioError {
+    /// The scenario's world with its vehicle placed at the start and its loads attached: what a
+    /// run steps.
+    pub fn start(&self) -> Result<Started, ScenarioError> {
+        let s = &self.spec;
+        let track = self.build_track()?;
+        let rails = if track.flexible.is_some() {
+            "flexible"
+        } else {
+            "rigid"
+        };
+        let mut world = self.world(track)?;
+        let h = world
+            .add_vehicle(
+                &self.vehicle,
+                VehiclePlacement::at_m(s.start_m)
+                    .speed_m_s(s.speed_kmh / 3.6)
+                    .without_colliders(),
+            )
+            .map_err(|e| self.sim_error(e))?;
+        for l in &s.loads {
+            let load = BodyLoad {
+                force_n: Vector::new(l.force_n[0], l.force_n[1], l.force_n[2]),
+                from_s: l.from_s,
+                ramp_s: l.ramp_s,
+                until_s: l.until_s.unwrap_or(f64::INFINITY),
+            };
+            world
+                .rail
+                .add_load(h, &l.body, load)
+                .map_err(|e| self.sim_error(e))?;
+        }
+        Ok(Started {
+            world,
+            vehicle: h,
+            rails,
+        })
+    }
+
+    pub(crate) fn sim_error(&self, e: SimError) -> ScenarioError {
         ScenarioError::Sim {
             scenario: self.name.clone(),
             source: Box::new(e),

@@ -128,8 +128,11 @@ pub struct SearchOptions {
     pub patches: PatchModel,
     /// [`ContactTracker`] with zone patches: the zones' quadrature nodes are carried over a
     /// drift of the wheel across the rail up to this (their gaps taken again over the rail to
-    /// second order, [`zone::ZONE_DRIFT_M`]) before the zones are searched again \[m\]; 0
-    /// searches them again on every lateral move.
+    /// second order; [`zone::ZONE_DRIFT_M`] is a bound that works) before the zones are searched
+    /// again \[m\]; 0 (the default) searches them again on every lateral move. Carried nodes
+    /// integrate with the last search's quadrature, a new search with its own: the force steps
+    /// by up to 6e-5 of itself at each new search after 5 µm, at times that depend on the time
+    /// step, which costs the time loop its second order (about 12 % faster, not worth it).
     pub zone_drift_m: f64,
 }
 
@@ -164,7 +167,7 @@ impl Default for SearchOptions {
             rescan_shift_m: 2e-4,
             candidate_margin_m: 1e-3,
             patches: PatchModel::Points,
-            zone_drift_m: zone::ZONE_DRIFT_M,
+            zone_drift_m: 0.0,
         }
     }
 }
@@ -204,6 +207,10 @@ pub struct ContactPoint {
     /// share of the band below the saddle (see [`zone`]). The flexible rails' implicit
     /// approaches scale the rail's give at the point by it.
     pub approach_gain: f64,
+    /// The share of the point's forces its patch carries: 1, but less for a zone with several
+    /// minima, whose parts and the zone taken as one blend by their prominence (see
+    /// [`zone`]'s `blend`): every force of the patch (normal and creep) is scaled by it.
+    pub weight: f64,
 }
 
 /// Up to this many patches per wheel and rail.

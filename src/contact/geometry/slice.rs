@@ -265,5 +265,6 @@ pub(crate) fn make_point(
         a_curv: 0.5 * k_wheel_roll,
         b_curv: 0.5 * (k_wheel_lat + k_rail_lat),
         approach_gain: 1.0,
+        weight: 1.0,
     }
 }

@@ -17,25 +17,33 @@
 //! forces) and at standstill integrates the sliding into a tangential spring `k_t = G c² C / L`
 //! (Cattaneo–Mindlin's initial stiffness), which an explicit step carries stably. The effective
 //! creepages are bounded where the linear force they give reaches three times `μ N` (where
-//! Shen–Hedrick–Elkins' saturation is complete): the patch slides, its elastic displacement
-//! stops growing and its force points along the sliding, as in steady rolling (a return
-//! mapping).
+//! Shen–Hedrick–Elkins' saturation is complete): the patch slides and its elastic displacement
+//! stops growing (a radial return mapping, smooth in time: the direction it keeps is the
+//! relaxed creepages', an integral of the sliding, not the sliding's own, which flips with it
+//! through zero and made an explicit step chatter).
 //!
-//! The relaxation lengths follow from Mindlin's tangential stiffness of a circular patch of
+//! The relaxation length follows from Mindlin's tangential stiffness of a circular patch of
 //! radius `c = √(ab)` between equal bodies, `k_t = 4 G c / (2 − ν)` (Johnson, *Contact
-//! Mechanics*, 1985, eq. 7.41): `L_x = c C₁₁ (2 − ν) / 4`, `L_y = c C₂₂ (2 − ν) / 4`, and the
-//! spin with `L_y` (a simplification: the elliptic patch's two stiffnesses and the spin's own
-//! relaxation are not separated). About 1.8 c, the patch's length, as transient rolling theory
-//! has it.
+//! Mechanics*, 1985, eq. 7.41), against Kalker's coefficient: `c C (2 − ν) / 4`, with C the
+//! mean of C₁₁ and C₂₂ (which differ by about 12 % at a/b = 1), one length for the three
+//! directions — so that in steady sliding the bounded creepages keep the sliding's direction
+//! and the forces are steady rolling's (a simplification: the elliptic patch's two stiffnesses
+//! and the spin's own relaxation are not separated). About 1.7 c, the patch's length, as
+//! transient rolling theory has it.
 //!
 //! The update over a step takes the coefficients as constant and the sliding as linear in time
-//! through two values: its mean over the step just taken, `s̄` (the bodies' velocities as rapier
-//! moved them: a symplectic-Euler position step is that velocity times the step), and its value
-//! now, `s` (with the velocities predicted to the instant of the evaluation); and solves the
-//! equation exactly for that input. The elastic displacement at standstill then grows by exactly
-//! `s̄ h`, as a spring on the positions does (an increment lagging by half a step would act as
-//! negative damping on the stiff contact); in steady rolling the creepages are `s / V` of the
-//! moment. Second order in the step and stable for any `V h / L`.
+//! through two values: its mean over the step just taken, `s̄`, and its value now, `s` (with the
+//! velocities predicted to the instant of the evaluation); and solves the equation exactly for
+//! that input. The mean is the bodies' velocities as rapier moved them (a symplectic-Euler
+//! position step is that velocity times the step) taken through the contact's geometry at the
+//! middle of the step, the mean of its last two evaluations ([`SlidingFrame`], world frame: the
+//! local track frame turns along a curve). The elastic displacement at standstill then grows
+//! by exactly `s̄ h`, as a spring on the positions does (an increment lagging by half a step,
+//! or a trapezoid of predicted velocities, acts as negative damping on the stiff contact); in
+//! steady rolling the creepages are `s / V` of the moment. Second order in the step and stable
+//! for any `V h / L`.
+
+use rapier3d_f64::math::{Rotation, Vector};
 
 use super::{Creepages, KalkerCoefficients};
 
@@ -63,13 +71,70 @@ impl Sliding {
     }
 }
 
-/// Relaxation lengths of a patch \[m\]: longitudinal, lateral (and spin), from Kalker's
-/// coefficients `k` of its a/b, its semi-axes `a_m`, `b_m` \[m\] and Poisson's ratio `nu`
-/// (see the module doc).
-pub fn relaxation_lengths_m(k: &KalkerCoefficients, a_m: f64, b_m: f64, nu: f64) -> [f64; 2] {
+/// The relaxation length of a patch \[m\] from Kalker's coefficients `k` of its a/b, its
+/// semi-axes `a_m`, `b_m` \[m\] and Poisson's ratio `nu` (see the module doc).
+pub fn relaxation_length_m(k: &KalkerCoefficients, a_m: f64, b_m: f64, nu: f64) -> f64 {
     let c = (a_m * b_m).sqrt();
-    let f = c * (2.0 - nu) / 4.0;
-    [f * k.c11, f * k.c22]
+    c * (2.0 - nu) / 4.0 * 0.5 * (k.c11 + k.c22)
+}
+
+/// How a patch turns the wheelset's motion into sliding, world frame: the lever arm from the
+/// wheelset's centre to the contact point, the contact frame, and the rail surface's velocity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlidingFrame {
+    /// From the wheelset's centre to the contact point \[m\].
+    pub lever_m: Vector,
+    /// Rolling direction (unit).
+    pub tangent_x: Vector,
+    /// Lateral direction (unit).
+    pub tangent_y: Vector,
+    /// Normal, from the rail into the wheel (unit).
+    pub normal: Vector,
+    /// Velocity of the rail surface [m/s].
+    pub rail_velocity_m_s: Vector,
+}
+
+impl SlidingFrame {
+    /// The sliding of a wheelset moving at `linear_m_s` [m/s] and `angular_rad_s` [rad/s]
+    /// (same frame as this one).
+    pub fn sliding(&self, linear_m_s: Vector, angular_rad_s: Vector) -> Sliding {
+        let v = linear_m_s + angular_rad_s.cross(self.lever_m) - self.rail_velocity_m_s;
+        Sliding {
+            longitudinal_m_s: v.dot(self.tangent_x),
+            lateral_m_s: v.dot(self.tangent_y),
+            spin_rad_s: angular_rad_s.dot(self.normal),
+        }
+    }
+
+    /// The frame rotated by `r` (from the local track frame into the world).
+    pub fn rotated(&self, r: Rotation) -> Self {
+        Self {
+            lever_m: r * self.lever_m,
+            tangent_x: r * self.tangent_x,
+            tangent_y: r * self.tangent_y,
+            normal: r * self.normal,
+            rail_velocity_m_s: r * self.rail_velocity_m_s,
+        }
+    }
+
+    /// The mean of two slidings of the same motion through this frame and `other` (the
+    /// geometry at the middle of a step from its two ends).
+    pub fn mean_sliding(
+        &self,
+        other: &SlidingFrame,
+        linear_m_s: Vector,
+        angular_rad_s: Vector,
+    ) -> Sliding {
+        let (a, b) = (
+            self.sliding(linear_m_s, angular_rad_s),
+            other.sliding(linear_m_s, angular_rad_s),
+        );
+        Sliding {
+            longitudinal_m_s: 0.5 * (a.longitudinal_m_s + b.longitudinal_m_s),
+            lateral_m_s: 0.5 * (a.lateral_m_s + b.lateral_m_s),
+            spin_rad_s: 0.5 * (a.spin_rad_s + b.spin_rad_s),
+        }
+    }
 }
 
 /// What a patch remembers from one evaluation to the next.
@@ -79,6 +144,8 @@ pub struct CreepMemory {
     pub s_wheel_m: f64,
     /// The effective creepages its forces followed.
     pub creepages: Creepages,
+    /// Its geometry then, world frame.
+    pub frame: SlidingFrame,
 }
 
 /// The sliding of one step: its mean over the step just taken and its value at the end, the
@@ -111,66 +178,49 @@ fn relax(xi0: f64, mean: f64, now: f64, v: f64, l: f64, h_s: f64) -> f64 {
 }
 
 /// The effective creepages after a step of `h_s` \[s\] from `memory` with the step's sliding
-/// `sliding`, at rolling speed `v_m_s` [m/s], with relaxation lengths `lengths_m` (see
-/// [`relaxation_lengths_m`]); `linear_force` gives the magnitude of the linear creep force of
+/// `sliding`, at rolling speed `v_m_s` [m/s], with relaxation length `length_m` (see
+/// [`relaxation_length_m`]); `linear_force` gives the magnitude of the linear creep force of
 /// creepages \[N\] and `limit_n` is `μ N`: beyond three times it the creepages are brought
 /// back onto it (the patch slides: see [`bounded`]).
 pub fn relaxed(
     memory: &CreepMemory,
     sliding: &StepSliding,
     v_m_s: f64,
-    lengths_m: [f64; 2],
+    length_m: f64,
     h_s: f64,
     linear_force: impl Fn(&Creepages) -> f64,
     limit_n: f64,
 ) -> Creepages {
-    let v = v_m_s.abs();
+    let (v, l) = (v_m_s.abs(), length_m);
     let (m, s, now) = (&memory.creepages, &sliding.mean, &sliding.now);
-    let [lx, ly] = lengths_m;
     let xi = Creepages {
         longitudinal: relax(
             m.longitudinal,
             s.longitudinal_m_s,
             now.longitudinal_m_s,
             v,
-            lx,
+            l,
             h_s,
         ),
-        lateral: relax(m.lateral, s.lateral_m_s, now.lateral_m_s, v, ly, h_s),
-        spin_1pm: relax(m.spin_1pm, s.spin_rad_s, now.spin_rad_s, v, ly, h_s),
+        lateral: relax(m.lateral, s.lateral_m_s, now.lateral_m_s, v, l, h_s),
+        spin_1pm: relax(m.spin_1pm, s.spin_rad_s, now.spin_rad_s, v, l, h_s),
     };
-    bounded(xi, now, linear_force, limit_n)
+    bounded(xi, linear_force, limit_n)
 }
 
-/// Creepages brought back where their linear force exceeds three times `limit_n` \[N\] (the
-/// patch in full slip): onto that bound along the sliding `now` (the direction steady rolling's
-/// saturated force takes), or along themselves where there is no sliding.
-pub fn bounded(
-    xi: Creepages,
-    now: &Sliding,
-    linear_force: impl Fn(&Creepages) -> f64,
-    limit_n: f64,
-) -> Creepages {
+/// Creepages scaled back onto the linear force of three times `limit_n` \[N\] where theirs
+/// exceeds it (the patch in full slip), keeping their direction.
+pub fn bounded(xi: Creepages, linear_force: impl Fn(&Creepages) -> f64, limit_n: f64) -> Creepages {
     let f = linear_force(&xi);
     let cap = 3.0 * limit_n;
     if !(f > cap && f.is_finite()) {
         return xi;
     }
-    let along = Creepages {
-        longitudinal: now.longitudinal_m_s,
-        lateral: now.lateral_m_s,
-        spin_1pm: now.spin_rad_s,
-    };
-    let fs = linear_force(&along);
-    let (dir, r) = if fs > 0.0 && fs.is_finite() {
-        (along, cap / fs)
-    } else {
-        (xi, cap / f)
-    };
+    let r = cap / f;
     Creepages {
-        longitudinal: dir.longitudinal * r,
-        lateral: dir.lateral * r,
-        spin_1pm: dir.spin_1pm * r,
+        longitudinal: xi.longitudinal * r,
+        lateral: xi.lateral * r,
+        spin_1pm: xi.spin_1pm * r,
     }
 }
 
@@ -196,7 +246,7 @@ pub fn fresh(
         lateral: now.lateral_m_s * per,
         spin_1pm: now.spin_rad_s * per,
     };
-    bounded(xi, now, linear_force, limit_n)
+    bounded(xi, linear_force, limit_n)
 }
 
 #[cfg(test)]
@@ -223,6 +273,13 @@ mod tests {
         CreepMemory {
             s_wheel_m: 0.0,
             creepages: xi,
+            frame: SlidingFrame {
+                lever_m: Vector::ZERO,
+                tangent_x: Vector::X,
+                tangent_y: Vector::Y,
+                normal: Vector::Z,
+                rail_velocity_m_s: Vector::ZERO,
+            },
         }
     }
 
@@ -234,7 +291,7 @@ mod tests {
         let (v, l, h) = (30.0, 0.01, 2.5e-4);
         let mut m = memory(Creepages::default());
         for _ in 0..40 {
-            m = memory(relaxed(&m, &steady(0.03), v, [l, l], h, |_| 0.0, NO_CAP));
+            m = memory(relaxed(&m, &steady(0.03), v, l, h, |_| 0.0, NO_CAP));
         }
         assert!((m.creepages.longitudinal - 1e-3).abs() < 1e-12);
         assert!((m.creepages.spin_1pm - 2e-3).abs() < 1e-12);
@@ -248,7 +305,7 @@ mod tests {
             &memory(Creepages::default()),
             &step,
             v,
-            [l, l],
+            l,
             1.0,
             |_| 0.0,
             NO_CAP,
@@ -268,7 +325,7 @@ mod tests {
             &memory(Creepages::default()),
             &step,
             0.0,
-            [l, l],
+            l,
             h,
             |_| 0.0,
             NO_CAP,
@@ -312,7 +369,7 @@ mod tests {
                             ..Default::default()
                         },
                     };
-                    m = memory(relaxed(&m, &step, v, [l, l], h, |_| 0.0, NO_CAP));
+                    m = memory(relaxed(&m, &step, v, l, h, |_| 0.0, NO_CAP));
                 }
                 (m.creepages.longitudinal - exact(n as f64 * h)).abs()
             };
@@ -324,24 +381,34 @@ mod tests {
 
     #[test]
     fn sliding_stops_the_elastic_displacement_growing() {
-        // linear force 1e8 N per unit creepage, μN = 3e3 N: capped at 9e3 N, along the sliding
+        // linear force 1e8 N per unit creepage, μN = 3e3 N: capped at 9e3 N
         let f = |c: &Creepages| 1e8 * (c.longitudinal.powi(2) + c.lateral.powi(2)).sqrt();
-        let m = memory(Creepages {
-            longitudinal: 1e-3,
-            lateral: 1e-3,
-            spin_1pm: 0.0,
-        });
-        let xi = relaxed(&m, &steady(1.0), 0.0, [0.01, 0.01], 1e-3, f, 3e3);
+        let xi = relaxed(
+            &memory(Creepages::default()),
+            &steady(1.0),
+            0.0,
+            0.01,
+            1e-3,
+            f,
+            3e3,
+        );
         assert!((f(&xi) - 9e3).abs() < 1e-6, "{}", f(&xi));
-        assert!((xi.lateral / xi.longitudinal + 0.5).abs() < 1e-12);
-        assert!(xi.longitudinal > 0.0 && xi.spin_1pm > 0.0);
+        assert!(xi.longitudinal > 0.0 && xi.lateral < 0.0 && xi.spin_1pm > 0.0);
+        // steady sliding at speed ends along the sliding (one length for all directions)
+        let mut m = memory(Creepages::default());
+        for _ in 0..200 {
+            m = memory(relaxed(&m, &steady(1.0), 30.0, 0.01, 2.5e-4, f, 3e3));
+        }
+        let c = m.creepages;
+        assert!((c.lateral / c.longitudinal + 0.5).abs() < 1e-9, "{c:?}");
+        assert!((c.spin_1pm / c.longitudinal - 2.0).abs() < 1e-9, "{c:?}");
     }
 
     #[test]
-    fn relaxation_lengths_are_about_the_patch_length() {
+    fn the_relaxation_length_is_about_the_patch_length() {
         let k = super::super::kalker::coefficients(1.0, 0.25);
-        let [lx, ly] = relaxation_lengths_m(&k, 6e-3, 6e-3, 0.25);
-        assert!((lx / 6e-3 - k.c11 * 1.75 / 4.0).abs() < 1e-12);
-        assert!(lx > 1.5 * 6e-3 && lx < 2.2 * 6e-3 && ly < lx && ly > 1.2 * 6e-3);
+        let l = relaxation_length_m(&k, 6e-3, 6e-3, 0.25);
+        assert!((l / 6e-3 - 0.5 * (k.c11 + k.c22) * 1.75 / 4.0).abs() < 1e-12);
+        assert!(l > 1.5 * 6e-3 && l < 2.0 * 6e-3, "{l}");
     }
 }

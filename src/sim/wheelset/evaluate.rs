@@ -11,7 +11,7 @@ use crate::contact::geometry::ContactTracker;
 use crate::contact::geometry::{ContactPoint, PlacedRail, RailKind, Side, Wheel, WheelsetPose};
 use crate::contact::normal::{implicit_approaches, ConformalLaws, HertzContact};
 use crate::contact::tangential::transient::CreepMemory;
-use crate::contact::{ContactModel, RailMotion, WheelsetMotion};
+use crate::contact::{ContactModel, RailMotion, StepMotion, WheelsetMotion};
 use crate::track::flexible::{FlexibleTrack, RailDeflection};
 use crate::track::Track;
 
@@ -22,13 +22,13 @@ type Found = SmallVec<[(ContactPoint, RailKind, Option<HertzContact>); 4]>;
 type Approaches = (SmallVec<[f64; 4]>, SmallVec<[HertzContact; 4]>);
 
 impl ContactWheelset {
-    /// Pose and motion of the wheelset in the local track frame at its station, and its mean
-    /// motion over the step just taken (see [`ContactWheelset::set_step_mean_velocity`]).
+    /// Pose and motion of the wheelset in the local track frame at its station, and its motion
+    /// over the step just taken (see [`ContactWheelset::set_step_mean_velocity`]).
     fn local_state(
         &mut self,
         track: &Track,
         rb: &RigidBody,
-    ) -> (WheelsetPose, WheelsetMotion, WheelsetMotion) {
+    ) -> (WheelsetPose, WheelsetMotion, StepMotion) {
         let pose = rb.position();
         let centre = pose.translation;
         self.station_m = track.alignment.project(centre, self.station_m);
@@ -42,14 +42,18 @@ impl ContactWheelset {
             velocity_m_s: inv * rb.linvel(),
             angular_velocity_rad_s: inv * rb.angvel(),
         };
-        let mean = match self.step_mean_velocity.take() {
-            Some((lin, ang)) => WheelsetMotion {
-                velocity_m_s: inv * lin,
-                angular_velocity_rad_s: inv * ang,
+        let (lin, ang) = self
+            .step_mean_velocity
+            .take()
+            .unwrap_or((rb.linvel(), rb.angvel()));
+        let step = StepMotion {
+            mean_world: WheelsetMotion {
+                velocity_m_s: lin,
+                angular_velocity_rad_s: ang,
             },
-            None => motion,
+            local_to_world: self.frame.rotation,
         };
-        (local, motion, mean)
+        (local, motion, step)
     }
 
     /// Evaluates the contact from the body's current state (on the rails of `flexible` when
@@ -228,7 +232,10 @@ impl ContactWheelset {
             .collect();
         let stiffness: SmallVec<[f64; 4]> = hertz
             .iter()
-            .map(|h| h.normal_force_n / (h.approach_m * h.approach_m.sqrt()))
+            .zip(found)
+            .map(|(h, (p, _, _))| {
+                p.weight * h.normal_force_n / (h.approach_m * h.approach_m.sqrt())
+            })
             .collect();
         let c = |i: usize, j: usize| {
             let (a, b) = (found[i].0.normal, found[j].0.normal);

@@ -46,6 +46,7 @@ use smallvec::SmallVec;
 
 mod reuse;
 pub use reuse::ZONE_DRIFT_M;
+mod blend;
 mod edges;
 mod split;
 
@@ -117,6 +118,9 @@ struct Node {
 #[derive(Clone, Debug, PartialEq)]
 struct CachedZone {
     zone: Zone,
+    /// With several minima, the whole zone's quadrature nodes without the saddles' cuts (the
+    /// zone taken as one patch: see `blend`); empty otherwise.
+    whole: Nodes,
     left: f64,
     right: f64,
     /// |dg/dy| of the gap at the two edges (per metre across the track).
@@ -233,7 +237,19 @@ pub(crate) fn zone_points(
         );
         let (right, slope_right) = right_edge(&m, &mut j, &mut zone, &g, hi, before);
         let mut nodes = Nodes::new();
-        quadrature(wheel, rail, pose, iters, &zone, left, right, &mut nodes);
+        quadrature(
+            wheel,
+            rail,
+            pose,
+            iters,
+            &zone.saddles,
+            (left, right),
+            &mut nodes,
+        );
+        let mut whole = Nodes::new();
+        if zone.minima.len() > 1 {
+            quadrature(wheel, rail, pose, iters, &[], (left, right), &mut whole);
+        }
         let minima = minima_of(wheel, &m[i..=j]);
         patches(
             wheel,
@@ -241,7 +257,7 @@ pub(crate) fn zone_points(
             pose,
             iters,
             &zone,
-            &nodes,
+            (&nodes, &whole),
             (0.0, None),
             None,
             &minima,
@@ -249,6 +265,7 @@ pub(crate) fn zone_points(
         );
         fresh.push(CachedZone {
             zone,
+            whole,
             left,
             right,
             slopes: [slope_left * dy_ds.recip(), slope_right * dy_ds.recip()],
@@ -333,24 +350,22 @@ fn right_edge(
 }
 
 /// The quadrature nodes of a zone from `left` to `right` into `nodes` (filled in place: they
-/// are large): 8 Gauss points on each stretch between the edges and the saddles (the parts'
-/// shares change slope at a saddle).
-#[allow(clippy::too_many_arguments)]
+/// are large): 8 Gauss points on each stretch between the edges and the `saddles` (the parts'
+/// shares change slope at a saddle; none for the zone taken as one).
 fn quadrature(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
     iters: usize,
-    zone: &Zone,
-    left: f64,
-    right: f64,
+    saddles: &[(f64, f64)],
+    (left, right): (f64, f64),
     nodes: &mut Nodes,
 ) {
     let sg = wheel.side.sign();
     let dy_ds = pose.axle.y.abs();
     let mut cuts: SmallVec<[f64; MAX_PATCHES + 1]> = SmallVec::new();
     cuts.push(left);
-    cuts.extend(zone.saddles.iter().map(|q| q.0.clamp(left, right)));
+    cuts.extend(saddles.iter().map(|q| q.0.clamp(left, right)));
     cuts.push(right);
     for w2 in cuts.windows(2) {
         let (a, half) = (w2[0], 0.5 * (w2[1] - w2[0]));
@@ -392,8 +407,9 @@ fn normal_cosine(wheel: &Wheel, sl: &Slice, s: f64) -> f64 {
     1.0 / (1.0 + steeper * steeper).sqrt()
 }
 
-/// The patches of one zone from its quadrature nodes (their interpenetration, and the zone's
-/// levels, raised by `shift.0`; each node's by `shift.1[i]` more when given), the
+/// The patches of one zone from its quadrature nodes, cut at the saddles and (with several
+/// minima) whole (their interpenetration, and the zone's levels, raised by `shift.0`; each
+/// cut node's by `shift.1[i]` more when given, and then the whole ones are not used), the
 /// interpenetration gained beyond the nodes' edges if the zone was shifted (area, place and
 /// normal of each edge's strip) and the minima (coordinate, vertical interpenetration, cosine
 /// to the normal one).
@@ -404,7 +420,7 @@ fn patches(
     pose: &WheelsetPose,
     iters: usize,
     zone: &Zone,
-    nodes: &[Node],
+    (nodes, whole_nodes): (&[Node], &[Node]),
     (shift, node_shifts): (f64, Option<&[f64]>),
     edges: Option<&[(f64, f64, Vector); 2]>,
     minima: &[(f64, f64, f64)],
@@ -420,11 +436,21 @@ fn patches(
     let mut normal = [Vector::ZERO; MAX_PATCHES];
     let mut depth = [0.0f64; MAX_PATCHES];
     let mut parts = [0.0f64; MAX_PATCHES];
+    // the zone as one (for the blend of several parts: see `blend`)
+    let mut whole = blend::Whole::default();
     // where each part is deepest (interpenetration, place)
     let mut peak = [(0.0f64, 0.0f64); MAX_PATCHES];
+    let uncut = node_shifts.is_none() && !whole_nodes.is_empty();
+    for node in whole_nodes.iter().filter(|n| uncut && n.e0 > 0.0) {
+        let e = node.e + shift;
+        whole.add(e.max(0.0), node.dy, node.s, node.normal, node.cos);
+    }
     for (i, node) in nodes.iter().enumerate().filter(|(_, n)| n.e0 > 0.0) {
         let e = node.e + shift + node_shifts.map_or(0.0, |d| d[i]);
         split(e, node.s, &mut parts);
+        if !uncut {
+            whole.add(e.max(0.0), node.dy, node.s, node.normal, node.cos);
+        }
         for k in 0..n {
             if parts[k] * node.cos > depth[k] {
                 depth[k] = parts[k] * node.cos;
@@ -441,6 +467,7 @@ fn patches(
         }
         parts.fill(0.0);
         zone.distribute(strip, 0, n - 1, &mut parts);
+        whole.add(strip, 1.0, s, nrm, 0.0);
         for k in 0..n {
             area[k] += parts[k];
             moment[k] += parts[k] * s;
@@ -449,6 +476,7 @@ fn patches(
     }
     for &(s, e, cos) in minima {
         split(e.max(0.0), s, &mut parts);
+        whole.deepen(e.max(0.0) * cos);
         for k in 0..n {
             if parts[k] * cos > depth[k] {
                 depth[k] = parts[k] * cos;
@@ -460,8 +488,9 @@ fn patches(
     // part's depth (the split is piecewise linear: a small step gives the slope)
     let h = 1e-9;
     let raised = (n > 1).then(|| zone.splitter(shift + h));
+    let mut made: SmallVec<[(ContactPoint, f64); MAX_PATCHES]> = SmallVec::new();
     for k in 0..n {
-        if !(area[k] > 0.0 && depth[k] > 0.0) || out.len() >= MAX_PATCHES {
+        if !(area[k] > 0.0 && depth[k] > 0.0) || out.len() + made.len() >= MAX_PATCHES {
             continue;
         }
         let s_c = (moment[k] / area[k]).clamp(lo, hi);
@@ -475,7 +504,16 @@ fn patches(
             r.parts(e + h, s, &mut up);
             p.approach_gain = ((up[k] - parts[k]) / h).clamp(0.0, 1.0);
         }
-        out.push(p);
+        made.push((p, blend::prominence(zone, shift, k)));
+    }
+    if made.len() > 1 && whole.area > 0.0 && whole.depth > 0.0 {
+        let s_c = (whole.moment / whole.area).clamp(lo, hi);
+        let sl = slice(wheel, rail, pose, s_c, iters);
+        let nrm = whole.normal.normalize_or(Vector::Z);
+        let z = zone_point(wheel, pose, &sl, s_c, nrm, whole.depth, whole.area);
+        out.extend(blend::blended(z, &made, MAX_PATCHES - out.len()));
+    } else {
+        out.extend(made.into_iter().map(|(p, _)| p));
     }
 }
 
@@ -509,5 +547,6 @@ fn zone_point(
         a_curv: 0.5 * (-normal).dot(radial / r).abs() / r,
         b_curv: depth_m / (half_width * half_width),
         approach_gain: 1.0,
+        weight: 1.0,
     }
 }

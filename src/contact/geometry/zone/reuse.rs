@@ -69,7 +69,11 @@ pub(super) fn carried(
         let n = z.zone.minima.len();
         let here = &m[k..k + n];
         k += n;
-        if z.nodes.is_empty() || here.iter().any(|c| !(z.left < c.0 && c.0 < z.right)) {
+        // (a zone of several minima is searched again: its whole nodes are not carried)
+        if z.nodes.is_empty()
+            || !z.whole.is_empty()
+            || here.iter().any(|c| !(z.left < c.0 && c.0 < z.right))
+        {
             return None;
         }
         node_shifts(wheel, rail, pose, &z.nodes, iters, drift_m, &mut shifts)?;
@@ -92,7 +96,7 @@ pub(super) fn carried(
             pose,
             iters,
             &zone,
-            &z.nodes,
+            (&z.nodes, &z.whole),
             (0.0, Some(&shifts)),
             Some(&edges),
             &minima,
@@ -260,7 +264,7 @@ fn reuse(
             pose,
             iters,
             &z.zone,
-            &z.nodes,
+            (&z.nodes, &z.whole),
             (shift, None),
             Some(&edges),
             &minima,
