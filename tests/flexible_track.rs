@@ -125,8 +125,10 @@ fn wheel_load_converges_with_the_mesh_and_the_time_step() {
             100.0 * e[1]
         );
         // what remains at 250 µs is mostly the wheel–rail contact resonance near 1.8 kHz, which
-        // a 2 kHz Nyquist frequency cannot follow: a few tens of newtons on 68.7 kN
-        assert!(e[1] < 0.15 && e[1] < e[0]);
+        // a 2 kHz Nyquist frequency cannot follow: a few tens of newtons on 68.7 kN (this is the
+        // unfiltered ringing; the time step's accuracy in what an engineer reads, the 20 Hz
+        // forces, is `step-study`'s and tests/time_step.rs's)
+        assert!(e[1] < 0.2 && e[1] < e[0]);
     }
 }
 

@@ -19,10 +19,15 @@ impl RailSystem {
 
     /// Builds the flexible-rail window around every contact axle (the ones already running and
     /// `new_axles`: station and static wheel load \[N\]) and sets it to its static deflection
-    /// under their static loads. Returns the mean rail deflection under `new_axles` \[m\].
-    pub(crate) fn settle_flexible(&mut self, new_axles: &[(f64, f64)]) -> Result<f64, SimError> {
+    /// under their static loads. Returns the rail deflection under each of `new_axles` (the
+    /// mean of its two rails, the loaded element's own bending under the load included: where
+    /// the wheel sits in equilibrium) \[m\], empty on rigid rails.
+    pub(crate) fn settle_flexible(
+        &mut self,
+        new_axles: &[(f64, f64)],
+    ) -> Result<Vec<f64>, SimError> {
         let Some(config) = self.track.flexible.clone() else {
-            return Ok(0.0);
+            return Ok(Vec::new());
         };
         let mut axles: Vec<(f64, f64)> = self
             .vehicles
@@ -32,7 +37,7 @@ impl RailSystem {
             .collect();
         axles.extend_from_slice(new_axles);
         if axles.is_empty() {
-            return Ok(0.0);
+            return Ok(Vec::new());
         }
         let rear = axles.iter().map(|a| a.0).fold(f64::INFINITY, f64::min);
         let front = axles.iter().map(|a| a.0).fold(f64::NEG_INFINITY, f64::max);
@@ -52,18 +57,18 @@ impl RailSystem {
             }
         }
         flex.settle();
-        let mean = if new_axles.is_empty() {
-            0.0
-        } else {
-            new_axles
-                .iter()
-                .map(|a| {
-                    0.5 * (flex.deflection(0, a.0).vertical_m + flex.deflection(1, a.0).vertical_m)
-                })
-                .sum::<f64>()
-                / new_axles.len() as f64
-        };
+        let under: Vec<f64> = new_axles
+            .iter()
+            .map(|&(x, load)| {
+                0.5 * (0..2)
+                    .map(|k| {
+                        flex.deflection(k, x).vertical_m
+                            - flex.coupling_compliance_now(k, x, x).0 * load
+                    })
+                    .sum::<f64>()
+            })
+            .collect();
         self.flexible = Some(flex);
-        Ok(mean)
+        Ok(under)
     }
 }

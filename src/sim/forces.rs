@@ -84,9 +84,10 @@ impl RailSystem {
         let dt_s = params.dt;
         let t = self.time_s;
         self.place_wheelsets(bodies, t, Placing::VelocityOnly);
+        // the rails step to now with this pass's contact forces (see track::flexible::coupled)
         if let (Some((rear, front)), Some(flex)) = (self.axle_span(), self.flexible.as_mut()) {
             flex.follow(rear, front);
-            flex.prepare(dt_s);
+            flex.begin_coupled_step();
         }
         self.predict_velocities(bodies);
         self.apply_forces(bodies, dt_s);
@@ -95,7 +96,14 @@ impl RailSystem {
             veh.predictor.restore(bodies, &veh.bodies);
         }
         if let Some(flex) = &mut self.flexible {
-            flex.step(dt_s);
+            flex.end_coupled_step(dt_s);
+            for w in self
+                .vehicles
+                .iter_mut()
+                .flat_map(|v| &mut v.contact_wheelsets)
+            {
+                w.refresh_rail_deflection(flex);
+            }
         }
         self.set_kinematic_targets(bodies, t + dt_s);
         Ok(())

@@ -142,7 +142,7 @@ impl RailSystem {
     /// wheelsets spin at the speed over their rolling radius, so it starts in equilibrium. On
     /// flexible rails the window is rebuilt around every vehicle's axles and set to its static
     /// deflection under their static loads (the rails' motion so far is dropped), and the new
-    /// vehicle is lowered by the deflection under its axles.
+    /// vehicle is lowered by the mean deflection under its axles, each wheelset by its own.
     pub fn insert_vehicle(
         &mut self,
         model: &VehicleModel,
@@ -169,7 +169,24 @@ impl RailSystem {
             .zip(&statics.wheel_loads_n)
             .map(|(ws, &load)| (x0 + model.bodies[ws.body].pose.translation.x, load))
             .collect();
-        let dz = dz + self.settle_flexible(&new_axles)?;
+        // each wheelset sits on its own rails' deflection, the rest of the vehicle on their mean
+        // (a wheelset placed on the mean would start up to 4 kN out of equilibrium; the primary
+        // springs take the difference, tens of newtons)
+        let under = self.settle_flexible(&new_axles)?;
+        let mean = if under.is_empty() {
+            0.0
+        } else {
+            under.iter().sum::<f64>() / under.len() as f64
+        };
+        let dz = dz + mean;
+        let own_dz = |i: usize| {
+            model
+                .wheelsets
+                .iter()
+                .position(|w| w.body == i)
+                .and_then(|j| under.get(j))
+                .map_or(0.0, |u| u - mean)
+        };
         let mut instance = VehicleInstance {
             model: model.clone(),
             bodies: Vec::with_capacity(model.bodies.len()),
@@ -186,7 +203,15 @@ impl RailSystem {
         for (i, b) in model.bodies.iter().enumerate() {
             let frame = self.track.frame(x0 + b.pose.translation.x);
             let spin_radius = statics.rolling_radius_m.get(&i).copied();
-            let h = insert_body(b, i, &frame, dz, &placement, spin_radius, bodies);
+            let h = insert_body(
+                b,
+                i,
+                &frame,
+                dz + own_dz(i),
+                &placement,
+                spin_radius,
+                bodies,
+            );
             if placement.colliders == Colliders::FromUrdf {
                 insert_collider(b, i, h, bodies, colliders);
             }

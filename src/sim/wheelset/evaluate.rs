@@ -80,7 +80,7 @@ impl ContactWheelset {
             let mut found = Found::new();
             self.find_points(k, side, track, origins[k], &d, &pose, model, &mut found);
             let speed = motion.velocity_m_s.x;
-            let approaches = flexible.map(|f| self.approaches(k, f, speed, &found, model));
+            let approaches = flexible.map(|f| self.approaches(k, f, &found, model));
             let velocity = d.convective_velocity_m_s(speed);
             self.patches[k].clear();
             self.switch_patches[k].clear();
@@ -128,7 +128,9 @@ impl ContactWheelset {
         track: &Track,
         flexible: Option<&FlexibleTrack>,
     ) -> RailDeflection {
-        let d = flexible.map_or_else(RailDeflection::default, |f| f.deflection(k, self.station_m));
+        let d = flexible.map_or_else(RailDeflection::default, |f| {
+            f.contact_deflection(k, self.station_m)
+        });
         self.rail_deflection[k] = d;
         let mut d = d;
         if let Some(irr) = &track.irregularity {
@@ -206,21 +208,19 @@ impl ContactWheelset {
     }
 
     /// On a flexible rail: the normal approaches of wheel `k`'s points implicit in the rail's
-    /// motion (the rail where the wheel finds it when the step's forces act, 1 − α_f into the
-    /// step of HHT-α, and how it gives way under them), and the Hertz law of each point
-    /// evaluated once at a reference approach.
+    /// motion (the rail at the end of its step to now, the instant of the wheel's position, and
+    /// how it gives way under the contact forces: see [`crate::track::flexible`]), and the Hertz
+    /// law of each point evaluated once at a reference approach.
     fn approaches(
         &self,
         k: usize,
         f: &FlexibleTrack,
-        speed: f64,
         found: &Found,
         model: &ContactModel,
     ) -> Approaches {
         let x = self.station_m;
-        let x_to = x + f.end_weight() * speed * f.dt_s();
-        let (cv, cl) = f.coupling_compliance(k, x_to, x);
-        let free = f.approach_motion(k, x, x_to);
+        let (cv, cl) = f.contact_compliance(k, x, x);
+        let free = f.contact_motion(k, x);
         // (a part of a shared zone deepens by its gain of the rail's motion)
         let delta: SmallVec<[f64; 4]> = found
             .iter()

@@ -171,6 +171,14 @@ impl ContactWheelset {
         self.patches[k].iter().chain(&self.switch_patches[k])
     }
 
+    /// Sets the rails' deflection under the axle to `flex`'s now (after the rails stepped to the
+    /// instant of the evaluation: the outputs' deflection is of the same instant as the forces).
+    pub(crate) fn refresh_rail_deflection(&mut self, flex: &FlexibleTrack) {
+        for k in 0..2 {
+            self.rail_deflection[k] = flex.deflection(k, self.station_m);
+        }
+    }
+
     /// Deflection of rail `k` under the axle at the last evaluation (zero on rigid track).
     pub fn rail_deflection(&self, k: usize) -> RailDeflection {
         self.rail_deflection[k]
@@ -251,7 +259,7 @@ impl ContactWheelset {
         if let Some(flex) = flexible {
             for k in 0..2 {
                 for p in self.patches[k].iter().chain(&self.switch_patches[k]) {
-                    flex.add_force(k, self.station_m + p.point.rail_point_m.x, -p.force_n);
+                    flex.add_contact_force(k, self.station_m + p.point.rail_point_m.x, -p.force_n);
                 }
             }
         }

@@ -109,6 +109,16 @@ impl BeamLayer {
         b * b * x * x * (3.0 * a * h - x * (3.0 * a + b)) / (6.0 * ei * h * h * h)
     }
 
+    /// The slope's rate of change at station x, ∂²u/∂x∂t [1/s] (zero outside the window).
+    pub fn slope_rate_at(&self, x: f64) -> f64 {
+        let Some((e, xi)) = self.locate(x) else {
+            return 0.0;
+        };
+        let (_, df) = hermite(xi, self.element_m());
+        let dofs = self.element_dofs(e);
+        (0..4).map(|k| df[k] * self.v[dofs[k]]).sum()
+    }
+
     /// Displacement, velocity and slope of the rail at station x (zero outside the window).
     pub fn at(&self, x: f64) -> (f64, f64, f64) {
         let Some((e, xi)) = self.locate(x) else {

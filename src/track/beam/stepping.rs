@@ -258,6 +258,23 @@ impl BeamLayer {
         }
     }
 
+    /// Adds the response to the forces added so far to the prediction of the step begun by
+    /// [`BeamLayer::predict`] (the displacement [`BeamLayer::predicted_displacement`] then
+    /// includes it) and clears them; forces added after it join the step as usual.
+    pub fn absorb_loads(&mut self) {
+        if self.predicted.is_some() && !self.loaded.is_empty() {
+            self.add_forced_response();
+        }
+    }
+
+    /// Drops the forces added since the last step.
+    pub fn clear_loads(&mut self) {
+        for &i in &self.loaded {
+            self.f[i] = 0.0;
+        }
+        self.loaded.clear();
+    }
+
     /// Adds the response to the step's forces to the free accelerations and clears the loads.
     pub(super) fn add_forced_response(&mut self) {
         let (am, _, _, _) = self.integrator.parameters();

@@ -3,6 +3,10 @@
 //! with the vehicles. It is a force element: the wheel–rail contact forces load the rails at the
 //! contact points, and the rails' deflection shifts the rail profiles in the contact search.
 //!
+//! In the time loop the rails step with the vehicles through [`FlexibleTrack::begin_coupled_step`],
+//! [`FlexibleTrack::add_contact_force`] and [`FlexibleTrack::end_coupled_step`] (see
+//! `coupled`: wheel and rail meet at the same instant).
+//!
 //! Frames: the local track frame (x along the track, y to the left, z up). Rail displacements
 //! are measured from the static equilibrium under the track's own weight: vertical positive up,
 //! lateral positive to the left (+y) for both rails.
@@ -16,6 +20,7 @@
 //! coupling of the two rails and the rail's torsion are not modelled).
 
 mod config;
+mod coupled;
 
 pub use config::{ConfigError, FlexibleTrackConfig, FoundationKind, SectionRow};
 
@@ -80,6 +85,12 @@ pub struct FlexibleTrack {
     rails: [RailBeams; 2],
     /// Time step of the step under way \[s\].
     dt_s: f64,
+    /// The step the rails take at the next coupled force pass \[s\] (see [`coupled`]).
+    pending_s: Option<f64>,
+    /// The contact forces of the last coupled pass.
+    previous: Vec<coupled::PointLoad>,
+    /// Those of the pass under way.
+    current: Vec<coupled::PointLoad>,
 }
 
 /// Free rail kept beyond the outermost axles at each end of the window \[m\].
@@ -161,6 +172,9 @@ impl FlexibleTrack {
             config,
             rails,
             dt_s: 0.0,
+            pending_s: None,
+            previous: Vec::new(),
+            current: Vec::new(),
         })
     }
 
