@@ -20,7 +20,7 @@ pub struct AnalogSection {
 }
 
 impl AnalogSection {
-    /// The response at frequency `f_hz` [Hz]: (magnitude, phase \[rad\]).
+    /// The response at frequency `f_hz` \[Hz\]: (magnitude, phase \[rad\]).
     pub fn response(&self, f_hz: f64) -> (f64, f64) {
         let w = 2.0 * PI * f_hz;
         // H(iω) = (b₀ − b₂ω² + i b₁ω) / (a₀ − a₂ω² + i a₁ω)
@@ -39,8 +39,8 @@ pub struct Biquad {
 }
 
 impl Biquad {
-    /// The bilinear transform of `analog` at sampling rate `fs_hz` [Hz], prewarped so that the
-    /// digital response equals the analog one exactly at `warp_hz` [Hz] (the section's
+    /// The bilinear transform of `analog` at sampling rate `fs_hz` \[Hz\], prewarped so that the
+    /// digital response equals the analog one exactly at `warp_hz` \[Hz\] (the section's
     /// characteristic frequency).
     pub fn bilinear(analog: &AnalogSection, fs_hz: f64, warp_hz: f64) -> Self {
         let w = 2.0 * PI * warp_hz;
@@ -61,7 +61,7 @@ impl Biquad {
         }
     }
 
-    /// The digital response at `f_hz` [Hz] for sampling rate `fs_hz`: (magnitude, phase).
+    /// The digital response at `f_hz` \[Hz\] for sampling rate `fs_hz`: (magnitude, phase).
     pub fn response(&self, f_hz: f64, fs_hz: f64) -> (f64, f64) {
         let t = 2.0 * PI * f_hz / fs_hz;
         let z = |c: [f64; 3]| {
@@ -112,7 +112,7 @@ impl Filter {
     }
 
     /// The Butterworth low pass of order `order` (even, ≥ 2) with cut-off `fc_hz` at sampling
-    /// rate `fs_hz` [Hz]: its analog poles at angles π(2k + 1)/(2n), each conjugate pair a
+    /// rate `fs_hz` \[Hz\]: its analog poles at angles π(2k + 1)/(2n), each conjugate pair a
     /// section, prewarped at the cut-off.
     pub fn butterworth_low_pass(order: usize, fc_hz: f64, fs_hz: f64) -> Self {
         let wc = 2.0 * PI * fc_hz;

@@ -112,8 +112,9 @@ impl RailSystem {
     /// Sets every vehicle body to its velocity predicted to now (see [`super::predictor`]) and
     /// hands each contact wheelset its mean velocity over the last step.
     fn predict_velocities(&mut self, bodies: &mut RigidBodySet) {
+        let on = self.predict_velocities;
         for veh in &mut self.vehicles {
-            veh.predictor.predict(bodies, &veh.bodies);
+            veh.predictor.predict(bodies, &veh.bodies, on);
             for w in &mut veh.contact_wheelsets {
                 if let Some((lin, ang)) = veh.predictor.mean_velocity(w.model_body()) {
                     w.set_step_mean_velocity(lin, ang);

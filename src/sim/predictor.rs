@@ -58,19 +58,20 @@ impl Predictor {
         }
     }
 
-    /// Sets each dynamic body of `handles` to its predicted velocity, remembering the velocity
-    /// rapier carries (put back by [`Predictor::restore`]); returns, per body, that mean velocity
-    /// over the last step.
+    /// Sets each dynamic body of `handles` to its predicted velocity (unless not `on`: then the
+    /// velocity stays rapier's), remembering the velocity rapier carries (put back by
+    /// [`Predictor::restore`]).
     pub fn predict(
         &mut self,
         bodies: &mut RigidBodySet,
         handles: &[rapier3d_f64::dynamics::RigidBodyHandle],
+        on: bool,
     ) {
         self.last.resize(handles.len(), None);
         self.now.clear();
         let [h0, h1] = self.steps_s;
         // v(tₙ) = v̄ + w (v̄ − v̄₋), w = h₋ / (h₋₋ + h₋)
-        let w = if self.armed && h0 > 0.0 && h1 > 0.0 {
+        let w = if on && self.armed && h0 > 0.0 && h1 > 0.0 {
             h1 / (h0 + h1)
         } else {
             0.0

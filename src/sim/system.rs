@@ -32,6 +32,8 @@ pub struct RailSystem {
     gravity: Vector,
     pub(crate) flexible: Option<FlexibleTrack>,
     pub(crate) loads: Vec<super::loads::AttachedLoad>,
+    /// Whether the force pass predicts the velocities (see [`RailSystemBuilder::velocity_predictor`]).
+    pub(crate) predict_velocities: bool,
 }
 
 /// Builder of a [`RailSystem`]: `RailSystem::builder(track).gravity(g).contact(model).build()`.
@@ -40,6 +42,7 @@ pub struct RailSystemBuilder {
     track: Track,
     gravity: Vector,
     contact: ContactModel,
+    predict_velocities: bool,
 }
 
 impl RailSystemBuilder {
@@ -59,6 +62,15 @@ impl RailSystemBuilder {
         self
     }
 
+    /// Whether the force pass evaluates every element with the bodies' velocities predicted
+    /// to the instant of their positions (default true: the time loop is second order, see
+    /// [`super::predictor`]); false takes rapier's velocities as they are, half a step behind
+    /// (first order: for comparison only).
+    pub fn velocity_predictor(mut self, on: bool) -> Self {
+        self.predict_velocities = on;
+        self
+    }
+
     /// The system.
     pub fn build(self) -> RailSystem {
         let rail_origins = rail_origins(&self.track);
@@ -73,6 +85,7 @@ impl RailSystemBuilder {
             gravity: self.gravity,
             flexible: None,
             loads: Vec::new(),
+            predict_velocities: self.predict_velocities,
         }
     }
 }
@@ -84,6 +97,7 @@ impl RailSystem {
             track: track.into(),
             gravity: GRAVITY,
             contact: ContactModel::default().with_patches(PatchModel::Zones),
+            predict_velocities: true,
         }
     }
 

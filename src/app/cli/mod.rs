@@ -271,10 +271,10 @@ pub enum Command {
         /// Forward speed [km/h] instead of the scenario's.
         #[arg(long, value_name = "V")]
         speed_kmh: Option<f64>,
-        /// The steps [s], comma-separated (default: the scenario's dt, dt/2, dt/4 and 2 dt).
+        /// The steps in seconds, comma-separated (default: the scenario's dt, dt/2, dt/4 and 2 dt).
         #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = step_study::parse_dt)]
         dt: Vec<f64>,
-        /// The reference step [s].
+        /// The reference step in seconds.
         #[arg(long, value_name = "S")]
         reference_dt: Option<f64>,
         /// Directory of the plot `step_study.png` (default: out/NAME_step_study).

@@ -23,8 +23,9 @@ pub const CSV_PATCHES: usize = 4;
 /// rolling_radius_m, y_wheel_m` (wheel profile coordinate from the tread datum), `y_rail_m`
 /// (rail profile coordinate), `y_track_m` (lateral position in the track frame),
 /// `creepage_x, creepage_y, spin_1pm, wear_number_n, archard_m3_per_m, x_track_m` (the point's
-/// place along the track from the axle, positive ahead). `distance_m` is
-/// the distance run by the vehicle; `station_m` that of the wheel's axle. Numbers are written in
+/// place along the track from the axle, positive ahead). `time_s` is the instant the row's
+/// forces act (the start of the step whose force pass evaluated them), `distance_m` the
+/// distance the vehicle had run then; `station_m` that of the wheel's axle. Numbers are written in
 /// their shortest decimal form that reads back to the same `f64` (full precision).
 pub struct CsvWriter {
     path: PathBuf,

@@ -64,6 +64,8 @@ struct Recorder {
     record_from_m: f64,
     /// The fingerprint of the inputs, taken before the run.
     input_hash: String,
+    /// Distance run at the start of the step under way, where its forces were evaluated \[m\].
+    eval_distance_m: f64,
 }
 
 impl Recorder {
@@ -81,7 +83,10 @@ impl Recorder {
             return;
         }
         let Some(v) = w.rail.vehicle(h) else { return };
-        let dist = v.station_m() - self.start_m;
+        // the forces of this step were evaluated at its start: its time and place label the
+        // samples (the vehicle's station after the step is the next one's)
+        let dist = std::mem::replace(&mut self.eval_distance_m, v.station_m() - self.start_m);
+        let t_eval = w.time_s() - w.dt_s();
         if self.step % 400 == 0 {
             let el = wall.elapsed().as_secs_f64().max(1e-9);
             progress(Progress {
@@ -97,7 +102,7 @@ impl Recorder {
         if let Err(e) = self.elements.observe(
             v.readings(),
             v.anti_roll_readings(),
-            sample.then(|| (w.time_s(), dist)),
+            sample.then_some((t_eval, dist)),
         ) {
             self.result = Err(e.into());
         }
@@ -126,10 +131,7 @@ impl Recorder {
                 }
                 let names = &self.names;
                 let id = format!("{}_{}", names[j], crate::app::output::side_name(side));
-                if let Err(e) = self
-                    .csv
-                    .row(w.time_s(), dist, &id, &names[j], side, &ws_sample)
-                {
+                if let Err(e) = self.csv.row(t_eval, dist, &id, &names[j], side, &ws_sample) {
                     self.result = Err(e.into());
                 }
             }
@@ -462,6 +464,10 @@ impl Scenario {
             wear: s.wear,
             record_from_m: s.output.record_from_m,
             input_hash: self.input_hash()?,
+            eval_distance_m: world
+                .rail
+                .vehicle(h)
+                .map_or(0.0, |v| v.station_m() - s.start_m),
         })
     }
 
