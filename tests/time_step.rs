@@ -1,91 +1,176 @@
-//! The README's time-step study as a test: the coach at 100 km/h over a 2 mm × 6 m cosine dip
-//! on rigid track, the front-left wheel's normal force against a run at 25 µs. The step the
-//! scenarios use (250 µs) must keep the accuracy the README states, and the error must fall as
-//! the step does (a convergence study, independent of any stored figure).
+//! The time loop's accuracy, measured as `rapier-rail step-study` measures it: the wheel forces
+//! Q and Y low-passed at 20 Hz and the mean of the five largest Q peaks, against the same run
+//! at 12.5 µs, and the observed order of their errors as the step halves (a convergence study:
+//! no stored figure). Short cases with the shipped ORE B176 low irregularities: seconds each
+//! in release.
+
+#![cfg(feature = "cli")]
 
 mod common;
 
-use rapier_rail::prelude::*;
+use rapier_rail::app::scenario::step_study::StepStudy;
+use rapier_rail::app::scenario::Scenario;
 
-/// The front-left wheel load every 2 ms (a multiple of every step here) over `t_end_s`.
-fn wheel_load(dt_s: f64, t_end_s: f64) -> Vec<f64> {
-    let model = common::coach();
-    let dip = CosineDip {
-        start_m: 30.0,
-        length_m: 6.0,
-        depth_m: 0.002,
-    };
-    let mut world = RailWorld::new(dip, dt_s).expect("world");
-    let h = world
-        .add_vehicle(&model, VehiclePlacement::at_m(0.0).speed_kmh(100.0))
-        .expect("coach");
-    let every = (2e-3 / dt_s).round() as usize;
-    assert!(
-        (every as f64 * dt_s - 2e-3).abs() < 1e-12,
-        "2 ms is not a multiple of {dt_s}"
-    );
-    let mut out = Vec::new();
-    let mut k = 0;
-    world
-        .run_until(t_end_s, |w| {
-            k += 1;
-            if k % every == 0 {
-                let v = w.rail.vehicle(h).expect("vehicle");
-                out.push(v.contact_wheelsets()[0].wheel_loads_n()[0]);
-            }
-        })
-        .expect("stable");
-    out
+/// A scratch directory, removed when dropped.
+struct Scratch(std::path::PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let d = std::env::temp_dir().join(format!("rapier-rail-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("scratch directory");
+        Self(d)
+    }
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
 }
 
-/// RMS difference of two series over their common length.
-fn rms_error(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let d: Vec<f64> = (0..n).map(|i| a[i] - b[i]).collect();
-    common::rms(&d)
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A short copy of the shipped `straight_irregular.toml` (80 m from 50 m, the first 20 m left
+/// out of the errors while the irregularities fade in) in `dir`, with `extra` lines.
+fn short_case(
+    dir: &std::path::Path,
+    name: &str,
+    speed_kmh: f64,
+    extra: &str,
+) -> std::path::PathBuf {
+    let text = format!(
+        "name = \"{name}\"\n\
+         vehicle = \"{}\"\n\
+         track = \"{}\"\n\
+         speed_kmh = {speed_kmh}\n\
+         start_m = 50.0\n\
+         distance_m = 80.0\n\
+         dt_s = 2e-4\n\
+         {extra}\n\
+         [irregularities]\n\
+         spectrum = \"ore_b176_low\"\n\
+         seed = 1\n\
+         wavelength_min_m = 1.0\n\
+         wavelength_max_m = 120.0\n\
+         fade_in_m = 20.0\n\
+         [output]\n\
+         record_from_m = 20.0\n\
+         plots = false\n",
+        common::repo("urdf/coach.urdf").display(),
+        common::repo("tracks/straight.toml").display(),
+    );
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("write the scenario");
+    path
+}
+
+/// The order of the errors `f` over the whole span of the runs (first to last step).
+fn span_order(
+    study: &StepStudy,
+    f: fn(&rapier_rail::app::scenario::step_study::StepErrors) -> f64,
+) -> f64 {
+    let (a, b) = (&study.runs[0], &study.runs[study.runs.len() - 1]);
+    (f(&b.errors).abs() / f(&a.errors).abs()).ln() / (b.dt_s / a.dt_s).ln()
+}
+
+/// Prints the study and checks the observed orders of Q and Y between 50 and 200 µs: over the
+/// span at least 1.8 (second order), between successive steps at least 1.6.
+fn assert_second_order(study: &StepStudy) {
+    for r in &study.runs {
+        println!(
+            "{} dt {:5.0} µs: Q {:.5} %  Y {:.5} %  peaks {:+.5} %",
+            study.scenario,
+            r.dt_s * 1e6,
+            100.0 * r.errors.q_20hz,
+            100.0 * r.errors.y_20hz,
+            100.0 * r.errors.q_peaks5
+        );
+    }
+    println!("orders {:?}", study.observed_order);
+    let (q, y) = (
+        span_order(study, |e| e.q_20hz),
+        span_order(study, |e| e.y_20hz),
+    );
+    assert!(
+        q >= 1.8 && y >= 1.8,
+        "orders over 50–200 µs: Q {q:.2}, Y {y:.2}"
+    );
+    for o in study
+        .observed_order
+        .q_20hz
+        .iter()
+        .chain(&study.observed_order.y_20hz)
+    {
+        assert!(*o >= 1.6, "an order between successive steps: {o:.2}");
+    }
 }
 
 #[test]
-fn wheel_load_converges_with_the_step_and_250_us_keeps_the_stated_accuracy() {
-    // the README's window: 4 s (the front wheelset crosses the dip at 1.08–1.30 s, the rear
-    // one at 1.7–1.9 s; the RMS is over the whole window, quiet parts included)
-    let t_end = 4.0;
-    let reference = wheel_load(2.5e-5, t_end);
-    let mean = reference.iter().sum::<f64>() / reference.len() as f64;
-    let dynamic: Vec<f64> = reference.iter().map(|v| v - mean).collect();
-    let dyn_rms = common::rms(&dynamic);
-    assert!(dyn_rms > 100.0, "the dip excites the wheel: {dyn_rms} N");
-    let errors: Vec<(f64, f64)> = [1e-4, 2e-4, 2.5e-4, 4e-4]
-        .into_iter()
-        .map(|dt| (dt, rms_error(&wheel_load(dt, t_end), &reference)))
-        .collect();
-    for &(dt, e) in &errors {
-        println!(
-            "dt {:>5.0} µs: RMS error {e:7.2} N = {:.4} % of the load, {:.2} % of the dynamic RMS",
-            dt * 1e6,
-            100.0 * e / mean,
-            100.0 * e / dyn_rms
+fn rigid_track_loop_is_second_order_in_the_20_hz_forces() {
+    let dir = Scratch::new("order-rigid");
+    let path = short_case(dir.path(), "rigid_short", 160.0, "rails = \"rigid\"");
+    let sc = Scenario::from_file(&path).expect("scenario");
+    let study = sc
+        .step_study(&[5e-5, 1e-4, 2e-4], 1.25e-5, |_| {})
+        .expect("study");
+    assert_second_order(&study);
+}
+
+#[test]
+fn step_study_command_gives_the_contract_fields_and_second_order_on_flexible_track() {
+    let dir = Scratch::new("order-flexible");
+    let path = short_case(dir.path(), "flexible_short", 180.0, "");
+    let out = dir.path().join("plot");
+    let (ok, stdout, stderr) = common::run_cli(&[
+        "step-study",
+        path.to_str().expect("utf-8 path"),
+        "--dt",
+        "2e-4,1e-4,5e-5",
+        "--json",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert!(ok, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
+    // the contract's fields
+    assert_eq!(v["reference_dt_s"].as_f64(), Some(1.25e-5));
+    let runs = v["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 3);
+    let dts: Vec<f64> = runs.iter().filter_map(|r| r["dt_s"].as_f64()).collect();
+    assert_eq!(dts, [5e-5, 1e-4, 2e-4], "by growing step");
+    for r in runs {
+        assert!(r["real_time_factor"].as_f64().is_some_and(|x| x > 0.0));
+        for k in ["q_20hz", "y_20hz", "q_peaks5", "q_max", "y_q_max"] {
+            assert!(r["errors"][k].as_f64().is_some_and(f64::is_finite), "{k}");
+        }
+    }
+    for k in ["q_20hz", "y_20hz", "q_peaks5"] {
+        assert_eq!(
+            v["observed_order"][k].as_array().map(Vec::len),
+            Some(2),
+            "{k}"
         );
     }
-    // convergence: halving the step from 200 µs to 100 µs divides the error by more than 2
-    // (between first and second order: the velocity terms are first order)
-    let e = |dt: f64| {
-        errors
-            .iter()
-            .find(|x| x.0 == dt)
-            .map(|x| x.1)
-            .unwrap_or(f64::NAN)
-    };
-    assert!(e(1e-4) < 0.5 * e(2e-4), "{} vs {}", e(1e-4), e(2e-4));
-    assert!(e(2.5e-4) < e(4e-4) && e(2e-4) < e(2.5e-4));
-    // the README's statement for the scenarios' 250 µs: within 0.05 % of the static load
+    let study: StepStudy = serde_json::from_value(v).expect("the study's type");
+    assert_second_order(&study);
+}
+
+#[test]
+fn shipped_step_meets_the_stated_accuracy_on_a_short_case() {
+    // the shipped straight_irregular.toml's own step at the study's highest speed on straight
+    // track: Q 20 Hz ≤ 0.3 %, Y 20 Hz ≤ 0.5 %, peaks ≤ 0.3 % (docs/time_step.md)
+    let shipped = Scenario::from_file(common::repo("tracks/scenarios/straight_irregular.toml"))
+        .expect("shipped scenario");
+    let dt = shipped.spec.dt_s;
+    let dir = Scratch::new("order-shipped");
+    let path = short_case(dir.path(), "shipped_step", 220.0, "");
+    let sc = Scenario::from_file(&path).expect("scenario");
+    let study = sc.step_study(&[dt], 1.25e-5, |_| {}).expect("study");
+    let e = study.runs[0].errors;
+    println!("dt {dt}: {e:?}");
     assert!(
-        100.0 * e(2.5e-4) / mean < 0.05,
-        "{} % of the load",
-        100.0 * e(2.5e-4) / mean
+        e.q_20hz <= 3e-3 && e.y_20hz <= 5e-3 && e.q_peaks5.abs() <= 3e-3,
+        "{e:?}"
     );
-    // and the dynamic part within the 11.5 % the README's table gives
-    assert!(100.0 * e(2.5e-4) / dyn_rms < 12.0);
-    // and 400 µs is beyond it (why the scenarios do not use it)
-    assert!(100.0 * e(4e-4) / mean > 0.05);
 }

@@ -88,7 +88,7 @@ pub(crate) fn scan(
     };
     let widen = 5e-3;
     for _ in 0..8 {
-        let cands = scan_range(wheel, rail, pose, opts, lo, hi);
+        let cands = scan_range(wheel, rail, pose, opts, (lo, hi), &[]);
         let on_end = |end: f64| cands.iter().any(|c| (c.0 - end).abs() < 1e-6);
         let (low, high) = (lo > whole.0 && on_end(lo), hi < whole.1 && on_end(hi));
         if !low && !high {
@@ -101,17 +101,38 @@ pub(crate) fn scan(
             hi = (hi + widen).min(whole.1);
         }
     }
-    scan_range(wheel, rail, pose, opts, lo, hi)
+    scan_range(wheel, rail, pose, opts, (lo, hi), &[])
 }
 
-/// The scan of [`scan`] on one range `[lo, hi]` of wheel profile coordinates.
+/// The coarse part of [`scan`] between two full scans of a [`super::ContactTracker`]: the
+/// minima of the coarse gaps that none of the tracked candidates `known` (wheel profile
+/// coordinates \[m\]) lies beside, refined. A minimum is born where the gap has an
+/// inflection, and on the tread of a worn or conformal pair it may be born and deepen into
+/// contact between two full scans: found only at the next one, its force would start with
+/// whatever it had grown to, at a time set by the scans' cadence (a step in the forces that
+/// does not shrink with the time step).
+pub(crate) fn watch(
+    wheel: &Wheel,
+    rail: &PlacedRail,
+    pose: &WheelsetPose,
+    opts: &SearchOptions,
+    known: &[f64],
+) -> Cands {
+    match s_ranges(wheel, rail, pose, opts) {
+        Some((range, _)) => scan_range(wheel, rail, pose, opts, range, known),
+        None => Cands::new(),
+    }
+}
+
+/// The scan of [`scan`] on one range `[lo, hi]` of wheel profile coordinates, leaving out the
+/// minima whose bracket holds one of `known` (or lies within a scan step of one).
 fn scan_range(
     wheel: &Wheel,
     rail: &PlacedRail,
     pose: &WheelsetPose,
     opts: &SearchOptions,
-    lo: f64,
-    hi: f64,
+    (lo, hi): (f64, f64),
+    known: &[f64],
 ) -> Cands {
     let mut cands = Cands::new();
     let mut gaps = [0.0f64; 256];
@@ -127,6 +148,10 @@ fn scan_range(
         if !(gaps[i] <= left && gaps[i] < right)
             || gaps[i] > opts.max_gap_m + opts.candidate_margin_m
         {
+            continue;
+        }
+        let at = lo + i as f64 * h;
+        if known.iter().any(|&k| (k - at).abs() <= 2.0 * h) {
             continue;
         }
         cands.push(bracketed(

@@ -2,7 +2,7 @@
 
 use smallvec::SmallVec;
 
-use super::search::{finish, refine, scan, Cands};
+use super::search::{finish, refine, scan, watch, Cands};
 use super::slice::{iterations, slice, Slice};
 use super::zone::{lateral_key, RelativeMotion, ZoneCache};
 use super::{PlacedRail, Points, SearchOptions, Wheel, WheelsetPose};
@@ -111,8 +111,11 @@ impl ContactTracker {
         }
         self.refine_position = Some(here);
         for &s in &self.candidates {
-            cands.push(follow(wheel, rail, pose, opts, s, iters));
+            cands.extend(follow(wheel, rail, pose, opts, s, iters));
         }
+        // minima born since the last scan, where no candidate is
+        let followed: SmallVec<[f64; 8]> = cands.iter().map(|c| c.0).collect();
+        cands.extend(watch(wheel, rail, pose, opts, &followed));
         merge_close(&mut cands);
         self.candidates = cands.iter().map(|c| c.0).collect();
         finish(
@@ -128,8 +131,11 @@ impl ContactTracker {
 
 /// One tracked candidate followed to the new pose from its last place `s`: only evaluated
 /// while well clear of the rail (its gap above `max_gap + 0.2 mm`: refined again when it closes
-/// in, or at the next scan), else a parabolic step from three slices, or Brent's method where
-/// the gap is not convex there.
+/// in, or at the next scan), else a parabolic step from three slices, or Brent's method within
+/// 1 mm where the gap is not convex there or the vertex lies beyond 0.5 mm; `None` when that
+/// ends on its bracket: the minimum has vanished (or run off, and [`watch`] finds it again).
+/// Carried on, such a candidate walked down the slope to the zone's minimum, a false minimum
+/// that cut the zone's quadrature for the steps it took.
 #[inline]
 fn follow(
     wheel: &Wheel,
@@ -138,7 +144,7 @@ fn follow(
     opts: &SearchOptions,
     s: f64,
     iters: usize,
-) -> (f64, Slice) {
+) -> Option<(f64, Slice)> {
     let (lo, hi) = (wheel.profile.curve.y_min(), wheel.profile.curve.y_max());
     let h = 2.5e-4;
     let s0 = s.clamp(lo + h, hi - h);
@@ -146,32 +152,24 @@ fn follow(
     // a candidate well clear of the rail is only watched; it is refined again when it
     // closes in (its gap falls below 0.2 mm) or at the next scan
     if g0.gap > opts.max_gap_m + 2e-4 {
-        return (s0, g0);
+        return Some((s0, g0));
     }
     let (gm, gp) = (
         slice(wheel, rail, pose, s0 - h, iters),
         slice(wheel, rail, pose, s0 + h, iters),
     );
     let curv = gp.gap - 2.0 * g0.gap + gm.gap;
-    if curv > 0.0 {
-        let ds = (-0.5 * h * (gp.gap - gm.gap) / curv).clamp(-2.0 * h, 2.0 * h);
+    let ds = -0.5 * h * (gp.gap - gm.gap) / curv;
+    if curv > 0.0 && ds.abs() <= 2.0 * h {
         let sn = (s0 + ds).clamp(lo, hi);
         let sl = slice(wheel, rail, pose, sn, iters);
-        if sl.gap <= g0.gap {
-            (sn, sl)
-        } else {
-            (s0, g0)
-        }
-    } else {
-        refine(
-            wheel,
-            rail,
-            pose,
-            (s0 - 4.0 * h).max(lo),
-            (s0 + 4.0 * h).min(hi),
-            iters,
-        )
+        return Some(if sl.gap <= g0.gap { (sn, sl) } else { (s0, g0) });
     }
+    let (a, b) = ((s0 - 4.0 * h).max(lo), (s0 + 4.0 * h).min(hi));
+    let (s, sl) = refine(wheel, rail, pose, a, b, iters);
+    // on the bracket's end (not the profile's): no minimum within reach any more
+    let on_end = ((s - a).abs() < 1e-6 && a > lo) || ((s - b).abs() < 1e-6 && b < hi);
+    (!on_end).then_some((s, sl))
 }
 
 /// Candidates that ran into each other (within 0.5 mm) are one: the deeper.

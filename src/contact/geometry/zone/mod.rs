@@ -218,7 +218,13 @@ pub(crate) fn zone_points(
     let mut i = 0;
     while i < m.len() && out.len() < MAX_PATCHES {
         let last = cache.as_ref().map(|(c, _)| &c.zones[..]).unwrap_or(&[]);
-        let (mut zone, mut j) = join_minima(&m, i, &g, last);
+        let (mut zone, mut j) = match join_minima(&m, i, &g, last) {
+            Ok(z) => z,
+            Err(k) => {
+                m.remove(k);
+                continue;
+            }
+        };
         // the last evaluation's zone around these minima, if any: its edges are where the
         // search starts, unless another zone's minimum lies before them
         let before = cache.as_ref().and_then(|(c, _)| {
@@ -281,14 +287,22 @@ pub(crate) fn zone_points(
     out
 }
 
+/// A candidate whose neighbour in its zone is lower and the gap between them nowhere higher than
+/// the candidate by more than this is no minimum \[m\]. Left in, it cut the zone's quadrature
+/// at a "saddle" on its own place, which changed the 8-point rule's error by up to 8e-4 of the
+/// force for the steps it stayed (at times set by the time step: the time loop's errors stopped
+/// falling with the step below 0.005 % of the 20 Hz forces).
+const NO_PROMINENCE_M: f64 = 1e-10;
+
 /// The zone of minima `i..=j` of `m` (sorted along the wheel) joined by negative saddles, at
-/// most [`MAX_PATCHES`], and its last minimum `j`.
+/// most [`MAX_PATCHES`], and its last minimum `j`; or the index of a candidate that is no
+/// minimum (the gap between it and its neighbour nowhere above it by [`NO_PROMINENCE_M`]).
 fn join_minima(
     m: &[(f64, Slice)],
     i: usize,
     g: &dyn Fn(f64) -> f64,
     last: &[CachedZone],
-) -> (Zone, usize) {
+) -> Result<(Zone, usize), usize> {
     let mut zone = Zone {
         minima: SmallVec::new(),
         saddles: SmallVec::new(),
@@ -309,11 +323,17 @@ fn join_minima(
         if saddle.1 >= 0.0 {
             break;
         }
+        // no gap between them higher than one of the two: that one is no minimum (a
+        // candidate whose minimum has just vanished, on the slope down to the other)
+        let (ga, gb) = (m[j].1.gap, m[j + 1].1.gap);
+        if saddle.1 <= ga.max(gb) + NO_PROMINENCE_M {
+            return Err(if ga > gb { j } else { j + 1 });
+        }
         zone.saddles.push((saddle.0, -saddle.1));
         zone.minima.push((m[j + 1].0, -m[j + 1].1.gap));
         j += 1;
     }
-    (zone, j)
+    Ok((zone, j))
 }
 
 /// The zone's right edge (place and slope of the gap there), from the last evaluation's
