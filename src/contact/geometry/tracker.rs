@@ -38,6 +38,14 @@ pub struct ContactTracker {
 /// difference, and the gap changes by the square of that (below 1e-9 m).
 pub const TRACK_STILL: f64 = 1e-6;
 
+/// [`ContactTracker`]: between two full scans the coarse gaps are watched for a minimum where
+/// no candidate is ([`watch`]) every this many evaluations: a fixed number of steps, so that
+/// what it finds late is late by a time proportional to the step (found only at the next full
+/// scan, 50 evaluations on, it stepped the 20 Hz forces by 0.003 % at 100 µs). Every
+/// evaluation gave the same forces to six digits on ORE B176 low irregularities at a third
+/// more of the contact search's cost.
+pub const WATCH_EVERY: u32 = 10;
+
 impl ContactTracker {
     /// Contact points for this pose, tracking the candidates of earlier evaluations.
     pub fn contact_points(
@@ -113,9 +121,12 @@ impl ContactTracker {
         for &s in &self.candidates {
             cands.extend(follow(wheel, rail, pose, opts, s, iters));
         }
-        // minima born since the last scan, where no candidate is
-        let followed: SmallVec<[f64; 8]> = cands.iter().map(|c| c.0).collect();
-        cands.extend(watch(wheel, rail, pose, opts, &followed));
+        // minima born since the last scan (or a candidate dropped as it ran off), where no
+        // candidate is
+        if self.evaluations_since_scan % WATCH_EVERY == 0 {
+            let followed: SmallVec<[f64; 8]> = cands.iter().map(|c| c.0).collect();
+            cands.extend(watch(wheel, rail, pose, opts, &followed));
+        }
         merge_close(&mut cands);
         self.candidates = cands.iter().map(|c| c.0).collect();
         finish(
