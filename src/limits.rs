@@ -42,6 +42,13 @@ pub const MAX_TRACK_LENGTH_M: f64 = 2.0e6;
 /// 574.8 km/h (TGV V150, 3 April 2007); the wheel–rail models are not meant beyond it.
 pub const MAX_SPEED_KMH: f64 = 600.0;
 
+/// Smallest time step a run may take \[s\] (a twelfth of the step studies' 12.5 µs reference:
+/// below it a run is a mistake — `dt_s = 1e-12` would take about 20 days for 5 m).
+pub const MIN_DT_S: f64 = 1e-6;
+
+/// Most time steps one run may take (about 14 h at 50 µs a step).
+pub const MAX_STEPS: f64 = 1e9;
+
 /// The memory the sizes derived from inputs may need together \[bytes\]: 4 GiB.
 pub const MEMORY_BUDGET_BYTES: f64 = 4.0 * (1u64 << 30) as f64;
 
@@ -88,6 +95,16 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
             ),
         )
     })
+}
+
+/// A number for a message: its shortest round-trip form, in exponent notation when very small
+/// or large (`1e-12`, not `0.000000000001`; `1e300`, not 301 digits).
+pub fn show(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
 }
 
 #[cfg(test)]

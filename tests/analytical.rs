@@ -144,6 +144,7 @@ fn anti_roll_bars_stiffen_the_roll_as_the_linear_model_says() {
     assert!((added / 5.0e6 - 1.0).abs() < 1e-9, "{added}");
     let f = |m: &LinearModel| {
         m.modes()
+            .expect("modes")
             .into_iter()
             .find(|md| md.label == "carbody roll")
             .map(|md| md.frequency_hz)

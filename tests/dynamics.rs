@@ -50,6 +50,7 @@ fn analytic_mode(label: &str) -> Mode {
     let model = LinearModel::new(&coach(), &LinearModelOptions::default()).unwrap();
     model
         .modes()
+        .expect("modes")
         .into_iter()
         .find(|m| m.label == label)
         .unwrap_or_else(|| panic!("no analytic mode labelled `{label}`"))

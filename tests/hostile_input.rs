@@ -211,3 +211,138 @@ fn what_worked_still_works_entity_bomb_and_garbage() {
     rejects(&["modes", &g], &[&g]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Runs the binary and waits for it at most `limit` (a bound against a hang, far above the
+/// run's time, not a speed figure): (success, stdout, stderr); kills it and fails on a hang.
+fn finishes(args: &[&str], limit: Duration) -> (bool, String, String) {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let t = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if t.elapsed() > limit {
+            let _ = child.kill();
+            panic!("{args:?} did not return within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().expect("output");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn modes_and_critical_speed_of_the_co_co_locomotive_return() {
+    // nearly repeated pairs of its two bogies stalled nalgebra's uncapped QR iteration at
+    // 65 km/h (64.9 and 65.1 answered at once); the linear critical speed scan met the same
+    let limit = Duration::from_secs(120);
+    let loco = repo("urdf/locomotive_co_co.urdf").display().to_string();
+    let (ok, out, err) = finishes(
+        &[
+            "modes",
+            &loco,
+            "--speed-kmh",
+            "65",
+            "--conicity",
+            "0.2",
+            "--json",
+        ],
+        limit,
+    );
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let modes = v["modes"].as_array().expect("modes");
+    assert!(modes.len() > 20, "{} modes", modes.len());
+    assert!(modes
+        .iter()
+        .all(|m| m["frequency_hz"].as_f64().is_some_and(f64::is_finite)));
+    let d = scratch("loco");
+    let out_dir = d.join("cs").display().to_string();
+    let (ok, out, err) = finishes(
+        &["critical-speed", &loco, "--linear-only", "--out", &out_dir],
+        limit,
+    );
+    assert!(ok, "{err}");
+    assert!(out.contains("linear critical speed"), "{out}");
+}
+
+#[test]
+fn a_time_step_below_a_microsecond_is_rejected() {
+    let d = scratch("tiny-dt");
+    let (f, line) = scenario_with(&d, "dt_s = 2.5e-4", "dt_s = 1e-12");
+    let out = d.join("out").display().to_string();
+    rejects(
+        &["simulate", &f, "--out", &out],
+        &[
+            &format!("{f}:{line}:"),
+            "dt_s must be in [1e-6, 2e-3]",
+            "1e-12",
+        ],
+    );
+}
+
+#[test]
+fn a_vanishing_speed_override_meets_the_run_budgets() {
+    // in the file the speed meets the step and memory budgets; on the command line and as a
+    // study case's override it skipped them (a run of 1e300 years)
+    let d = scratch("slow");
+    let (f, _) = scenario_with(&d, "speed_kmh = 100.0", "speed_kmh = 100.0");
+    let out = d.join("out").display().to_string();
+    rejects(
+        &["simulate", &f, "--out", &out, "--speed-kmh", "1e-300"],
+        &["(--speed-kmh)", "time steps", "run less far, faster"],
+    );
+    let study = d.join("study.toml");
+    std::fs::write(
+        &study,
+        "[[case]]\nname = \"crawl\"\nscenario = \"scenario.toml\"\nspeed_kmh = 1e-300\n",
+    )
+    .unwrap();
+    let study = study.display().to_string();
+    let (ok, _, err) = run_cli(&["study", "--study", &study, "--out", &out]);
+    assert!(!ok && err.contains("rapier-rail: error:"), "{err}");
+    assert!(
+        err.contains("case `crawl`") && err.contains("time steps"),
+        "{err}"
+    );
+    assert!(!Path::new(&out).join("study.json").exists());
+}
+
+#[test]
+fn a_scenario_name_cannot_lead_outside_the_output_directory() {
+    // the name is the output directory's last component: "/some/dir" and "../.." wrote and
+    // overwrote summary.json, wheels.csv and the plots elsewhere
+    let d = scratch("names");
+    for bad in ["/tmp/rr-escape", "../..", "a/b", ".hidden"] {
+        let (f, line) = scenario_with(
+            &d,
+            "name = \"straight_rigid\"",
+            &format!("name = \"{bad}\""),
+        );
+        rejects(
+            &["simulate", &f],
+            &[&format!("{f}:{line}:"), "no path", bad],
+        );
+    }
+    assert!(!Path::new("/tmp/rr-escape/summary.json").exists());
+    // a study case may not take the contact sweeps' directory
+    let (_, _) = scenario_with(&d, "name = \"straight_rigid\"", "name = \"straight_rigid\"");
+    let study = d.join("study.toml");
+    std::fs::write(
+        &study,
+        "[[case]]\nname = \"contact_ellipse\"\nscenario = \"scenario.toml\"\n",
+    )
+    .unwrap();
+    let study = study.display().to_string();
+    let out = d.join("out").display().to_string();
+    let (ok, _, err) = run_cli(&["study", "--study", &study, "--out", &out]);
+    assert!(!ok && err.contains(&format!("{study}:2:")), "{err}");
+    assert!(err.contains("contact sweeps' directory"), "{err}");
+}

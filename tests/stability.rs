@@ -101,7 +101,7 @@ fn a_wheelset_sprung_to_a_moving_frame_has_the_eigenvalues_of_its_two_dof_equati
                 .is_some());
         }
         let expected = two_dof_eigenvalues(&contact, v);
-        let modes = model.modes();
+        let modes = model.modes().expect("modes");
         let scale = expected.iter().map(|l| l.norm()).fold(0.0, f64::max);
         for m in modes.iter().filter(|m| m.damped_frequency_hz > 0.0) {
             let ours = Complex::new(m.eigenvalue_re, m.eigenvalue_im);
@@ -333,7 +333,7 @@ fn a_series_damper_adds_its_stroke_to_the_linear_model_as_the_closed_form_cubic_
         .iter()
         .find(|r| r.im > 0.0)
         .expect("an oscillating pair");
-    let modes = model.modes();
+    let modes = model.modes().expect("modes");
     let lateral = modes
         .iter()
         .find(|md| md.label.contains("lateral") && md.damped_frequency_hz > 0.0)

@@ -177,7 +177,7 @@ fn other_vehicles_have_modes() {
     for file in ["urdf/two_axle_wagon.urdf", "urdf/locomotive_co_co.urdf"] {
         let v = VehicleModel::from_urdf_file(repo(file)).unwrap();
         let lin = rapier_rail::analytical::LinearModel::new(&v, &Default::default()).unwrap();
-        let modes = lin.modes();
+        let modes = lin.modes().expect("modes");
         assert_eq!(modes.len(), 6 * (v.bodies.len() - v.wheelsets.len()));
         assert!(modes
             .iter()

@@ -28,6 +28,7 @@
 
 mod assembly;
 pub mod bounce_pitch;
+pub mod eigen;
 mod integrate;
 pub mod modes;
 pub mod prony;
@@ -168,6 +169,14 @@ pub enum LinearModelError {
         option: String,
         /// Value given.
         value: f64,
+    },
+    /// The eigenvalue iteration did not converge (see [`eigen`]).
+    #[error("vehicle `{vehicle}`: {source}")]
+    Eigen {
+        /// Vehicle name.
+        vehicle: String,
+        /// What did not converge.
+        source: eigen::NoConvergence,
     },
 }
 
@@ -414,9 +423,13 @@ impl LinearModel {
             .collect()
     }
 
-    /// Eigenvalues, damping ratios and labels of the free vibration (see [`modes`]).
-    pub fn modes(&self) -> Vec<Mode> {
-        modes::compute(self)
+    /// Eigenvalues, damping ratios and labels of the free vibration (see [`modes`]); an error
+    /// only if the eigenvalue iteration does not converge (see [`eigen`]).
+    pub fn modes(&self) -> Result<Vec<Mode>, LinearModelError> {
+        modes::compute(self).map_err(|source| LinearModelError::Eigen {
+            vehicle: self.vehicle.clone(),
+            source,
+        })
     }
 }
 

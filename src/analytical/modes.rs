@@ -54,17 +54,17 @@ pub const STROKE: &str = "series damper stroke (first order)";
 pub const HUNTING: &str = "hunting";
 
 /// Computes the modes of a linear model, sorted by natural frequency.
-pub fn compute(model: &LinearModel) -> Vec<Mode> {
+pub fn compute(model: &LinearModel) -> Result<Vec<Mode>, super::eigen::NoConvergence> {
     let n = model.n_free();
     if n == 0 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
     let Some(m_inv) = model.m.clone().try_inverse() else {
-        return Vec::new();
+        return Ok(Vec::new());
     };
     let nz = model.series.len();
     let a = state_matrix(model, &m_inv);
-    let eig = a.clone().complex_eigenvalues();
+    let eig = super::eigen::eigenvalues(&a)?;
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1.0);
 
     let mut roots = Vec::new();
@@ -123,7 +123,7 @@ pub fn compute(model: &LinearModel) -> Vec<Mode> {
     }
     modes.extend(overdamped(reals));
     modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    modes
+    Ok(modes)
 }
 
 /// The overdamped modes from the real roots, paired (same label first, then by magnitude): a

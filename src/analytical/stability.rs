@@ -74,7 +74,7 @@ pub fn modes_at(
         ..options.clone()
     };
     let mut modes: Vec<Mode> = LinearModel::new(vehicle, &opts)?
-        .modes()
+        .modes()?
         .into_iter()
         .filter(|m| m.damped_frequency_hz > 0.0)
         .collect();
@@ -113,7 +113,7 @@ pub fn linear_critical_speed(
     let least = |v: f64| -> Result<Vec<Mode>, LinearModelError> {
         modes_at(vehicle, options, wheelsets, v)
     };
-    let unstable = |modes: &[Mode]| modes.first().is_some_and(|m| m.damping_ratio < 0.0);
+    let unstable = |modes: &[Mode]| modes.first().is_some_and(grows);
     let n = ((scan.to_m_s - scan.from_m_s) / scan.step_m_s).round() as usize;
     let mut curve = Vec::with_capacity(n + 1);
     let mut bracket = None;
@@ -156,7 +156,42 @@ pub fn linear_critical_speed(
     })
 }
 
+/// A mode whose damping ratio is within this of zero is neutral, not unstable: an undamped
+/// mode's ratio comes out of the eigenvalues as ±1e-14 or so by rounding (a carbody
+/// longitudinal mode without a longitudinal damper was reported as the critical speed at
+/// the scan's first speed).
+pub const NEUTRAL_DAMPING_RATIO: f64 = 1e-9;
+
+/// Whether a mode grows: its damping ratio below −[`NEUTRAL_DAMPING_RATIO`].
+pub fn grows(mode: &Mode) -> bool {
+    mode.damping_ratio < -NEUTRAL_DAMPING_RATIO
+}
+
 /// Whether a label is the hunting mode's.
 pub fn is_hunting(label: &str) -> bool {
     label.starts_with(HUNTING)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mode(damping_ratio: f64) -> Mode {
+        Mode {
+            frequency_hz: 0.6,
+            damping_ratio,
+            damped_frequency_hz: 0.6,
+            label: "carbody longitudinal".into(),
+            energy_share: 1.0,
+            eigenvalue_re: -damping_ratio * 0.6 * std::f64::consts::TAU,
+            eigenvalue_im: 0.6 * std::f64::consts::TAU,
+        }
+    }
+
+    #[test]
+    fn an_undamped_mode_with_a_round_off_damping_ratio_does_not_grow() {
+        assert!(!grows(&mode(-9e-15)));
+        assert!(!grows(&mode(0.0)));
+        assert!(grows(&mode(-1e-6)));
+    }
 }

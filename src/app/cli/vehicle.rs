@@ -59,7 +59,7 @@ pub fn modes(urdf: &Path, req: &ModesRequest<'_>, format: Format) -> CliResult {
         ..Default::default()
     };
     let model = LinearModel::new(&vehicle, &options)?;
-    let modes = model.modes();
+    let modes = model.modes()?;
     if format == Format::Json {
         Ok(serde_json::to_string_pretty(&ModesOutput { modes })?)
     } else {

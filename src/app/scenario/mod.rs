@@ -218,11 +218,23 @@ impl Scenario {
                 file: format!("{} (--speed-kmh)", self.file.display()),
                 line: 0,
                 problem,
-                value: v.to_string(),
+                value: crate::limits::show(v),
             });
         }
         self.spec.speed_kmh = v;
+        self.check_override("--speed-kmh")?;
         Ok(self)
+    }
+
+    /// The run's size checked again after an override (`what` names it in the message).
+    pub(crate) fn check_override(&self, what: &str) -> Result<(), ScenarioError> {
+        let file = format!("{} ({what})", self.file.display());
+        parse::check_samples(self, &|_, problem, value| ScenarioError::Invalid {
+            file: file.clone(),
+            line: 0,
+            problem: problem.into(),
+            value,
+        })
     }
 
     /// Distance the vehicle runs \[m\].

@@ -40,6 +40,16 @@ impl Scenario {
                 o.plot_wheelset.to_string(),
             ));
         }
+        if let Some(n) = &s.name {
+            if !is_plain_name(n) {
+                return Err(invalid(
+                    "name",
+                    "a scenario's name names its output directory: letters, digits, _, - and \
+                     . (not first), at most 100 characters, no path",
+                    format!("{n:?}"),
+                ));
+            }
+        }
         let name = s
             .name
             .clone()
@@ -56,6 +66,16 @@ impl Scenario {
     }
 }
 
+/// A name that is one plain path component: letters, digits, `_`, `-` and `.` (not first), at
+/// most 100 characters (so `out/NAME` stays inside `out/`).
+pub(crate) fn is_plain_name(n: &str) -> bool {
+    !n.is_empty()
+        && n.len() <= 100
+        && !n.starts_with('.')
+        && n.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
 /// The speed is positive and at most [`crate::limits::MAX_SPEED_KMH`] \[km/h\].
 pub(crate) fn check_speed(v_kmh: f64) -> Result<(), String> {
     use crate::limits::MAX_SPEED_KMH;
@@ -68,12 +88,13 @@ pub(crate) fn check_speed(v_kmh: f64) -> Result<(), String> {
     }
 }
 
-/// A time step \[s\] a run may take.
+/// A time step \[s\] a run may take: [`crate::limits::MIN_DT_S`] to 2 ms.
 pub(crate) fn check_dt(dt_s: f64) -> Result<(), String> {
-    if dt_s.is_finite() && dt_s > 0.0 && dt_s <= 2e-3 {
+    use crate::limits::MIN_DT_S;
+    if dt_s.is_finite() && (MIN_DT_S..=2e-3).contains(&dt_s) {
         Ok(())
     } else {
-        Err("dt_s must be in (0, 2e-3] s".into())
+        Err(format!("dt_s must be in [{MIN_DT_S:e}, 2e-3] s"))
     }
 }
 
@@ -84,11 +105,28 @@ fn bytes_per_sample(wheelsets: usize) -> f64 {
     80.0 + 80.0 * wheelsets as f64
 }
 
-/// The run's samples fit in the memory budget.
-fn check_samples(
+/// The run's steps are at most [`crate::limits::MAX_STEPS`] and its samples fit in the memory
+/// budget (checked again after every override of the speed, the step or the distance).
+pub(crate) fn check_samples(
     sc: &Scenario,
     invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
 ) -> Result<(), ScenarioError> {
+    let steps = sc.duration_s() / sc.spec.dt_s;
+    if !(steps.is_finite() && steps <= crate::limits::MAX_STEPS) {
+        let key = match sc.spec.duration_s {
+            Some(_) => "duration_s",
+            None => "distance_m",
+        };
+        return Err(invalid(
+            key,
+            &format!(
+                "the run would take {steps:.3e} time steps (at most {:e}): run less far, faster, \
+                 or with a longer dt_s",
+                crate::limits::MAX_STEPS
+            ),
+            format!("{:.4e} s at dt_s = {:e} s", sc.duration_s(), sc.spec.dt_s),
+        ));
+    }
     let o = &sc.spec.output;
     let samples = sc.duration_s() / o.sample_interval_s.max(sc.spec.dt_s);
     crate::limits::check_budget(
@@ -112,7 +150,11 @@ fn check_spec(
 ) -> Result<(), ScenarioError> {
     let positive = |v: f64| v.is_finite() && v > 0.0;
     if let Err(problem) = check_speed(s.speed_kmh) {
-        return Err(invalid("speed_kmh", &problem, s.speed_kmh.to_string()));
+        return Err(invalid(
+            "speed_kmh",
+            &problem,
+            crate::limits::show(s.speed_kmh),
+        ));
     }
     let o = &s.output;
     if !(positive(o.sample_interval_s) && o.sample_interval_s <= 10.0) {
@@ -158,7 +200,7 @@ fn check_spec(
         ));
     }
     if let Err(problem) = check_dt(s.dt_s) {
-        return Err(invalid("dt_s", &problem, s.dt_s.to_string()));
+        return Err(invalid("dt_s", &problem, crate::limits::show(s.dt_s)));
     }
     if !(s.friction.is_finite() && s.friction >= 0.0 && s.friction < 2.0) {
         return Err(invalid(

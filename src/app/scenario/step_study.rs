@@ -120,6 +120,7 @@ impl Scenario {
             });
         }
         self.spec.dt_s = dt_s;
+        self.check_override("--dt")?;
         Ok(self)
     }
 

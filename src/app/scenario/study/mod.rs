@@ -94,13 +94,15 @@ impl Study {
         let base = self.file.parent().unwrap_or(Path::new("."));
         let mut s = Scenario::from_file(base.join(&c.scenario))?;
         s.name = c.name.clone();
+        // (the speed is checked with the study file's cases)
         if let Some(v) = c.speed_kmh {
-            s = s.with_speed_kmh(v)?;
+            s.spec.speed_kmh = v;
         }
         if let Some(d) = c.distance_m {
             s.spec.distance_m = Some(d);
             s.spec.duration_s = None;
         }
+        s.check_override(&format!("{}, case `{}`", self.file.display(), c.name))?;
         Ok(s)
     }
 
@@ -161,7 +163,7 @@ impl Study {
                 if !with_ellipse {
                     return Ok((Vec::new(), Vec::new()));
                 }
-                let dir = out_dir.join("contact_ellipse");
+                let dir = out_dir.join(spec::ELLIPSE_DIR);
                 let e = match &self.spec.ellipse {
                     Some(e) => ellipse_sweep(e, &dir)?,
                     None => Vec::new(),

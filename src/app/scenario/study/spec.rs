@@ -6,6 +6,10 @@ use std::path::{Path, PathBuf};
 use crate::app::scenario::ScenarioError;
 use crate::track::file::line_of;
 
+/// The study's directory of the contact sweeps (`[ellipse]`, `[switch_pressure]`): no case may
+/// take its name.
+pub const ELLIPSE_DIR: &str = "contact_ellipse";
+
 /// One case of a study file.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
@@ -153,6 +157,15 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
             && c.name
                 .chars()
                 .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
+        if c.name == ELLIPSE_DIR {
+            return Err(invalid(
+                "name",
+                format!(
+                    "`{ELLIPSE_DIR}` is the contact sweeps' directory: name the case otherwise"
+                ),
+                c.name.clone(),
+            ));
+        }
         if !ok || !seen.insert(c.name.clone()) {
             return Err(invalid(
                 "name",
