@@ -51,7 +51,10 @@ pub fn identify(y: &[f64], dt_s: f64, order: usize) -> Vec<Component> {
     for i in 1..order {
         comp[(i, i - 1)] = 1.0;
     }
-    let roots: Vec<Complex<f64>> = comp.complex_eigenvalues().iter().copied().collect();
+    // (capped: an uncapped QR iteration may never return, see `eigen`)
+    let Ok(roots) = super::eigen::eigenvalues(&comp) else {
+        return Vec::new();
+    };
     // amplitudes: y_n = Σ c_k z_k^n
     let v = DMatrix::from_fn(n, order, |r, c| roots[c].powu(r as u32));
     let yc = DVector::from_fn(n, |r, _| Complex::new(y[r], 0.0));
