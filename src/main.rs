@@ -1,8 +1,9 @@
 //! `rapier-rail` command-line entry point.
 
-use clap::Parser;
-
 fn main() {
-    let cli = rapier_rail::app::cli::Cli::parse();
+    let cli = match rapier_rail::app::cli::Cli::try_parse_args(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     std::process::exit(rapier_rail::app::cli::run(cli));
 }

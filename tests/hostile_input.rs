@@ -346,3 +346,32 @@ fn a_scenario_name_cannot_lead_outside_the_output_directory() {
     assert!(!ok && err.contains(&format!("{study}:2:")), "{err}");
     assert!(err.contains("contact sweeps' directory"), "{err}");
 }
+
+#[test]
+fn the_command_line_names_the_right_culprit() {
+    // a negative number reaches our own check instead of clap's "unexpected argument '-5'",
+    // and a negative shift is a shift
+    rejects(&["contact", "--load", "-5"], &["--load", "-5"]);
+    let (ok, out, err) = run_cli(&["contact", "--load", "50000", "--shift", "-0.003", "--json"]);
+    assert!(ok, "{err}");
+    assert!(serde_json::from_str::<serde_json::Value>(&out).is_ok());
+    // a scan given downwards names both options, not "last speed [m/s]"
+    let coach = repo("urdf/coach.urdf").display().to_string();
+    let err = rejects(
+        &[
+            "critical-speed",
+            &coach,
+            "--linear-only",
+            "--from-kmh",
+            "300",
+            "--to-kmh",
+            "100",
+        ],
+        &["--to-kmh 100", "--from-kmh 300"],
+    );
+    assert!(!err.contains("[m/s]"), "{err}");
+    // nothing to merge is an error, not exit 0
+    let d = scratch("merge");
+    let out = d.display().to_string();
+    rejects(&["study", "--merge", "--out", &out], &["nothing merged"]);
+}

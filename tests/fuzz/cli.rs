@@ -10,7 +10,6 @@ use rapier_rail::app::cli::{run, Cli};
 
 use super::common::repo;
 use super::runner::{scratch, Budget, CASE_TIME};
-use clap::Parser;
 
 /// The fast commands and their flags (the slow ones, which simulate, take scenario files
 /// fuzzed above).
@@ -145,7 +144,7 @@ fn fuzz_cli(budget: Budget) -> u64 {
             }
         }
         let t = Instant::now();
-        if let Ok(cli) = Cli::try_parse_from(&args) {
+        if let Ok(cli) = Cli::try_parse_args(&args) {
             let code = run(cli);
             prop_assert!(code == 0 || code == 1 || code == 2, "{args:?}: exit {code}");
         }

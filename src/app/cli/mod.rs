@@ -115,6 +115,37 @@ pub struct Cli {
     pub command: Option<Command>,
 }
 
+impl Cli {
+    /// The command line's definition with every option's value allowed to be a negative
+    /// number (`--shift -0.003`, `--load -5` reaching our own range check; clap otherwise takes
+    /// `-5` for an unknown flag).
+    pub fn definition() -> clap::Command {
+        accept_negative_numbers(<Self as clap::CommandFactory>::command())
+    }
+
+    /// Parses `argv` (`argv[0]` the program name) by [`Cli::definition`].
+    pub fn try_parse_args<I, T>(argv: I) -> Result<Self, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let matches = Self::definition().try_get_matches_from(argv)?;
+        <Self as clap::FromArgMatches>::from_arg_matches(&matches)
+    }
+}
+
+/// `cmd` and its subcommands with every value-taking argument accepting negative numbers.
+fn accept_negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(accept_negative_numbers)
+}
+
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -363,7 +394,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    execute(Cli::try_parse_from(argv)?)
+    execute(Cli::try_parse_args(argv)?)
 }
 
 /// The pressure grids of `rapier-rail pressure ARGS…` (`argv` as for [`output_of`]): per
@@ -375,7 +406,7 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    match Cli::try_parse_from(argv)?.command {
+    match Cli::try_parse_args(argv)?.command {
         Some(Command::Pressure { args, grid, .. }) => pressure::pressure_grids(&args, grid),
         _ => Err("not a pressure command line".into()),
     }
@@ -524,6 +555,12 @@ fn vehicle_command(command: Command) -> CliResult {
                 to_m_s: stability::speed_m_s("--to-kmh", to_kmh)?,
                 ..Default::default()
             };
+            if to_kmh < from_kmh {
+                return Err(format!(
+                    "--to-kmh {to_kmh} is below --from-kmh {from_kmh}: the scan runs upwards"
+                )
+                .into());
+            }
             let request = CriticalSpeedRequest {
                 urdf: &urdf,
                 running: &running,

@@ -25,7 +25,13 @@ pub fn study(
                 r.cases.len(),
                 out_dir.join("study.json").display()
             ),
-            None => format!("shards missing in {}: nothing joined", out_dir.display()),
+            None => {
+                return Err(format!(
+                    "{}: no complete set of study_shard_I_of_N.json to join: nothing merged",
+                    out_dir.display()
+                )
+                .into())
+            }
         });
     }
     let file = file.map_or_else(default_study_file, Path::to_path_buf);
