@@ -195,6 +195,22 @@ fn an_interrupted_run_leaves_no_result() {
     for f in ["summary.json", "wheels.csv", "normal_force.png"] {
         assert!(!out.join(f).exists(), "{f} written by a killed run");
     }
+    // the killed run's hidden temporaries are removed by the next run into the directory
+    let hidden = |out: &Path| -> Vec<String> {
+        std::fs::read_dir(out)
+            .map(|d| {
+                d.flatten()
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|n| n.starts_with('.') && n.contains(".tmp"))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    assert!(!hidden(&out).is_empty(), "the killed run left no temporary to clean");
+    let short = scenario(&dir, "short", "speed_kmh = 100.0\ndistance_m = 5.0\n");
+    let (ok, err) = simulate(&short, &out, &[]);
+    assert!(ok, "{err}");
+    assert!(hidden(&out).is_empty(), "left: {:?}", hidden(&out));
 }
 
 #[test]

@@ -79,9 +79,50 @@ pub fn temporary_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{stem}.{}.tmp{ext}", std::process::id()))
 }
 
-/// Creates a directory and its parents (no error if it exists).
+/// Creates a directory and its parents (no error if it exists), and removes the temporary
+/// files killed runs left in it (see [`remove_stale_temporaries`]).
 pub fn create_dir(dir: &Path) -> Result<(), OutputError> {
-    std::fs::create_dir_all(dir).map_err(io_err(dir))
+    std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+    remove_stale_temporaries(dir);
+    Ok(())
+}
+
+/// Removes from `dir` the hidden temporaries of [`temporary_path`] whose process is gone (a
+/// run killed mid-write left `.wheels.<pid>.tmp.csv`, hundreds of MB, for ever); returns how
+/// many. A process is taken as gone when `/proc` exists and has no entry for it; without
+/// `/proc` nothing is removed. Errors (a file another run removed first) are ignored.
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return 0;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = temporary_pid(&name) else {
+            continue;
+        };
+        if pid != std::process::id()
+            && !proc.join(pid.to_string()).exists()
+            && std::fs::remove_file(e.path()).is_ok()
+        {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// The process id in a name made by [`temporary_path`] (`.<stem>.<pid>.tmp[.ext]`).
+fn temporary_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let (head, _) = rest
+        .split_once(".tmp")
+        .filter(|(_, tail)| tail.is_empty() || tail.starts_with('.'))?;
+    let (_, pid) = head.rsplit_once('.')?;
+    pid.parse().ok()
 }
 
 /// Writes `bytes` to `path` atomically (temporary file, flush, rename).
@@ -106,6 +147,27 @@ pub fn side_name(side: Side) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_dead_runs_temporaries_are_removed_and_a_live_ones_kept() {
+        let dir = std::env::temp_dir().join(format!("rr-stale-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        // a pid beyond any the kernel hands out (pid_max is at most 2^22)
+        let dead = dir.join(".wheels.4194399.tmp.csv");
+        let own = temporary_path(&dir.join("summary.json"));
+        let user = dir.join("my.tmp.notes");
+        for p in [&dead, &own, &user] {
+            std::fs::write(p, b"x").expect("write");
+        }
+        assert_eq!(temporary_pid(".wheels.4194399.tmp.csv"), Some(4_194_399));
+        assert_eq!(temporary_pid("my.tmp.notes"), None);
+        if Path::new("/proc/self").exists() {
+            assert_eq!(remove_stale_temporaries(&dir), 1);
+            assert!(!dead.exists());
+        }
+        assert!(own.exists() && user.exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn temporary_path_keeps_the_extension() {
