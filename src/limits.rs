@@ -69,6 +69,13 @@ pub fn check_budget(what: &str, bytes: f64, why: &str) -> Result<(), String> {
 /// Reads a UTF-8 text file of at most [`MAX_TEXT_BYTES`], its size checked before it is read.
 pub fn read_text(path: &Path) -> std::io::Result<String> {
     use std::io::{Error, ErrorKind, Read};
+    // a FIFO would block the open, a device (/dev/zero) read without end: only regular files
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(Error::new(
+            ErrorKind::InvalidInput,
+            "not a regular file (a device, a pipe or a directory)",
+        ));
+    }
     let file = std::fs::File::open(path)?;
     let len = file.metadata()?.len();
     if len > MAX_TEXT_BYTES {

@@ -206,7 +206,10 @@ fn an_interrupted_run_leaves_no_result() {
             })
             .unwrap_or_default()
     };
-    assert!(!hidden(&out).is_empty(), "the killed run left no temporary to clean");
+    assert!(
+        !hidden(&out).is_empty(),
+        "the killed run left no temporary to clean"
+    );
     let short = scenario(&dir, "short", "speed_kmh = 100.0\ndistance_m = 5.0\n");
     let (ok, err) = simulate(&short, &out, &[]);
     assert!(ok, "{err}");

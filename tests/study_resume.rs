@@ -144,3 +144,44 @@ fn two_shards_finishing_together_join_exactly_once() {
         assert_eq!(s["cases"].as_array().map(Vec::len), Some(2));
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn resume_neither_blocks_nor_reads_without_end_on_planted_summaries() {
+    // a case directory's summary.json a link to /dev/zero (read without bound) or a FIFO
+    // (the open blocked for ever): resume runs those cases again and ends
+    let dir = scratch("planted");
+    let study = small_study(&dir, 2);
+    let out = dir.join("out");
+    for c in ["c0", "c1"] {
+        std::fs::create_dir_all(out.join(c)).unwrap();
+    }
+    std::os::unix::fs::symlink("/dev/zero", out.join("c0/summary.json")).unwrap();
+    let fifo = out.join("c1/summary.json");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    let mut child = study_cmd(&study, &out, &["--resume"]).spawn().unwrap();
+    let t = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        // a bound against a hang, far above the study's few seconds
+        if t.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("study --resume hung on the planted summaries");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(child.wait().unwrap().success());
+    for c in ["c0", "c1"] {
+        let meta = std::fs::symlink_metadata(out.join(c).join("summary.json")).unwrap();
+        assert!(
+            meta.file_type().is_file(),
+            "{c}: the result is a regular file again"
+        );
+    }
+    assert_eq!(
+        read_json(&out.join("study.json"))["cases"]
+            .as_array()
+            .map(Vec::len),
+        Some(2)
+    );
+}

@@ -192,7 +192,13 @@ impl Study {
 
 /// The summary in `dir` if it is the complete result of `scenario` with its present inputs.
 fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, ScenarioError> {
-    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
+    // our own results are regular files: a link (to /dev/zero, to another study's), a pipe or
+    // a device is not one, and is run again
+    let path = dir.join("summary.json");
+    if !std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file()) {
+        return Ok(None);
+    }
+    let Ok(text) = crate::limits::read_text(&path) else {
         return Ok(None);
     };
     let Ok(summary) = serde_json::from_str::<Summary>(&text) else {
