@@ -18,6 +18,10 @@ pub const MAX_TEXT_BYTES: u64 = 64 << 20;
 /// mass), the parsers behind it recurse per level.
 pub const MAX_XML_DEPTH: usize = 64;
 
+/// Most attributes one XML element may have (a URDF element has a handful; 400 000 on one
+/// element took the XML parsers minutes, each checked against every earlier one).
+pub const MAX_XML_ATTRIBUTES: usize = 256;
+
 /// The most XML nodes (elements, attributes' text, comments) in a URDF file.
 pub const MAX_XML_NODES: u32 = 1_000_000;
 

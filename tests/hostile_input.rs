@@ -375,3 +375,22 @@ fn the_command_line_names_the_right_culprit() {
     let out = d.display().to_string();
     rejects(&["study", "--merge", "--out", &out], &["nothing merged"]);
 }
+
+#[test]
+fn an_element_with_400000_attributes_is_rejected_before_parsing() {
+    // the XML parsers check each attribute against every earlier one of its element: 400 000
+    // on one link took minutes
+    let d = scratch("attrs");
+    let p = d.join("attrs.urdf");
+    let attrs: Vec<String> = (0..400_000).map(|i| format!("a{i}=\"1\"")).collect();
+    let text = format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"l\" {}/></robot>\n",
+        attrs.join(" ")
+    );
+    std::fs::write(&p, text).unwrap();
+    let f = p.display().to_string();
+    rejects(
+        &["modes", &f],
+        &[&format!("{f}:3:"), "more than 256 attributes"],
+    );
+}

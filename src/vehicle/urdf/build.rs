@@ -170,9 +170,15 @@ impl<'a, 'i> Ctx<'a, 'i> {
     ) -> Result<HashMap<&'r str, Pose>, VehicleError> {
         let mut poses: HashMap<&str, Pose> = HashMap::new();
         for link in &robot.links {
+            // up to the first link whose pose is known (or the root), then down again, each
+            // pose kept: every joint is composed once (a walk to the root for every link made
+            // a long chain quadratic)
             let mut chain = Vec::new();
             let mut cur = link.name.as_str();
-            while let Some((joint, node)) = parent_of.get(cur) {
+            while !poses.contains_key(cur) {
+                let Some((joint, node)) = parent_of.get(cur) else {
+                    break;
+                };
                 if chain.len() > robot.links.len() {
                     return Err(self.invalid(
                         *node,
@@ -181,14 +187,17 @@ impl<'a, 'i> Ctx<'a, 'i> {
                         "the joints form a cycle",
                     ));
                 }
-                chain.push(*joint);
+                chain.push((cur, *joint));
                 cur = joint.parent.link.as_str();
             }
-            let pose = chain
-                .iter()
-                .rev()
-                .fold(Pose::IDENTITY, |acc, j| acc * pose_from_urdf(&j.origin));
-            poses.insert(link.name.as_str(), pose);
+            let mut pose = poses.get(cur).copied().unwrap_or(Pose::IDENTITY);
+            if chain.is_empty() {
+                poses.insert(cur, pose);
+            }
+            for (name, j) in chain.into_iter().rev() {
+                pose *= pose_from_urdf(&j.origin);
+                poses.insert(name, pose);
+            }
         }
         Ok(poses)
     }

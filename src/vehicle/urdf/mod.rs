@@ -80,15 +80,12 @@ pub fn read_str(text: &str, file: &str) -> Result<VehicleModel, VehicleError> {
             ),
         });
     }
-    if let Some((line, depth)) = too_deep(text, crate::limits::MAX_XML_DEPTH) {
+    if let Some((line, message)) = lexical_limits(text) {
         return Err(VehicleError::Xml {
             file: file.to_string(),
             line,
             column: 1,
-            message: format!(
-                "elements nested {depth} deep, more than the {} levels allowed",
-                crate::limits::MAX_XML_DEPTH
-            ),
+            message,
         });
     }
     let options = roxmltree::ParsingOptions {
@@ -104,7 +101,14 @@ pub fn read_str(text: &str, file: &str) -> Result<VehicleModel, VehicleError> {
             message: e.to_string(),
         }
     })?;
-    let cx = Ctx { file, doc: &doc };
+    let line_starts = std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let cx = Ctx {
+        file,
+        doc: &doc,
+        line_starts,
+    };
     let index = cx.scan()?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| VehicleError::Urdf {
         file: file.to_string(),
@@ -113,10 +117,39 @@ pub fn read_str(text: &str, file: &str) -> Result<VehicleModel, VehicleError> {
     cx.build(&index, &robot)
 }
 
-/// The line and depth where elements in `text` first nest deeper than `max` (a lexical scan:
-/// the XML parsers recurse per level, so the depth is bounded before any of them runs).
-/// Comments, CDATA, processing instructions and quoted attribute values are skipped.
-fn too_deep(text: &str, max: usize) -> Option<(u32, usize)> {
+/// The line and what is wrong where elements in `text` first nest deeper than
+/// [`crate::limits::MAX_XML_DEPTH`] or an element has more than
+/// [`crate::limits::MAX_XML_ATTRIBUTES`] attributes (a lexical scan before any XML parser:
+/// they recurse per level, and check each attribute against every earlier one of its
+/// element). Comments, CDATA, processing instructions and quoted attribute values are
+/// skipped.
+fn lexical_limits(text: &str) -> Option<(u32, String)> {
+    use crate::limits::{MAX_XML_ATTRIBUTES, MAX_XML_DEPTH};
+    let line_at =
+        |i: usize| (1 + text.as_bytes()[..i].iter().filter(|&&c| c == b'\n').count()) as u32;
+    match first_excess(text, MAX_XML_DEPTH, MAX_XML_ATTRIBUTES)? {
+        (i, Limit::Depth(depth)) => Some((
+            line_at(i),
+            format!("elements nested {depth} deep, more than the {MAX_XML_DEPTH} levels allowed"),
+        )),
+        (i, Limit::Attributes) => Some((
+            line_at(i),
+            format!("an element with more than {MAX_XML_ATTRIBUTES} attributes"),
+        )),
+    }
+}
+
+/// Which bound [`first_excess`] found passed.
+enum Limit {
+    /// Nesting, at this depth.
+    Depth(usize),
+    /// Attributes of one element.
+    Attributes,
+}
+
+/// The byte offset of the first element nested deeper than `max`, or with more than
+/// `max_attributes` attributes (see [`lexical_limits`]).
+fn first_excess(text: &str, max: usize, max_attributes: usize) -> Option<(usize, Limit)> {
     let b = text.as_bytes();
     let (mut i, mut depth) = (0usize, 0usize);
     let skip_to = |from: usize, end: &[u8]| {
@@ -142,22 +175,25 @@ fn too_deep(text: &str, max: usize) -> Option<(u32, usize)> {
             i = skip_to(i + 2, b">");
         } else {
             // a start tag (or a declaration): to its `>`, outside quotes
-            let (mut j, mut quote) = (i + 1, None);
+            let (mut j, mut quote, mut attributes) = (i + 1, None, 0usize);
             while j < b.len() {
                 match (quote, b[j]) {
                     (None, b'"' | b'\'') => quote = Some(b[j]),
                     (Some(q), c) if c == q => quote = None,
                     (None, b'>') => break,
+                    (None, b'=') => attributes += 1,
                     _ => {}
                 }
                 j += 1;
+            }
+            if attributes > max_attributes {
+                return Some((i, Limit::Attributes));
             }
             let empty = j > i + 1 && b[j - 1] == b'/';
             if !empty && !rest.starts_with(b"<!") {
                 depth += 1;
                 if depth > max {
-                    let line = 1 + b[..i].iter().filter(|&&c| c == b'\n').count();
-                    return Some((line as u32, depth));
+                    return Some((i, Limit::Depth(depth)));
                 }
             }
             i = j + 1;
@@ -184,6 +220,9 @@ struct LinkInfo<'a, 'i> {
 struct Ctx<'a, 'i> {
     file: &'a str,
     doc: &'a roxmltree::Document<'i>,
+    /// Byte offset of each line's start (for line numbers in O(log n): `text_pos_at` counts
+    /// from the file's start, which made reading a 100 000-link chain take a quarter hour).
+    line_starts: Vec<usize>,
 }
 
 fn tag(node: Node) -> String {
@@ -221,7 +260,8 @@ fn pose_from_urdf(p: &urdf_rs::Pose) -> Pose {
 
 impl<'a, 'i> Ctx<'a, 'i> {
     fn line(&self, node: Node) -> u32 {
-        self.doc.text_pos_at(node.range().start).row
+        let at = node.range().start;
+        self.line_starts.partition_point(|&s| s <= at) as u32
     }
 
     fn invalid(
