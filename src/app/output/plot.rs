@@ -48,6 +48,14 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(200, 0, 130),
 ];
 
+/// The error of drawing into `path`, from the plotting library's message.
+pub(super) fn plot_failure(path: &Path) -> impl Fn(String) -> OutputError + Copy + '_ {
+    move |message| OutputError::Plot {
+        file: path.display().to_string(),
+        message,
+    }
+}
+
 /// Draws a line chart of `series` into the PNG file `path` (1200 × 600 px).
 pub fn line_chart(
     path: &Path,
@@ -58,10 +66,7 @@ pub fn line_chart(
 ) -> Result<(), OutputError> {
     register_font();
     let tmp = temporary_path(path);
-    let fail = |e: String| OutputError::Plot {
-        file: path.display().to_string(),
-        message: e,
-    };
+    let fail = plot_failure(path);
     let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
     let all: Vec<(f64, f64)> = series
         .iter()
@@ -138,10 +143,7 @@ pub fn log_log_chart(
 ) -> Result<(), OutputError> {
     register_font();
     let tmp = temporary_path(path);
-    let fail = |e: String| OutputError::Plot {
-        file: path.display().to_string(),
-        message: e,
-    };
+    let fail = plot_failure(path);
     let ok = |p: &&(f64, f64)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
     let all: Vec<(f64, f64)> = series
         .iter()
@@ -215,10 +217,7 @@ pub fn pressure_map(
 ) -> Result<(), OutputError> {
     register_font();
     let tmp = temporary_path(path);
-    let fail = |e: String| OutputError::Plot {
-        file: path.display().to_string(),
-        message: e,
-    };
+    let fail = plot_failure(path);
     let g = &s.grid;
     let (x0, y0) = (g.x0 - 0.5 * g.dx, g.y0 - 0.5 * g.dy);
     let (x1, y1) = (x0 + g.nx as f64 * g.dx, y0 + g.ny as f64 * g.dy);

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot::{labelled_scale, publish, register_font};
+use super::plot::{labelled_scale, plot_failure, publish, register_font};
 use super::{temporary_path, OutputError};
 use crate::contact::normal::half_space::PressureSolution;
 use crate::contact::subsurface::fatigue::map_limits;
@@ -54,10 +54,7 @@ pub fn von_mises_section(
     poisson: f64,
     yield_stress_pa: f64,
 ) -> Result<(), OutputError> {
-    let fail = |e: String| OutputError::Plot {
-        file: path.display().to_string(),
-        message: e,
-    };
+    let fail = plot_failure(path);
     let g = &s.grid;
     let (cells, dz, z1) = section_cells(s, traction, poisson).map_err(fail)?;
     let top = cells.iter().map(|c| c.2).fold(1e-9, f64::max);
@@ -159,10 +156,7 @@ fn map_regions(mu_top: f64, lf_top: f64) -> [Region; 4] {
 /// Writes the shakedown map (traction coefficient against load factor p0/k: elastic,
 /// elastic shakedown, plastic shakedown, ratchetting) with `points` (μ_t, p0/k) over it.
 pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<(), OutputError> {
-    let fail = |e: String| OutputError::Plot {
-        file: path.display().to_string(),
-        message: e,
-    };
+    let fail = plot_failure(path);
     let mu_top = points.iter().map(|p| p.0).fold(0.6f64, f64::max).min(1.0);
     let lf_top = points.iter().map(|p| p.1).fold(7.0f64, f64::max).min(20.0);
     let regions = map_regions(mu_top, lf_top);
