@@ -394,3 +394,29 @@ fn an_element_with_400000_attributes_is_rejected_before_parsing() {
         &[&format!("{f}:3:"), "more than 256 attributes"],
     );
 }
+
+#[test]
+fn an_output_never_replaces_an_input() {
+    // `simulate … --out .` beside a measured irregularity file called wheels.csv overwrote it
+    let d = scratch("clobber");
+    let measured = "# station [m], vertical level [m]\n0.0, 0.0\n500.0, 0.0\n";
+    std::fs::write(d.join("wheels.csv"), measured).unwrap();
+    let (f, _) = scenario_with(&d, "speed_kmh = 100.0", "speed_kmh = 100.0");
+    let text = std::fs::read_to_string(&f).unwrap()
+        + "[irregularities]\nvertical = false\nlateral = false\ncross_level = false\n\
+           vertical_file = \"wheels.csv\"\n";
+    std::fs::write(&f, text).unwrap();
+    let out = d.display().to_string();
+    rejects(
+        &["simulate", &f, "--out", &out],
+        &["holds an input of this run", "wheels.csv", "another --out"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("wheels.csv")).unwrap(),
+        measured
+    );
+    // into another directory it runs
+    let elsewhere = d.join("out").display().to_string();
+    let (ok, _, err) = run_cli(&["simulate", &f, "--out", &elsewhere]);
+    assert!(ok, "{err}");
+}

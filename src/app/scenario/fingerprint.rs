@@ -3,7 +3,7 @@
 //! (vehicle, track, measured irregularities). `study --resume` reuses a case's results only
 //! when the fingerprint of its complete results equals its own.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::{Scenario, ScenarioError, COACH_URDF};
 
@@ -43,18 +43,71 @@ impl Scenario {
             Some(p) => h.feed(&self.bytes(p)?),
             None => h.feed(COACH_URDF.as_bytes()),
         }
+        for f in self.data_files() {
+            h.feed(&self.bytes(&f)?);
+        }
+        Ok(format!("{:016x}", h.0))
+    }
+
+    /// The files the run reads besides the scenario and the vehicle: the track file and the
+    /// measured irregularity files, resolved.
+    fn data_files(&self) -> Vec<PathBuf> {
         let base = self.base_dir();
         let s = &self.spec;
         let irr = s.irregularities.as_ref();
-        let files = [
+        [
             s.track.as_ref(),
             irr.and_then(|i| i.vertical_file.as_ref()),
             irr.and_then(|i| i.lateral_file.as_ref()),
-        ];
-        for f in files.into_iter().flatten() {
-            h.feed(&self.bytes(&base.join(f))?);
+        ]
+        .into_iter()
+        .flatten()
+        .map(|f| base.join(f))
+        .collect()
+    }
+
+    /// Every file the run reads: the scenario, the vehicle file (unless built in) and
+    /// [`Scenario::data_files`].
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let mut files = vec![self.file.clone()];
+        files.extend(self.vehicle.source.clone());
+        files.extend(self.data_files());
+        files
+    }
+
+    /// An error if writing `outputs` (file names) into `out_dir` would replace one of the
+    /// run's [`Scenario::input_files`] (`simulate … --out .` beside a measured irregularity
+    /// file called `wheels.csv`).
+    pub fn check_outputs_spare_inputs(
+        &self,
+        out_dir: &Path,
+        outputs: &[&str],
+    ) -> Result<(), ScenarioError> {
+        let Ok(dir) = out_dir.canonicalize() else {
+            return Ok(()); // not there yet: nothing in it to replace
+        };
+        for input in self.input_files() {
+            let Ok(input) = input.canonicalize() else {
+                continue;
+            };
+            let clash = input.parent() == Some(dir.as_path())
+                && input
+                    .file_name()
+                    .is_some_and(|n| outputs.iter().any(|o| n == std::ffi::OsStr::new(o)));
+            if clash {
+                return Err(ScenarioError::Invalid {
+                    file: self.file.display().to_string(),
+                    line: 0,
+                    problem: format!(
+                        "the output directory {} holds an input of this run that an output \
+                         would replace: choose another --out",
+                        out_dir.display()
+                    ),
+                    value: input.display().to_string(),
+                });
+            }
         }
-        Ok(format!("{:016x}", h.0))
+        Ok(())
     }
 
     fn bytes(&self, p: &Path) -> Result<Vec<u8>, ScenarioError> {

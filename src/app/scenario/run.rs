@@ -21,6 +21,17 @@ use rapier3d_f64::math::Vector;
 
 use crate::contact::subsurface::Steel;
 
+/// The files a run writes into its output directory.
+pub const OUTPUT_FILES: [&str; 7] = [
+    "wheels.csv",
+    "summary.json",
+    "elements.csv",
+    "normal_force.png",
+    "contact_ellipse.png",
+    "peak_pressure.png",
+    "track_shift_force.png",
+];
+
 /// A scenario's world at its start (see [`Scenario::start`]).
 pub struct Started {
     /// The world, the vehicle inserted.
@@ -234,6 +245,7 @@ impl Scenario {
         out_dir: &Path,
         mut progress: impl FnMut(Progress),
     ) -> Result<Summary, ScenarioError> {
+        self.check_outputs_spare_inputs(out_dir, &OUTPUT_FILES)?;
         crate::app::output::create_dir(out_dir)?;
         let Started {
             mut world,
