@@ -66,8 +66,8 @@ impl Scenario {
         .collect()
     }
 
-    /// Every file the run reads: the scenario, the vehicle file (unless built in) and
-    /// [`Scenario::data_files`].
+    /// Every file the run reads: the scenario, the vehicle file (unless built in), the track
+    /// file and the measured irregularity files, resolved.
     pub fn input_files(&self) -> Vec<PathBuf> {
         let mut files = vec![self.file.clone()];
         files.extend(self.vehicle.source.clone());
