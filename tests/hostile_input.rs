@@ -420,3 +420,27 @@ fn an_output_never_replaces_an_input() {
     let (ok, _, err) = run_cli(&["simulate", &f, "--out", &elsewhere]);
     assert!(ok, "{err}");
 }
+
+#[test]
+fn statics_refuses_loads_that_lift_a_wheel() {
+    // 300 kN up on a 243 kN wagon was reported as an equilibrium with −14.2 kN wheel loads
+    let wagon = repo("urdf/two_axle_wagon.urdf").display().to_string();
+    rejects(
+        &["statics", &wagon, "--load", "carbody:0,0,3e5"],
+        &[
+            "lift the left wheel of `wheelset_1`",
+            "-14178 N",
+            "no static equilibrium",
+        ],
+    );
+    let (ok, out, err) = run_cli(&["statics", &wagon, "--load", "carbody:0,0,-1e5", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let loads = v["wheel_loads_n"].as_array().expect("loads");
+    assert_eq!(loads.len(), 2);
+    assert!(loads
+        .iter()
+        .filter_map(|pair| pair.as_array())
+        .flatten()
+        .all(|q| q.as_f64().is_some_and(|q| q > 0.0)));
+}

@@ -92,6 +92,24 @@ pub fn parse_load(text: &str) -> Result<StaticLoad, String> {
 pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
     let vehicle = VehicleModel::from_urdf_file(urdf)?;
     let eq = static_equilibrium(&vehicle, loads)?;
+    // the rails only push: a pulling wheel load is no equilibrium on them (the loads lift the
+    // vehicle, or tip it, off that wheel)
+    for (i, pair) in eq.wheel_loads_n.iter().enumerate() {
+        for (side, q) in ["left", "right"].iter().zip(pair) {
+            if *q < 0.0 {
+                let name = vehicle.wheelsets.get(i).map_or_else(
+                    || format!("wheelset {}", i + 1),
+                    |w| vehicle.bodies[w.body].name.clone(),
+                );
+                return Err(format!(
+                    "{}: the loads lift the {side} wheel of `{name}` off its rail (its load would be \
+                     {q:.0} N, the rail pulling): there is no static equilibrium on the rails",
+                    urdf.display()
+                )
+                .into());
+            }
+        }
+    }
     let elements = vehicle
         .suspensions
         .iter()
