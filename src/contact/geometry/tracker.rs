@@ -41,8 +41,8 @@ pub const TRACK_STILL: f64 = 1e-6;
 /// [`ContactTracker`]: between two full scans the coarse gaps are watched for a minimum where
 /// no candidate is (`search::watch`) every this many evaluations: a fixed number of steps, so that
 /// what it finds late is late by a time proportional to the step (found only at the next full
-/// scan, 50 evaluations on, it stepped the 20 Hz forces by 0.003 % at 100 µs). Every
-/// evaluation gave the same forces to six digits on ORE B176 low irregularities at a third
+/// scan, 50 evaluations on, it stepped the 20 Hz forces by 0.003 % at 100 µs). Watching every
+/// evaluation gave the same 20 Hz errors to five digits on ORE B176 low irregularities at a third
 /// more of the contact search's cost.
 pub const WATCH_EVERY: u32 = 10;
 
