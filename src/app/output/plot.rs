@@ -28,6 +28,25 @@ pub(super) fn publish(tmp: &Path, path: &Path) -> Result<(), OutputError> {
     })
 }
 
+/// Draws a `size` (width, height px) PNG into `path`, atomically: `draw` on a white canvas,
+/// encoded into a temporary file beside `path` that then replaces it.
+pub(super) fn render(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<(), OutputError> {
+    register_font();
+    let fail = plot_failure(path);
+    let tmp = temporary_path(path);
+    {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+        draw(&root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.to_string()))?;
+    }
+    publish(&tmp, path)
+}
+
 /// One line of a chart.
 pub struct Series<'a> {
     /// Legend label.
@@ -64,9 +83,6 @@ pub fn line_chart(
     y_label: &str,
     series: &[Series<'_>],
 ) -> Result<(), OutputError> {
-    register_font();
-    let tmp = temporary_path(path);
-    let fail = plot_failure(path);
     let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
     let all: Vec<(f64, f64)> = series
         .iter()
@@ -89,16 +105,14 @@ pub fn line_chart(
     }
     let pad = 0.05 * (y1 - y0).max(1e-9 * y1.abs().max(1.0));
     let (y0, y1) = (y0 - pad, y1 + pad);
-    {
-        let root = BitMapBackend::new(&tmp, (1200, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
+    render(path, (1200, 600), |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 26))
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .x_desc(x_label)
@@ -106,7 +120,7 @@ pub fn line_chart(
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         for (i, s) in series.iter().enumerate() {
             let c = COLOURS[i % COLOURS.len()];
             chart
@@ -114,7 +128,7 @@ pub fn line_chart(
                     s.points.iter().filter(finite).copied(),
                     c.stroke_width(2),
                 ))
-                .map_err(|e| fail(e.to_string()))?
+                .map_err(|e| e.to_string())?
                 .label(s.label)
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
@@ -126,10 +140,9 @@ pub fn line_chart(
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
-        root.present().map_err(|e| fail(e.to_string()))?;
-    }
-    publish(&tmp, path)
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    })
 }
 
 /// Draws the positive points of `series` on log–log axes into the PNG file `path`
@@ -141,9 +154,6 @@ pub fn log_log_chart(
     y_label: &str,
     series: &[Series<'_>],
 ) -> Result<(), OutputError> {
-    register_font();
-    let tmp = temporary_path(path);
-    let fail = plot_failure(path);
     let ok = |p: &&(f64, f64)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
     let all: Vec<(f64, f64)> = series
         .iter()
@@ -161,16 +171,14 @@ pub fn log_log_chart(
     };
     let (x0, x1) = range(&mut all.iter().map(|p| p.0));
     let (y0, y1) = range(&mut all.iter().map(|p| p.1));
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 700)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
+    render(path, (1000, 700), |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .x_desc(x_label)
@@ -178,20 +186,20 @@ pub fn log_log_chart(
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         for (i, s) in series.iter().enumerate() {
             let c = COLOURS[i % COLOURS.len()];
             let pts: Vec<(f64, f64)> = s.points.iter().filter(ok).copied().collect();
             chart
                 .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
-                .map_err(|e| fail(e.to_string()))?
+                .map_err(|e| e.to_string())?
                 .label(s.label)
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
                 });
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
-                .map_err(|e| fail(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
         }
         chart
             .configure_series_labels()
@@ -200,10 +208,9 @@ pub fn log_log_chart(
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
-        root.present().map_err(|e| fail(e.to_string()))?;
-    }
-    publish(&tmp, path)
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    })
 }
 
 /// Draws the pressure of a solved patch as a colour map into the PNG file `path`: lateral
@@ -215,9 +222,6 @@ pub fn pressure_map(
     title: &str,
     s: &crate::contact::normal::half_space::PressureSolution,
 ) -> Result<(), OutputError> {
-    register_font();
-    let tmp = temporary_path(path);
-    let fail = plot_failure(path);
     let g = &s.grid;
     let (x0, y0) = (g.x0 - 0.5 * g.dx, g.y0 - 0.5 * g.dy);
     let (x1, y1) = (x0 + g.nx as f64 * g.dx, y0 + g.ny as f64 * g.dy);
@@ -227,19 +231,17 @@ pub fn pressure_map(
     let aspect = ((y1 - y0) / (x1 - x0)).clamp(0.4, 2.0);
     let plot_w = (700.0 * aspect) as u32 + 115;
     let (w, h) = (plot_w.max(580) + 140, 700 + 125);
-    {
-        let root = BitMapBackend::new(&tmp, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    render(path, (w, h), |root| {
         let area = root
             .titled(title, ("sans-serif", 18))
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         let (left, right) = area.split_horizontally(plot_w);
         let mut chart = ChartBuilder::on(&left)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(70)
             .build_cartesian_2d(y0 * 1e3..y1 * 1e3, x0 * 1e3..x1 * 1e3)
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .disable_mesh()
@@ -248,7 +250,7 @@ pub fn pressure_map(
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 16))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         let cells = (0..g.nx).flat_map(|ix| (0..g.ny).map(move |iy| (ix, iy)));
         chart
             .draw_series(cells.filter_map(|(ix, iy)| {
@@ -267,12 +269,11 @@ pub fn pressure_map(
                     c.filled(),
                 ))
             }))
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         let (bar, _) = right.split_horizontally(140);
-        colour_scale(&bar, pmax * 1e-6).map_err(fail)?;
-        root.present().map_err(|e| fail(e.to_string()))?;
-    }
-    publish(&tmp, path)
+        colour_scale(&bar, pmax * 1e-6)?;
+        Ok(())
+    })
 }
 
 /// The colour scale of a pressure map, 0 … `top` MPa, into `bar`.

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot::{labelled_scale, plot_failure, publish, register_font};
-use super::{temporary_path, OutputError};
+use super::plot::{labelled_scale, plot_failure, render};
+use super::OutputError;
 use crate::contact::normal::half_space::PressureSolution;
 use crate::contact::subsurface::fatigue::map_limits;
 use crate::contact::subsurface::plastic::half_extent_m;
@@ -59,21 +59,17 @@ pub fn von_mises_section(
     let (cells, dz, z1) = section_cells(s, traction, poisson).map_err(fail)?;
     let top = cells.iter().map(|c| c.2).fold(1e-9, f64::max);
     let (x0, x1) = (g.x0 - 0.5 * g.dx, g.x0 + (g.nx as f64 - 0.5) * g.dx);
-    register_font();
-    let tmp = temporary_path(path);
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    render(path, (1000, 560), |root| {
         let area = root
             .titled(title, ("sans-serif", 18))
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         let (left, right) = area.split_horizontally(860);
         let mut chart = ChartBuilder::on(&left)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(70)
             .build_cartesian_2d(x0 * 1e3..x1 * 1e3, z1 * 1e3..0.0)
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .disable_mesh()
@@ -82,7 +78,7 @@ pub fn von_mises_section(
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 16))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .draw_series(cells.iter().map(|&(x, z, v)| {
                 let t = (v / top).clamp(0.0, 1.0);
@@ -94,7 +90,7 @@ pub fn von_mises_section(
                     HSLColor(0.66 * (1.0 - t), 0.9, 0.5).filled(),
                 )
             }))
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .draw_series(
                 cells
@@ -102,12 +98,11 @@ pub fn von_mises_section(
                     .filter(|c| c.2 > yield_stress_pa)
                     .map(|&(x, z, _)| Circle::new((x * 1e3, z * 1e3), 1, BLACK.filled())),
             )
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         let (bar, _) = right.split_horizontally(140);
-        labelled_scale(&bar, top * 1e-6, "von Mises [MPa]").map_err(fail)?;
-        root.present().map_err(|e| fail(e.to_string()))?;
-    }
-    publish(&tmp, path)
+        labelled_scale(&bar, top * 1e-6, "von Mises [MPa]")?;
+        Ok(())
+    })
 }
 
 /// The shakedown map's four regions up to `mu_top` and `lf_top`: polygons, colours, names.
@@ -156,24 +151,19 @@ fn map_regions(mu_top: f64, lf_top: f64) -> [Region; 4] {
 /// Writes the shakedown map (traction coefficient against load factor p0/k: elastic,
 /// elastic shakedown, plastic shakedown, ratchetting) with `points` (μ_t, p0/k) over it.
 pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<(), OutputError> {
-    let fail = plot_failure(path);
     let mu_top = points.iter().map(|p| p.0).fold(0.6f64, f64::max).min(1.0);
     let lf_top = points.iter().map(|p| p.1).fold(7.0f64, f64::max).min(20.0);
     let regions = map_regions(mu_top, lf_top);
-    register_font();
-    let tmp = temporary_path(path);
-    {
-        let root = BitMapBackend::new(&tmp, (900, 640)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    render(path, (900, 640), |root| {
         let area = root
             .titled(title, ("sans-serif", 18))
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         let mut chart = ChartBuilder::on(&area)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..mu_top, 0.0..lf_top)
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .disable_mesh()
@@ -182,11 +172,11 @@ pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 16))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         for (poly, colour, name) in regions {
             chart
                 .draw_series(std::iter::once(Polygon::new(poly, colour.filled())))
-                .map_err(|e| fail(e.to_string()))?
+                .map_err(|e| e.to_string())?
                 .label(name)
                 .legend(move |(x, y)| {
                     Rectangle::new([(x, y - 6), (x + 14, y + 6)], colour.filled())
@@ -196,15 +186,14 @@ pub fn shakedown_map(path: &Path, title: &str, points: &[(f64, f64)]) -> Result<
             .draw_series(points.iter().map(|&(m, l)| {
                 Circle::new((m.min(mu_top), l.min(lf_top)), 1, BLACK.mix(0.5).filled())
             }))
-            .map_err(|e| fail(e.to_string()))?;
+            .map_err(|e| e.to_string())?;
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .label_font(("sans-serif", 15))
             .draw()
-            .map_err(|e| fail(e.to_string()))?;
-        root.present().map_err(|e| fail(e.to_string()))?;
-    }
-    publish(&tmp, path)
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    })
 }

@@ -251,10 +251,20 @@ impl CsvWriter {
         }
     }
 
+    /// Sends what is queued and closes the channel: the writer thread finishes the file
+    /// (flushed, synced to disk and renamed into place) while the caller goes on; [`finish`]
+    /// waits for it.
+    ///
+    /// [`finish`]: CsvWriter::finish
+    pub fn close(&mut self) -> Result<(), OutputError> {
+        self.send_batch()?;
+        self.tx = None;
+        Ok(())
+    }
+
     /// Writes what is queued, flushes and renames the file into place.
     pub fn finish(mut self) -> Result<(), OutputError> {
-        self.send_batch()?;
-        self.tx = None; // closes the channel: the thread finishes the file
+        self.close()?;
         self.join()
     }
 }

@@ -247,6 +247,9 @@ impl Scenario {
     ) -> Result<Summary, ScenarioError> {
         self.check_outputs_spare_inputs(out_dir, &OUTPUT_FILES)?;
         crate::app::output::create_dir(out_dir)?;
+        // the shakedown map's table (tens of milliseconds, once a process) while the world is
+        // built: the recorder waits for it
+        std::thread::spawn(crate::contact::subsurface::fatigue::prepare_map);
         let Started {
             mut world,
             vehicle: h,
@@ -287,7 +290,7 @@ impl Scenario {
         let s = &self.spec;
         let wheels = rec.wheel_summaries();
         let Recorder {
-            csv,
+            mut csv,
             elements,
             plot,
             step,
@@ -299,7 +302,8 @@ impl Scenario {
             input_hash,
             ..
         } = rec;
-        csv.finish()?;
+        // the CSV's writer thread finishes the file (its sync to disk) while the plots are drawn
+        csv.close()?;
         let (element_maxima, bar_maxima) = elements.finish()?;
         let summary = Summary {
             scenario: self.name.clone(),
@@ -321,18 +325,37 @@ impl Scenario {
             elements: element_maxima,
             anti_roll_bars: bar_maxima,
         };
-        if s.output.plots {
-            self.plots(out_dir, &names[plot_wheelset], &plot)?;
-            self.shift_plot(out_dir, &names, &shift, prud_homme_n)?;
-            crate::app::output::subsurface_plot::shakedown_map(
-                &out_dir.join("shakedown_map.png"),
-                &format!(
-                    "{}: every wheel's patches on the shakedown map (rail steel), {:.0} km/h",
-                    self.name, s.speed_kmh
-                ),
-                &rcf_points,
-            )?;
-        }
+        let plotted = if !s.output.plots {
+            Ok(())
+        } else {
+            let title = format!(
+                "{}: every wheel's patches on the shakedown map (rail steel), {:.0} km/h",
+                self.name, s.speed_kmh
+            );
+            // two cores: the wheelset's plots here, the track's and the map's beside them
+            std::thread::scope(|scope| {
+                let others = scope.spawn(|| {
+                    self.shift_plot(out_dir, &names, &shift, prud_homme_n)?;
+                    crate::app::output::subsurface_plot::shakedown_map(
+                        &out_dir.join("shakedown_map.png"),
+                        &title,
+                        &rcf_points,
+                    )
+                    .map_err(ScenarioError::from)
+                });
+                let mine = self.plots(out_dir, &names[plot_wheelset], &plot);
+                let theirs = others.join().unwrap_or_else(|_| {
+                    Err(ScenarioError::from(OutputError::Plot {
+                        file: out_dir.join("track_shift_force.png").display().to_string(),
+                        message: "the plotting thread panicked".into(),
+                    }))
+                });
+                mine.and(theirs)
+            })
+        };
+        // the CSV in place whatever became of the plots
+        csv.finish()?;
+        plotted?;
         let json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError::Io {
             file: out_dir.join("summary.json").display().to_string(),
             source: std::io::Error::other(e),

@@ -168,12 +168,21 @@ const MAP_STEPS: usize = 25;
 /// before a time loop starts); beyond μ_t = 1 both follow the surface.
 pub fn map_limits(traction_coefficient: f64) -> (f64, f64) {
     let t = TABLE.get_or_init(|| {
-        (0..=MAP_STEPS)
-            .map(|i| {
-                let mu = i as f64 / MAP_STEPS as f64;
-                (elastic_limit(mu, MAP_POISSON), shakedown_limit(mu))
-            })
-            .collect()
+        let row = |i: usize| {
+            let mu = i as f64 / MAP_STEPS as f64;
+            (elastic_limit(mu, MAP_POISSON), shakedown_limit(mu))
+        };
+        // the upper half on a second thread (about 10 ms each)
+        let half = MAP_STEPS / 2;
+        std::thread::scope(|scope| {
+            let upper = scope.spawn(move || (half + 1..=MAP_STEPS).map(row).collect::<Vec<_>>());
+            let mut t: Vec<(f64, f64)> = (0..=half).map(row).collect();
+            match upper.join() {
+                Ok(u) => t.extend(u),
+                Err(_) => t.extend((half + 1..=MAP_STEPS).map(row)),
+            }
+            t
+        })
     });
     let mu = traction_coefficient.abs();
     if !mu.is_finite() {

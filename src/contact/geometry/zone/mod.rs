@@ -129,7 +129,10 @@ struct CachedZone {
 }
 
 /// Quadrature nodes of a zone: 8 Gauss points on each stretch between its edges and saddles.
-type Nodes = SmallVec<[Node; 16]>;
+/// On the heap, its capacity recycled through [`ZoneCache`]'s spare lists: a zone's nodes are
+/// kilobytes, and moved by value into the cache every evaluation they were a tenth of the
+/// time loop (copies).
+type Nodes = Vec<Node>;
 
 /// What the zone search of a [`super::ContactTracker`] keeps from one evaluation to
 /// the next: the zones' edges (the next search starts from them), and their quadrature nodes,
@@ -137,7 +140,9 @@ type Nodes = SmallVec<[Node; 16]>;
 /// changes alike; see [`ZONE_SHIFT_REUSE`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ZoneCache {
-    zones: SmallVec<[CachedZone; 2]>,
+    zones: Vec<CachedZone>,
+    /// Emptied node lists of earlier evaluations, kept for their capacity.
+    spare: Vec<Nodes>,
     /// Blend weight of the rail's surface when evaluated (a blade's section changes the gap's
     /// shape, not only its level).
     blend: Option<f64>,
@@ -214,11 +219,15 @@ pub(crate) fn zone_points(
     let g = |s: f64| slice(wheel, rail, pose, s, iters).gap;
     let dy_ds = pose.axle.y.abs();
     let mut out = Points::new();
-    let mut fresh: SmallVec<[CachedZone; 2]> = SmallVec::new();
+    // the last evaluation's zones, and the node lists to fill (recycled)
+    let (last, mut spare) = cache.as_mut().map_or_else(Default::default, |(c, _)| {
+        (std::mem::take(&mut c.zones), std::mem::take(&mut c.spare))
+    });
+    let mut fresh: Vec<CachedZone> = Vec::with_capacity(last.len().max(1));
+    let mut new_nodes = || spare.pop().unwrap_or_default();
     let mut i = 0;
     while i < m.len() && out.len() < MAX_PATCHES {
-        let last = cache.as_ref().map(|(c, _)| &c.zones[..]).unwrap_or(&[]);
-        let (mut zone, mut j) = match join_minima(&m, i, &g, last) {
+        let (mut zone, mut j) = match join_minima(&m, i, &g, &last) {
             Ok(z) => z,
             Err(k) => {
                 m.remove(k);
@@ -227,12 +236,10 @@ pub(crate) fn zone_points(
         };
         // the last evaluation's zone around these minima, if any: its edges are where the
         // search starts, unless another zone's minimum lies before them
-        let before = cache.as_ref().and_then(|(c, _)| {
-            c.zones
-                .iter()
-                .find(|z| z.left < m[i].0 && m[j].0 < z.right)
-                .map(|z| (z.left, z.right))
-        });
+        let before = last
+            .iter()
+            .find(|z| z.left < m[i].0 && m[j].0 < z.right)
+            .map(|z| (z.left, z.right));
         let prev = if i > 0 { m[i - 1].0 } else { f64::NEG_INFINITY };
         let (left, slope_left) = edge(
             &g,
@@ -242,7 +249,7 @@ pub(crate) fn zone_points(
             before.map(|b| b.0).filter(|&l| l > prev),
         );
         let (right, slope_right) = right_edge(&m, &mut j, &mut zone, &g, hi, before);
-        let mut nodes = Nodes::new();
+        let mut nodes = new_nodes();
         quadrature(
             wheel,
             rail,
@@ -252,7 +259,7 @@ pub(crate) fn zone_points(
             (left, right),
             &mut nodes,
         );
-        let mut whole = Nodes::new();
+        let mut whole = new_nodes();
         if zone.minima.len() > 1 {
             quadrature(wheel, rail, pose, iters, &[], (left, right), &mut whole);
         }
@@ -280,7 +287,18 @@ pub(crate) fn zone_points(
         i = j + 1;
     }
     if let Some((c, _)) = cache {
+        spare.extend(
+            last.into_iter()
+                .flat_map(|z| [z.nodes, z.whole])
+                .map(|mut v| {
+                    v.clear();
+                    v
+                }),
+        );
+        // a bounded pool: a zone keeps two lists
+        spare.truncate(2 * MAX_PATCHES);
         c.zones = fresh;
+        c.spare = spare;
         c.blend = blend;
         c.key = key;
     }
