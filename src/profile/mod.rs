@@ -155,6 +155,14 @@ impl WheelProfile {
         })
     }
 
+    /// Whether `spec` names a built-in profile (`S1002`, `CONE1:20`, `CONE1:40`, any case).
+    pub fn is_built_in(spec: &str) -> bool {
+        matches!(
+            spec.to_ascii_uppercase().as_str(),
+            "S1002" | "CONE1:20" | "CONE1:40"
+        )
+    }
+
     /// A built-in profile by name (`S1002`, `CONE1:20`, `CONE1:40`) or a profile file.
     pub fn load(spec: &str) -> Result<Self, ProfileError> {
         match spec.to_ascii_uppercase().as_str() {

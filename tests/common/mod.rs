@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+pub mod hostile;
+
 use rapier_rail::vehicle::VehicleModel;
 
 /// Path of a file in the repository.

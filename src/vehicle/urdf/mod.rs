@@ -33,7 +33,8 @@
 //!   all ≥ 0. The two bodies' attachment points coincide at rest.
 //! * `<rail:wheelset>`: `link`, `nominal_rolling_radius` \[m\], `flange_back_distance` \[m\]
 //!   (required), `tread_datum_from_flange_back` \[m\] (default 0.070) and `wheel_profile` (default
-//!   `S1002`). The wheelset's link frame is on the axle centre line, so its height at rest must be
+//!   `S1002`; `CONE1:20`, `CONE1:40`, or a profile file, a relative path taken from the URDF's
+//!   folder, checked when the vehicle is read). The wheelset's link frame is on the axle centre line, so its height at rest must be
 //!   the nominal rolling radius (±1 mm).
 //! * Every number must be finite. Any error names the file, the line, the element and the value.
 //!
@@ -65,7 +66,47 @@ pub fn read_file(path: &Path) -> Result<VehicleModel, VehicleError> {
     })?;
     let mut model = read_str(&text, &file)?;
     model.source = Some(path.to_path_buf());
+    resolve_wheel_profiles(&mut model, path, &file)?;
     Ok(model)
+}
+
+/// Each wheelset's `wheel_profile` that is not a built-in name, resolved against the URDF's
+/// own folder (a relative path was taken from the working directory: a same-named file there
+/// gave another vehicle), and loaded once to check it: an unknown or broken profile is an
+/// error of the vehicle file, with its line.
+fn resolve_wheel_profiles(
+    model: &mut VehicleModel,
+    path: &Path,
+    file: &str,
+) -> Result<(), VehicleError> {
+    let folder = path.parent().unwrap_or(Path::new(""));
+    for ws in &mut model.wheelsets {
+        if crate::profile::WheelProfile::is_built_in(&ws.wheel_profile) {
+            continue;
+        }
+        let given = Path::new(&ws.wheel_profile);
+        let resolved = if given.is_absolute() {
+            given.to_path_buf()
+        } else {
+            folder.join(given)
+        };
+        let shown = resolved.display().to_string();
+        if let Err(e) = crate::profile::WheelProfile::load(&shown) {
+            return Err(VehicleError::Invalid {
+                file: file.to_string(),
+                line: ws.line,
+                element: "rail:wheelset".into(),
+                context: format!(" of link \"{}\"", model.bodies[ws.body].name),
+                value: ws.wheel_profile.clone(),
+                problem: format!(
+                    "wheel_profile is neither a built-in profile (S1002, CONE1:20, CONE1:40) \
+                     nor a readable profile file (looked for {shown}, beside the URDF): {e}"
+                ),
+            });
+        }
+        ws.wheel_profile = shown;
+    }
+    Ok(())
 }
 
 /// Reads a vehicle from URDF text; `file` names it in error messages.
