@@ -53,6 +53,88 @@ pub const MIN_DT_S: f64 = 1e-6;
 /// Most time steps one run may take (about 14 h at 50 µs a step).
 pub const MAX_STEPS: f64 = 1e9;
 
+/// Coulomb friction of wheel and rail: below this \[–\] (dry steel about 0.6; no measured
+/// wheel–rail value reaches 1; a climb at μ = 5 is not one).
+pub const MAX_FRICTION: f64 = 2.0;
+
+/// The heaviest vertical load on one wheel \[N\]: 1 MN (a 40 t axle carries 196 kN a wheel;
+/// impact peaks stay within a few times that).
+pub const MAX_WHEEL_LOAD_N: f64 = 1.0e6;
+
+/// Wheel radii \[m\]: 0.05 … 1.5 (scaled rig models to the largest locomotive wheels,
+/// 1.25 m; a radius of 1 µm is a unit error).
+pub const WHEEL_RADIUS_M: (f64, f64) = (0.05, 1.5);
+
+/// Young's modulus of wheel and rail \[Pa\]: 1 GPa … 1 TPa (polymers of scaled rigs to
+/// hard metals; steel is 210 GPa).
+pub const YOUNGS_MODULUS_PA: (f64, f64) = (1.0e9, 1.0e12);
+
+/// A steel's yield stress in tension or shear \[Pa\]: 10 MPa … 10 GPa (rail steels are
+/// 480–1 200 MPa).
+pub const YIELD_STRESS_PA: (f64, f64) = (1.0e7, 1.0e10);
+
+/// The smallest rail inclination n of 1 : n (0 excepted: the profile as given): 1 : 5 is
+/// 11°, more than any rail is laid at; below it the value is read as a slope given instead of
+/// n (`0.025` for 1 : 40 would lay the rail at 88.6°).
+pub const MIN_RAIL_INCLINATION_N: f64 = 5.0;
+
+/// Checks that `value` lies in `[lo, hi]` (finite); the error names `what` (an option or a
+/// key), the value and the range with its `unit`.
+pub fn check_range(what: &str, value: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), String> {
+    if value.is_finite() && value >= lo && value <= hi {
+        return Ok(());
+    }
+    let (lo, hi) = (show(lo), show(hi));
+    Err(format!(
+        "invalid {what} {}: give {lo} … {hi}{}",
+        show(value),
+        unit_suffix(unit)
+    ))
+}
+
+/// Checks that `value` is positive and at most `hi` (finite); the error as [`check_range`]'s.
+pub fn check_positive(what: &str, value: f64, hi: f64, unit: &str) -> Result<(), String> {
+    if value.is_finite() && value > 0.0 && value <= hi {
+        return Ok(());
+    }
+    Err(format!(
+        "invalid {what} {}: give more than 0 and at most {}{}",
+        show(value),
+        show(hi),
+        unit_suffix(unit)
+    ))
+}
+
+/// " unit", or nothing for a dimensionless value.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+/// Checks a rail inclination n of 1 : n: 0 (as given) or at least [`MIN_RAIL_INCLINATION_N`].
+pub fn check_rail_inclination(what: &str, n: f64) -> Result<(), String> {
+    if n == 0.0 || (n.is_finite() && n >= MIN_RAIL_INCLINATION_N) {
+        return Ok(());
+    }
+    let hint = if n > 0.0 && n < MIN_RAIL_INCLINATION_N {
+        format!(
+            " (a slope? 1 : 40 is given as 40; {} would be 1 : {})",
+            show(n),
+            show(1.0 / n)
+        )
+    } else {
+        String::new()
+    };
+    Err(format!(
+        "invalid {what} {}: give the n of 1 : n, at least {}, or 0 for the profile as given{hint}",
+        show(n),
+        show(MIN_RAIL_INCLINATION_N)
+    ))
+}
+
 /// The memory the sizes derived from inputs may need together \[bytes\]: 4 GiB.
 pub const MEMORY_BUDGET_BYTES: f64 = 4.0 * (1u64 << 30) as f64;
 
@@ -109,9 +191,10 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
 }
 
 /// A number for a message: its shortest round-trip form, in exponent notation when very small
-/// or large (`1e-12`, not `0.000000000001`; `1e300`, not 301 digits).
+/// or large (`1e-12`, not `0.000000000001`; `1e300`, not 301 digits; `1.5e6` from a million
+/// on).
 pub fn show(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
         format!("{v:e}")
     } else {
         v.to_string()
@@ -128,6 +211,22 @@ mod tests {
         let e = check_budget("the rail window", 6.4e11, "window_m too large").unwrap_err();
         assert!(e.contains("640.000 GB") && e.contains("window_m"), "{e}");
         assert!(check_budget("x", f64::NAN, "").is_err());
+    }
+
+    #[test]
+    fn ranges_and_inclinations_name_the_value() {
+        assert!(check_range("--load", 6e4, (0.0, MAX_WHEEL_LOAD_N), "N").is_ok());
+        let e = check_positive("--load", 1e12, MAX_WHEEL_LOAD_N, "N").unwrap_err();
+        assert_eq!(e, "invalid --load 1e12: give more than 0 and at most 1e6 N");
+        assert!(check_positive("--load", 0.0, MAX_WHEEL_LOAD_N, "N").is_err());
+        let e = check_range("--friction", 5.0, (0.0, MAX_FRICTION), "").unwrap_err();
+        assert_eq!(e, "invalid --friction 5: give 0 … 2");
+        assert!(check_range("x", f64::NAN, (0.0, 1.0), "").is_err());
+        assert!(check_rail_inclination("rail_inclination", 40.0).is_ok());
+        assert!(check_rail_inclination("rail_inclination", 0.0).is_ok());
+        let e = check_rail_inclination("rail_inclination", 0.025).unwrap_err();
+        assert!(e.contains("0.025") && e.contains("1 : 40"), "{e}");
+        assert!(check_rail_inclination("rail_inclination", -3.0).is_err());
     }
 
     #[test]

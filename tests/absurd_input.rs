@@ -5,7 +5,119 @@
 
 mod common;
 
-use common::hostile::scratch;
+use common::hostile::{rejects, scenario_with, scratch, track_with};
+
+#[test]
+fn the_command_line_refuses_values_no_wheel_or_rail_can_have() {
+    // "climbed" at Y/Q −0.217
+    rejects(
+        &[
+            "climb",
+            "--load",
+            "6e4",
+            "--yaw",
+            "0.005",
+            "--friction",
+            "5",
+        ],
+        &["--friction 5", "0 … 2"],
+    );
+    // a patch of 464 mm at 97 GPa
+    rejects(
+        &["contact", "--load", "1e12"],
+        &["--load 1e12", "at most 1e6 N"],
+    );
+    // a 1 µm wheel with a 13.9 mm patch
+    rejects(
+        &["contact", "--load", "6e4", "--radius", "1e-6"],
+        &["--radius 1e-6", "0.05 … 1.5 m"],
+    );
+    // no patch found, exit 0
+    rejects(
+        &["contact", "--load", "6e4", "--youngs", "1e300"],
+        &["--youngs 1e300", "Pa"],
+    );
+    // blamed on the load ("invalid load [N]: 0")
+    let err = rejects(
+        &[
+            "pressure",
+            "--load",
+            "6e4",
+            "--subsurface",
+            "--yield-stress",
+            "1e-300",
+        ],
+        &["--yield-stress", "1e-300", "Pa"],
+    );
+    assert!(!err.contains("load"), "{err}");
+    // a slope for n: the rails at 88.6°
+    rejects(
+        &["contact", "--load", "6e4", "--rail-inclination", "0.025"],
+        &["--rail-inclination 0.025", "1 : 40"],
+    );
+}
+
+#[test]
+fn conicity_without_any_contact_is_an_error_not_an_empty_table() {
+    rejects(
+        &["conicity", "--gauge", "1.6"],
+        &["no contact", "gauge 1.6 m", "flange-back distance 1.36 m"],
+    );
+}
+
+#[test]
+fn a_track_file_with_a_slope_for_its_inclination_names_the_line() {
+    let d = scratch("slope");
+    let (track, line) = track_with(&d, "rail_inclination = 40", "rail_inclination = 0.025");
+    let err = rejects(
+        &["track", "--track", &track, "--load", "1e5"],
+        &["rail_inclination", "0.025", "1 : 40"],
+    );
+    assert!(err.contains(&format!("track.toml:{line}")), "{err}");
+}
+
+#[test]
+fn a_scenario_off_its_track_or_recording_nothing_is_rejected() {
+    let d = scratch("absurd-scenario");
+    let out = d.join("out").display().to_string();
+    // on no track at all, exit 0
+    let (sc, line) = scenario_with(&d, "start_m = 50.0", "start_m = -1e6");
+    let err = rejects(
+        &["simulate", &sc, "--out", &out],
+        &["start_m", "-1e6", "before the track"],
+    );
+    assert!(err.contains(&format!("scenario.toml:{line}")), "{err}");
+    // past the 5 km track's end
+    let (sc, _) = scenario_with(&d, "distance_m = 300.0", "distance_m = 6000.0");
+    rejects(
+        &["simulate", &sc, "--out", &out],
+        &["beyond the track", "5000"],
+    );
+    // every statistic 0 N
+    let (sc, line) = scenario_with(
+        &d,
+        "sample_interval_s = 2e-3",
+        "sample_interval_s = 2e-3\nrecord_from_m = 400.0",
+    );
+    let err = rejects(
+        &["simulate", &sc, "--out", &out],
+        &["record_from_m", "shorter than the run"],
+    );
+    assert!(
+        err.contains(&format!("scenario.toml:{}", line + 1)),
+        "{err}"
+    );
+    // wear inf/null, and negative wear
+    for (key, value) in [("hardness_pa", "0"), ("archard_k", "-0.0001")] {
+        let (sc, _) = scenario_with(
+            &d,
+            "[output]",
+            &format!("[wear]\n{key} = {value}\n\n[output]"),
+        );
+        rejects(&["simulate", &sc, "--out", &out], &[key, value]);
+    }
+    assert!(!std::path::Path::new(&out).join("summary.json").exists());
+}
 
 #[test]
 fn a_wheel_profile_file_is_taken_from_the_urdf_folder_and_checked_when_read() {
@@ -38,4 +150,39 @@ fn a_wheel_profile_file_is_taken_from_the_urdf_folder_and_checked_when_read() {
         err.contains("coach.urdf:184") && err.contains("gone.csv") && err.contains("wheelset_1"),
         "{err}"
     );
+}
+
+#[test]
+fn statics_passes_a_lateral_load_to_the_rails_and_says_so() {
+    // a lateral and a longitudinal load on the carbody were dropped without a word: the held
+    // wheelsets put exactly them on the rails (the sum over the wheelsets), the vertical
+    // wheel loads still carry the weight
+    let urdf = common::repo("urdf/coach.urdf").display().to_string();
+    let (ok, out, err) =
+        common::run_cli(&["statics", &urdf, "--load", "carbody:3000,20000,0", "--json"]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let forces = json["rail_tangential_forces_n"].as_array().unwrap();
+    assert_eq!(forces.len(), 4);
+    let sum = |i: usize| -> f64 { forces.iter().map(|f| f[i].as_f64().unwrap()).sum() };
+    assert!((sum(0) - 3000.0).abs() < 1e-3 * 3000.0, "{}", sum(0));
+    assert!((sum(1) - 20000.0).abs() < 1e-3 * 20000.0, "{}", sum(1));
+    let weight = json["weight_n"].as_f64().unwrap();
+    let loads: f64 = json["wheel_loads_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|w| w.as_array().unwrap().iter().map(|q| q.as_f64().unwrap()))
+        .sum();
+    assert!((loads / weight - 1.0).abs() < 1e-6);
+    // the table says it too
+    let (ok, table, err) = common::run_cli(&["statics", &urdf, "--load", "carbody:0,20000,0"]);
+    assert!(ok, "{err}");
+    assert!(
+        table.contains("on the rails along / across the track"),
+        "{table}"
+    );
+    // without such a load the table is as it was
+    let (_, plain, _) = common::run_cli(&["statics", &urdf]);
+    assert!(!plain.contains("on the rails along"), "{plain}");
 }

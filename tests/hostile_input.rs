@@ -68,7 +68,7 @@ fn a_speed_beyond_the_physical_maximum_is_rejected() {
     let out = d.join("out").display().to_string();
     rejects(
         &["simulate", &f, "--out", &out],
-        &[&format!("{f}:{line}:"), "600 km/h", "1000000"],
+        &[&format!("{f}:{line}:"), "600 km/h", "1e6"],
     );
     // the command line's override too, named as such
     let (f, _) = scenario_with(&d, "speed_kmh = 100.0", "speed_kmh = 100.0");

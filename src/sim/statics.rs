@@ -32,6 +32,11 @@ pub struct StaticLoad {
 pub struct StaticEquilibrium {
     /// Vertical load of each wheel `[left, right]` per wheelset \[N\].
     pub wheel_loads_n: Vec<[f64; 2]>,
+    /// The force each wheelset puts on the rails in their plane, `[longitudinal, lateral]`
+    /// (track frame: x along, y to the left) \[N\]: what a load with a lateral or
+    /// longitudinal part puts on the wheelsets, which stand held on the rails (flange, friction
+    /// or a brake carry it in reality; a static model cannot say which).
+    pub rail_tangential_forces_n: Vec<[f64; 2]>,
     /// Each suspension element's reading, in the model's order.
     pub elements: Vec<SuspensionReading>,
     /// Each anti-roll bar's reading, in the model's order.
@@ -282,8 +287,20 @@ impl<'a> Solver<'a> {
                 [0.5 * (total + diff), 0.5 * (total - diff)]
             })
             .collect();
+        let rail_tangential_forces_n = self
+            .vehicle
+            .wheelsets
+            .iter()
+            .map(|ws| {
+                // the wheelset's own forces (its elements, weight and load): the rails hold
+                // it against them, so this is what it puts on the rails
+                let force = f[ws.body][0];
+                [force.x, force.y]
+            })
+            .collect();
         StaticEquilibrium {
             wheel_loads_n,
+            rail_tangential_forces_n,
             elements: self
                 .world_veh
                 .suspension()

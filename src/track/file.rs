@@ -216,11 +216,13 @@ impl TrackFile {
                 spec.gauge_m.to_string(),
             ));
         }
-        if !(spec.rail_inclination.is_finite() && spec.rail_inclination >= 0.0) {
+        if let Err(problem) =
+            crate::limits::check_rail_inclination("rail_inclination", spec.rail_inclination)
+        {
             return Err(src.invalid(
                 line_of(text, "rail_inclination", 0),
-                "rail inclination is the n of 1:n, ≥ 0",
-                spec.rail_inclination.to_string(),
+                &problem,
+                crate::limits::show(spec.rail_inclination),
             ));
         }
         let mut turnout_spec = spec.turnout.clone();

@@ -71,10 +71,13 @@ impl ContactArgs {
         patches: Patches,
     ) -> Result<(WheelsetOnRails, LoadedContact), Box<dyn std::error::Error>> {
         let a = self;
+        use crate::limits::{
+            check_positive, check_range, MAX_FRICTION, MAX_WHEEL_LOAD_N, YOUNGS_MODULUS_PA,
+        };
+        check_positive("--load", a.load, MAX_WHEEL_LOAD_N, "N")?;
+        check_range("--friction", a.friction, (0.0, MAX_FRICTION), "")?;
+        check_range("--youngs", a.youngs, YOUNGS_MODULUS_PA, "Pa")?;
         for (name, v, ok) in [
-            ("--load", a.load, a.load > 0.0),
-            ("--friction", a.friction, a.friction >= 0.0),
-            ("--youngs", a.youngs, a.youngs > 0.0),
             ("--poisson", a.poisson, (0.0..0.5).contains(&a.poisson)),
             ("--speed", a.speed, true),
             ("--shift", a.shift, a.shift.abs() < 0.05),
@@ -135,6 +138,7 @@ impl PairArgs {
         &self,
         material: ContactMaterial,
     ) -> Result<WheelsetOnRails, Box<dyn std::error::Error>> {
+        crate::limits::check_range("--radius", self.radius, crate::limits::WHEEL_RADIUS_M, "m")?;
         let wheel = WheelProfile::load(&self.wheel)?;
         let rail = self.rails.laid()?;
         let left = match self.blade_width {
@@ -177,12 +181,7 @@ impl RailArgs {
     /// The rail profile laid at its inclination; a bad inclination or gauge names its option.
     pub fn laid(&self) -> Result<RailProfile, Box<dyn std::error::Error>> {
         let inclination = self.rail_inclination;
-        if !(inclination.is_finite() && inclination >= 0.0) {
-            return Err(format!(
-                "invalid --rail-inclination {inclination}: give the n of 1:n, or 0"
-            )
-            .into());
-        }
+        crate::limits::check_rail_inclination("--rail-inclination", inclination)?;
         if !(self.gauge.is_finite() && self.gauge > 0.0) {
             return Err(format!("invalid --gauge {}", self.gauge).into());
         }

@@ -62,10 +62,11 @@ pub struct ClimbOutput {
 
 /// `rapier-rail climb`: the climb test as a table or JSON.
 pub fn climb(args: &ClimbArgs, format: Format) -> CliResult {
+    use crate::limits::{check_positive, check_range, MAX_FRICTION, MAX_WHEEL_LOAD_N};
+    check_positive("--load", args.load, MAX_WHEEL_LOAD_N, "N")?;
+    check_range("--friction", args.friction, (0.0, MAX_FRICTION), "")?;
     for (name, v, ok) in [
-        ("--load", args.load, args.load > 0.0),
         ("--yaw", args.yaw, args.yaw.abs() < 0.1),
-        ("--friction", args.friction, args.friction >= 0.0),
         ("--speed", args.speed, args.speed > 0.0),
         (
             "--max-force",

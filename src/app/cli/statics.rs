@@ -55,6 +55,10 @@ pub struct StaticsOutput {
     /// Vertical load of each wheel \[N\]: `[left, right]` per wheelset, in the vehicle file's
     /// order.
     pub wheel_loads_n: Vec<[f64; 2]>,
+    /// The force each wheelset puts on the rails in their plane, `[longitudinal, lateral]`
+    /// (x along the track, y to the left) \[N\]: the lateral or longitudinal part of the
+    /// loads, which the held wheelsets pass to the rails.
+    pub rail_tangential_forces_n: Vec<[f64; 2]>,
     /// Every suspension element, in the vehicle file's order.
     pub elements: Vec<ElementOutput>,
     /// Every body, in the vehicle file's order.
@@ -146,6 +150,7 @@ pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
         .collect();
     let out = StaticsOutput {
         wheel_loads_n: eq.wheel_loads_n,
+        rail_tangential_forces_n: eq.rail_tangential_forces_n,
         elements,
         bodies,
         weight_n: vehicle.total_mass_kg() * crate::STANDARD_GRAVITY_M_S2,
@@ -169,6 +174,18 @@ fn text(out: &StaticsOutput) -> String {
             w[0],
             w[1]
         ));
+    }
+    // a load with a lateral or longitudinal part: what the held wheelsets put on the rails
+    let tangential = &out.rail_tangential_forces_n;
+    if tangential
+        .iter()
+        .flatten()
+        .any(|f| f.abs() > 1e-6 * out.weight_n)
+    {
+        t.push_str("on the rails along / across the track [N] (held wheelsets):\n");
+        for (i, [x, y]) in tangential.iter().enumerate() {
+            t.push_str(&format!("  wheelset {}: {x:.0} / {y:.0}\n", i + 1));
+        }
     }
     t.push_str("elements: deflection [mm], force on the parent [N] (element axes)\n");
     for e in &out.elements {

@@ -59,6 +59,17 @@ pub fn track(
 pub fn conicity(pair: &PairArgs, roll: Roll, format: Format) -> CliResult {
     let ws = pair.build(ContactMaterial::default())?;
     let out = ConicityCurve::of(&ws, roll);
+    if out.conicity.is_empty() {
+        return Err(format!(
+            "conicity: the wheels find no contact on the rails at any lateral shift (gauge {} m, \
+             flange-back distance {} m, rails {} at 1 : {}): is the gauge the wheelset's?",
+            crate::limits::show(pair.rails.gauge),
+            crate::limits::show(pair.flange_back),
+            pair.rails.rail,
+            crate::limits::show(pair.rails.rail_inclination)
+        )
+        .into());
+    }
     if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&out)?);
     }

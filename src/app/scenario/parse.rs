@@ -171,6 +171,21 @@ fn check_spec(
             o.record_from_m.to_string(),
         ));
     }
+    let distance = match (s.distance_m, s.duration_s) {
+        (Some(d), _) => d,
+        (None, Some(t)) => t * s.speed_kmh / 3.6,
+        (None, None) => 300.0,
+    };
+    if o.record_from_m >= distance {
+        return Err(invalid(
+            "record_from_m",
+            &format!(
+                "record_from_m must be shorter than the run ({} m): nothing would be recorded",
+                crate::limits::show(distance)
+            ),
+            crate::limits::show(o.record_from_m),
+        ));
+    }
     if !s.start_m.is_finite() {
         return Err(invalid(
             "start_m",
@@ -216,7 +231,30 @@ fn check_spec(
             s.fastsim_points.to_string(),
         ));
     }
+    check_wear(&s.wear, invalid)?;
     check_output(s, invalid)
+}
+
+/// The `[wear]` table: Archard's k in [0, 1], the hardness 10 MPa … 100 GPa.
+fn check_wear(
+    w: &crate::app::output::WearModel,
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    if !(w.archard_k.is_finite() && (0.0..=1.0).contains(&w.archard_k)) {
+        return Err(invalid(
+            "archard_k",
+            "[wear] archard_k is Archard's dimensionless coefficient, 0 … 1 (1e-4 typical)",
+            crate::limits::show(w.archard_k),
+        ));
+    }
+    if let Err(e) = crate::limits::check_range("hardness_pa", w.hardness_pa, (1e7, 1e11), "Pa") {
+        return Err(invalid(
+            "hardness_pa",
+            &format!("[wear] {e} (rail steel about 3e9)"),
+            crate::limits::show(w.hardness_pa),
+        ));
+    }
+    Ok(())
 }
 
 /// The `[output]`, `[wear]` and `[rail_steel]` tables.

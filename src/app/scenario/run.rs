@@ -383,6 +383,7 @@ impl Scenario {
                     .without_colliders(),
             )
             .map_err(|e| self.sim_error(e))?;
+        self.check_on_track(&world, h)?;
         for l in &s.loads {
             let load = BodyLoad {
                 force_n: Vector::new(l.force_n[0], l.force_n[1], l.force_n[2]),
@@ -399,6 +400,34 @@ impl Scenario {
             world,
             vehicle: h,
             rails,
+        })
+    }
+
+    /// Every wheelset on the track at the start: `start_m` leaves the whole vehicle within
+    /// the track (behind its beginning the alignment is extrapolated: `start_m = -1e6` ran to
+    /// exit 0 on no track at all; the run's end is checked with the track's length).
+    fn check_on_track(&self, world: &RailWorld, h: VehicleHandle) -> Result<(), ScenarioError> {
+        let Some(v) = world.rail.vehicle(h) else {
+            return Ok(());
+        };
+        let rear = v
+            .contact_wheelsets()
+            .iter()
+            .map(|w| w.station_m())
+            .fold(f64::INFINITY, f64::min);
+        if rear >= 0.0 {
+            return Ok(());
+        }
+        Err(ScenarioError::Invalid {
+            file: self.file.display().to_string(),
+            line: self.key_lines.line(&["start_m"]),
+            problem: format!(
+                "the rear wheelset would start {} m before the track's beginning: start_m must \
+                 leave the whole vehicle on the track (0 … {} m)",
+                crate::limits::show(-rear),
+                crate::limits::show(world.rail.track().alignment.length_m())
+            ),
+            value: crate::limits::show(self.spec.start_m),
         })
     }
 

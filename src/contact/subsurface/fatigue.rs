@@ -72,8 +72,14 @@ impl Steel {
             ("yield_stress_pa", self.yield_stress_pa),
             ("shear_yield_pa", self.shear_yield_pa),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{what} = {v}: give a positive stress in Pa"));
+            let (lo, hi) = crate::limits::YIELD_STRESS_PA;
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(format!(
+                    "{what} = {}: give a stress of {} … {} Pa",
+                    crate::limits::show(v),
+                    crate::limits::show(lo),
+                    crate::limits::show(hi)
+                ));
             }
         }
         Ok(())
