@@ -1,28 +1,37 @@
 """rapier-rail from Python: the wheel-rail contact, the vehicle's modes and whole simulations.
 
-Every function takes SI units, named in its parameters as on the command line, and returns
-what the command line's ``--json`` prints (the same field names, the same numbers to the bit)
-or NumPy arrays. Bad input raises ``ValueError`` with the command line's message (file:line);
-a simulation that fails (a ``SimError``: unstable, derailed) raises ``RuntimeError``.
+Every function takes SI units, named in its parameters, and returns what the command line's
+``--json`` prints (the same field names, the same numbers to the bit) or NumPy arrays; the
+defaults and the checks are the command line's own. Bad input raises :class:`InputError` (a
+``ValueError``) naming the parameter, or the file, line and key; a run that cannot finish
+raises :class:`SimulationError` (a ``RuntimeError``), a derailment :class:`Derailed`, both with
+the results up to the stop in ``partial``.
 
 >>> import rapier_rail
 >>> c = rapier_rail.contact(68_670.0, shift_m=0.003)
 >>> c["wheels"][0]["patches"][0]["a_m"]  # doctest: +SKIP
 """
 
-from __future__ import annotations
 
-import json
-import os
-from typing import Any, Callable, Dict, List, Optional
+import json as _json_module
+import os as _os
+from typing import Any as _Any, Callable as _Callable, Dict as _Dict, List as _List
+from typing import Optional as _Optional
 
-import numpy as np
+import numpy as _np
 
 from . import _rapier_rail
 
 __version__: str = _rapier_rail.version()
 
-__all__ = ["contact", "pressure", "conicity", "modes", "simulate", "Simulation", "__version__"]
+InputError = _rapier_rail.InputError
+SimulationError = _rapier_rail.SimulationError
+Derailed = _rapier_rail.Derailed
+
+__all__ = [
+    "contact", "pressure", "conicity", "modes", "simulate", "Simulation",
+    "InputError", "SimulationError", "Derailed", "__version__",
+]
 
 
 def _num(x: float) -> str:
@@ -37,7 +46,7 @@ def _pair_args(
     gauge_m: float,
     flange_back_m: float,
     radius_m: float,
-) -> List[str]:
+) -> _List[str]:
     return [
         "--wheel", str(wheel), "--rail", str(rail),
         "--rail-inclination", _num(rail_inclination), "--gauge", _num(gauge_m),
@@ -49,7 +58,7 @@ def _contact_args(
     load_n: float, shift_m: float, yaw_rad: float, wheel: str, rail: str,
     rail_inclination: float, gauge_m: float, flange_back_m: float, radius_m: float,
     youngs_pa: float, poisson: float, friction: float, speed_m_s: float, zones: bool,
-) -> List[str]:
+) -> _List[str]:
     args = _pair_args(wheel, rail, rail_inclination, gauge_m, flange_back_m, radius_m) + [
         "--load", _num(load_n), "--shift", _num(shift_m), "--yaw", _num(yaw_rad),
         "--youngs", _num(youngs_pa), "--poisson", _num(poisson),
@@ -60,23 +69,44 @@ def _contact_args(
     return args
 
 
-def _json(argv: List[str]) -> Any:
-    return json.loads(_rapier_rail.cli_output(argv))
+def _json(argv: _List[str]) -> _Any:
+    return _json_module.loads(_rapier_rail.cli_output(argv))
+
+
+def _lists(obj: _Any) -> _Any:
+    """The library's result with its fixed-size arrays (tuples) as lists, as in its JSON."""
+    if isinstance(obj, dict):
+        return {k: _lists(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_lists(v) for v in obj]
+    return obj
+
+
+def _given(**kwargs: _Any) -> _Dict[str, _Any]:
+    """The keyword arguments the caller gave (the rest take the command line's defaults)."""
+    return {k: v for k, v in kwargs.items() if v is not None}
 
 
 def contact(
-    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
-    rail: str = "60E1", rail_inclination: float = 40, gauge_m: float = 1.435,
-    flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
-    poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
-) -> Dict[str, Any]:
+    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *,
+    wheel: _Optional[str] = None, rail: _Optional[str] = None,
+    rail_inclination: _Optional[float] = None, gauge_m: _Optional[float] = None,
+    flange_back_m: _Optional[float] = None, radius_m: _Optional[float] = None,
+    youngs_pa: _Optional[float] = None, poisson: _Optional[float] = None,
+    friction: _Optional[float] = None, speed_m_s: _Optional[float] = None, zones: bool = False,
+) -> _Dict[str, _Any]:
     """One wheelset on two rails under ``load_n`` [N] per wheel: every patch's contact point,
     ellipse (``a_m``, ``b_m``), peak pressure, creepages and creep forces — the dict of
-    ``rapier-rail contact --json``. ``shift_m`` is the lateral shift (positive left), ``yaw_rad``
-    the yaw angle; profiles are built-in names (S1002, 60E1, UIC60, CONE1:20, …) or files."""
-    return _json(["contact"] + _contact_args(
-        load_n, shift_m, yaw_rad, wheel, rail, rail_inclination, gauge_m, flange_back_m,
-        radius_m, youngs_pa, poisson, friction, speed_m_s, zones) + ["--json"])
+    ``rapier-rail contact --json``, from the library's result. ``shift_m`` is the lateral shift
+    (positive left), ``yaw_rad`` the yaw angle; profiles are built-in names (S1002, 60E1, UIC60,
+    CONE1:20, …) or files. What is not given takes the command line's default (S1002 on 60E1
+    at 1:40, gauge 1.435 m, flange-back 1.360 m, radius 0.46 m, E = 2.1e11 Pa, ν = 0.28,
+    μ = 0.3, 30 m/s)."""
+    return _lists(_rapier_rail.contact(
+        float(load_n), float(shift_m), float(yaw_rad), zones=bool(zones), **_given(
+            wheel=wheel, rail=rail, rail_inclination=rail_inclination, gauge_m=gauge_m,
+            flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
+            poisson=poisson, friction=friction, speed_m_s=speed_m_s)))
 
 
 def pressure(
@@ -85,7 +115,7 @@ def pressure(
     flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
     poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
     grid_m: float = 2e-4,
-) -> Dict[str, Any]:
+) -> _Dict[str, _Any]:
     """The pressure of every patch on elastic half-spaces (boundary elements of ``grid_m``
     [m]): the dict of ``rapier-rail pressure --json``, each patch with, in addition,
     ``pressure_pa`` (a 2-D array, ``[ix, iy]``), ``x_m`` (rolling) and ``y_m`` (lateral) its
@@ -102,23 +132,28 @@ def pressure(
 
 
 def conicity(
-    *, wheel: str = "S1002", rail: str = "60E1", rail_inclination: float = 40,
-    gauge_m: float = 1.435, flange_back_m: float = 1.360, radius_m: float = 0.46,
-) -> Dict[str, np.ndarray]:
+    *, wheel: _Optional[str] = None, rail: _Optional[str] = None,
+    rail_inclination: _Optional[float] = None, gauge_m: _Optional[float] = None,
+    flange_back_m: _Optional[float] = None, radius_m: _Optional[float] = None,
+    roll: bool = True,
+) -> _Dict[str, _np.ndarray]:
     """Equivalent conicity against amplitude (EN 15302): ``amplitude_m`` [m] and
-    ``conicity`` as NumPy arrays (and the rest of ``rapier-rail conicity --json``)."""
-    out = _json(["conicity"] + _pair_args(
-        wheel, rail, rail_inclination, gauge_m, flange_back_m, radius_m) + ["--json"])
+    ``conicity`` as NumPy arrays (and the rest of ``rapier-rail conicity --json``);
+    ``roll=False`` leaves the wheelset's roll out of the rolling-radius difference. What is
+    not given takes the command line's default (as :func:`contact`)."""
+    out = _rapier_rail.conicity(roll=bool(roll), **_given(
+        wheel=wheel, rail=rail, rail_inclination=rail_inclination, gauge_m=gauge_m,
+        flange_back_m=flange_back_m, radius_m=radius_m))
     for k in ("amplitude_m", "conicity"):
-        out[k] = np.asarray(out[k], dtype=float)
+        out[k] = _np.asarray(out[k], dtype=float)
     return out
 
 
-def modes(urdf_path: "os.PathLike[str] | str", vertical: bool = False) -> List[Dict[str, Any]]:
+def modes(urdf_path: "_os.PathLike[str] | str", vertical: bool = False) -> _List[_Dict[str, _Any]]:
     """The natural modes of a vehicle's linear model: a list of dicts (``frequency_hz``,
     ``damping_ratio``, ``label``, …), as ``rapier-rail modes --json``; ``vertical`` keeps the
     vertical coordinates only (bounce, pitch)."""
-    argv = ["modes", os.fspath(urdf_path), "--json"]
+    argv = ["modes", _os.fspath(urdf_path), "--json"]
     if vertical:
         argv.append("--vertical")
     return _json(argv)["modes"]
@@ -130,7 +165,7 @@ class Simulation:
     patch), ``n_patches`` as an int64 array, the names, sides and patch rails as lists of
     str."""
 
-    def __init__(self, summary: Dict[str, Any], wheels: Dict[str, Any]):
+    def __init__(self, summary: _Dict[str, _Any], wheels: _Dict[str, _Any]):
         self.summary = summary
         self.wheels = wheels
 
@@ -146,19 +181,31 @@ class Simulation:
 
 
 def simulate(
-    scenario_path: "os.PathLike[str] | str",
-    speed_kmh: Optional[float] = None,
-    out_dir: "os.PathLike[str] | str | None" = None,
-    progress: Optional[Callable[[float, float], None]] = None,
+    scenario_path: "_os.PathLike[str] | str",
+    speed_kmh: _Optional[float] = None,
+    out_dir: "_os.PathLike[str] | str | None" = None,
+    progress: _Optional[_Callable[[float, float], None]] = None,
 ) -> Simulation:
     """Runs a scenario file (``speed_kmh`` overrides its speed). The GIL is released while it
     runs, so threads (``concurrent.futures``) run cases in parallel. ``progress(distance_m,
     realtime_factor)`` is called every few hundred steps. Results are written to ``out_dir``
-    only if given (wheels.csv, summary.json, plots)."""
-    summary, columns = _rapier_rail.simulate(
-        os.fspath(scenario_path),
+    only if given (wheels.csv, summary.json, plots).
+
+    A run that derails raises :class:`Derailed`, one that goes unstable
+    :class:`SimulationError`; either carries the results up to the stop as ``partial`` (a
+    :class:`Simulation`), a derailment also its fields as ``derailment`` (a dict: the wheel,
+    the time, the station, the wheel lift, the largest Y/Q)."""
+    summary, columns, stopped = _rapier_rail.simulate(
+        _os.fspath(scenario_path),
         None if speed_kmh is None else float(speed_kmh),
-        None if out_dir is None else os.fspath(out_dir),
+        None if out_dir is None else _os.fspath(out_dir),
         progress,
     )
-    return Simulation(json.loads(summary), dict(columns))
+    run = Simulation(_json_module.loads(summary), dict(columns))
+    if stopped is None:
+        return run
+    derailment = run.summary.get("derailed")
+    error = Derailed(stopped) if derailment else SimulationError(stopped)
+    error.partial = run
+    error.derailment = derailment
+    raise error

@@ -4,12 +4,23 @@ from typing import Any, Callable, Dict, List, Optional
 import numpy as np
 
 __version__: str
+__all__: List[str]
+
+class InputError(ValueError): ...
+
+class SimulationError(RuntimeError):
+    partial: Simulation
+    derailment: Optional[Dict[str, Any]]
+
+class Derailed(SimulationError): ...
 
 def contact(
-    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
-    rail: str = "60E1", rail_inclination: float = 40, gauge_m: float = 1.435,
-    flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
-    poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
+    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *,
+    wheel: Optional[str] = None, rail: Optional[str] = None,
+    rail_inclination: Optional[float] = None, gauge_m: Optional[float] = None,
+    flange_back_m: Optional[float] = None, radius_m: Optional[float] = None,
+    youngs_pa: Optional[float] = None, poisson: Optional[float] = None,
+    friction: Optional[float] = None, speed_m_s: Optional[float] = None, zones: bool = False,
 ) -> Dict[str, Any]: ...
 def pressure(
     load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
@@ -19,8 +30,10 @@ def pressure(
     grid_m: float = 2e-4,
 ) -> Dict[str, Any]: ...
 def conicity(
-    *, wheel: str = "S1002", rail: str = "60E1", rail_inclination: float = 40,
-    gauge_m: float = 1.435, flange_back_m: float = 1.360, radius_m: float = 0.46,
+    *, wheel: Optional[str] = None, rail: Optional[str] = None,
+    rail_inclination: Optional[float] = None, gauge_m: Optional[float] = None,
+    flange_back_m: Optional[float] = None, radius_m: Optional[float] = None,
+    roll: bool = True,
 ) -> Dict[str, np.ndarray]: ...
 def modes(urdf_path: os.PathLike[str] | str, vertical: bool = False) -> List[Dict[str, Any]]: ...
 

@@ -1,6 +1,8 @@
-//! The Python module `rapier_rail._rapier_rail`: the command line's JSON results, the
-//! half-space pressure grids and whole simulations, for the pure-Python API in
-//! `rapier_rail/__init__.py` (which builds the arguments and the result objects).
+//! The Python module `rapier_rail._rapier_rail`: the library's results as Python objects
+//! (`contact`, `conicity` from the library's own argument structs: the command line's
+//! defaults and checks, no argv), the command line's JSON results for the commands not yet
+//! bound so, the half-space pressure grids and whole simulations, for the pure-Python API in
+//! `rapier_rail/__init__.py`.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -11,7 +13,173 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
-use rapier_rail::app::cli::{output_of, pressure_grids_of};
+use rapier_rail::app::cli::{
+    conicity_output, contact_output, output_of, pressure_grids_of, Cli, Command, ContactArgs,
+    PairArgs,
+};
+use rapier_rail::contact::quasi_static::Roll;
+use rapier_rail::sim::SimError;
+
+pyo3::create_exception!(
+    _rapier_rail,
+    InputError,
+    PyValueError,
+    "Bad input: a value out of its range, a file that does not read (the message names the \
+     parameter or the file, line and key)."
+);
+pyo3::create_exception!(
+    _rapier_rail,
+    SimulationError,
+    PyRuntimeError,
+    "A run that could not finish (unstable, stopped); `partial` holds what it recorded."
+);
+pyo3::create_exception!(
+    _rapier_rail,
+    Derailed,
+    SimulationError,
+    "A run that derailed; `partial` holds the results up to the derailment, `derailment` its \
+     fields."
+);
+
+/// The command line's option names in a message, as the Python parameters are named.
+fn python_names(message: &str) -> String {
+    const NAMES: [(&str, &str); 14] = [
+        ("--load", "load_n"),
+        ("--shift", "shift_m"),
+        ("--yaw", "yaw_rad"),
+        ("--speed", "speed_m_s"),
+        ("--friction", "friction"),
+        ("--youngs", "youngs_pa"),
+        ("--poisson", "poisson"),
+        ("--radius", "radius_m"),
+        ("--gauge", "gauge_m"),
+        ("--flange-back", "flange_back_m"),
+        ("--rail-inclination", "rail_inclination"),
+        ("--wheel", "wheel"),
+        ("--rail", "rail"),
+        ("--blade-width", "blade_width_m"),
+    ];
+    // longest first: `--rail-inclination` before `--rail`
+    let mut sorted = NAMES;
+    sorted.sort_by_key(|(cli, _)| std::cmp::Reverse(cli.len()));
+    sorted
+        .iter()
+        .fold(message.to_string(), |m, (cli, py)| m.replace(cli, py))
+}
+
+/// The command line's defaults of `contact` (one source: its option definitions).
+fn contact_defaults() -> PyResult<ContactArgs> {
+    let argv = ["rapier-rail", "contact", "--load", "1"];
+    match Cli::try_parse_args(argv).map(|c| c.command) {
+        Ok(Some(Command::Contact { args, .. })) => Ok(args),
+        _ => Err(PyRuntimeError::new_err(
+            "the contact defaults did not parse",
+        )),
+    }
+}
+
+/// The wheelset and rails from the Python parameters (`None`: the command line's default).
+#[allow(clippy::too_many_arguments)]
+fn pair_of(
+    mut pair: PairArgs,
+    wheel: Option<String>,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    flange_back_m: Option<f64>,
+    radius_m: Option<f64>,
+) -> PairArgs {
+    pair.wheel = wheel.unwrap_or(pair.wheel);
+    pair.rails.rail = rail.unwrap_or(pair.rails.rail);
+    pair.rails.rail_inclination = rail_inclination.unwrap_or(pair.rails.rail_inclination);
+    pair.rails.gauge = gauge_m.unwrap_or(pair.rails.gauge);
+    pair.flange_back = flange_back_m.unwrap_or(pair.flange_back);
+    pair.radius = radius_m.unwrap_or(pair.radius);
+    pair
+}
+
+/// One wheelset on two rails under `load_n` per wheel: the dict of `contact --json`, from
+/// the library's result (the GIL released while it solves).
+#[pyfunction]
+#[pyo3(signature = (load_n, shift_m=0.0, yaw_rad=0.0, *, wheel=None, rail=None,
+    rail_inclination=None, gauge_m=None, flange_back_m=None, radius_m=None, youngs_pa=None,
+    poisson=None, friction=None, speed_m_s=None, zones=false))]
+#[allow(clippy::too_many_arguments)]
+fn contact(
+    py: Python<'_>,
+    load_n: f64,
+    shift_m: f64,
+    yaw_rad: f64,
+    wheel: Option<String>,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    flange_back_m: Option<f64>,
+    radius_m: Option<f64>,
+    youngs_pa: Option<f64>,
+    poisson: Option<f64>,
+    friction: Option<f64>,
+    speed_m_s: Option<f64>,
+    zones: bool,
+) -> PyResult<PyObject> {
+    let d = contact_defaults()?;
+    let args = ContactArgs {
+        pair: pair_of(
+            d.pair,
+            wheel,
+            rail,
+            rail_inclination,
+            gauge_m,
+            flange_back_m,
+            radius_m,
+        ),
+        load: load_n,
+        shift: shift_m,
+        yaw: yaw_rad,
+        speed: speed_m_s.unwrap_or(d.speed),
+        friction: friction.unwrap_or(d.friction),
+        youngs: youngs_pa.unwrap_or(d.youngs),
+        poisson: poisson.unwrap_or(d.poisson),
+        zones,
+        ..d
+    };
+    let out = py
+        .allow_threads(|| contact_output(&args).map_err(|e| python_names(&e.to_string())))
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
+/// Equivalent conicity against amplitude (EN 15302): the dict of `conicity --json`.
+#[pyfunction]
+#[pyo3(signature = (*, wheel=None, rail=None, rail_inclination=None, gauge_m=None,
+    flange_back_m=None, radius_m=None, roll=true))]
+#[allow(clippy::too_many_arguments)]
+fn conicity(
+    py: Python<'_>,
+    wheel: Option<String>,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    flange_back_m: Option<f64>,
+    radius_m: Option<f64>,
+    roll: bool,
+) -> PyResult<PyObject> {
+    let d = contact_defaults()?;
+    let pair = pair_of(
+        d.pair,
+        wheel,
+        rail,
+        rail_inclination,
+        gauge_m,
+        flange_back_m,
+        radius_m,
+    );
+    let roll = if roll { Roll::Included } else { Roll::LeftOut };
+    let out = py
+        .allow_threads(|| conicity_output(&pair, roll).map_err(|e| python_names(&e.to_string())))
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
 use rapier_rail::app::scenario::{Progress, Scenario, ScenarioError};
 
 /// What `rapier-rail ARGV…` prints (JSON with `--json`), computed without a process and
@@ -21,9 +189,15 @@ fn cli_output(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
     py.allow_threads(|| {
         let mut full = vec!["rapier-rail".to_string()];
         full.extend(argv);
-        output_of(full).map_err(|e| e.to_string())
+        output_of(full).map_err(|e| first_paragraph(&e.to_string()))
     })
-    .map_err(PyValueError::new_err)
+    .map_err(InputError::new_err)
+}
+
+/// A message without the command line's usage text (what follows its first blank line).
+fn first_paragraph(message: &str) -> String {
+    let m = message.trim_start_matches("error: ");
+    m.split("\n\n").next().unwrap_or(m).trim().to_string()
 }
 
 /// The pressure grids of `rapier-rail pressure ARGV…`: per wheel (left, right) a list of
@@ -34,9 +208,9 @@ fn pressure_grids(py: Python<'_>, argv: Vec<String>) -> PyResult<Py<PyList>> {
         .allow_threads(|| {
             let mut full = vec!["rapier-rail".to_string(), "pressure".to_string()];
             full.extend(argv);
-            pressure_grids_of(full).map_err(|e| e.to_string())
+            pressure_grids_of(full).map_err(|e| first_paragraph(&e.to_string()))
         })
-        .map_err(PyValueError::new_err)?;
+        .map_err(InputError::new_err)?;
     let wheels = PyList::empty(py);
     for wheel in grids {
         let patches = PyList::empty(py);
@@ -64,12 +238,12 @@ fn scratch_dir() -> PathBuf {
     ))
 }
 
-/// A scenario error as Python's: a simulation's (a `SimError`) as RuntimeError, the rest
-/// (bad input) as ValueError.
+/// A scenario error as Python's: bad input as [`InputError`]; a run that could not finish is
+/// returned with what it recorded (see [`simulate`]).
 fn py_error(e: ScenarioError) -> PyErr {
     match e {
-        ScenarioError::Sim { .. } => PyRuntimeError::new_err(e.to_string()),
-        _ => PyValueError::new_err(e.to_string()),
+        ScenarioError::Sim { .. } => SimulationError::new_err(e.to_string()),
+        _ => InputError::new_err(e.to_string()),
     }
 }
 
@@ -141,9 +315,14 @@ fn to_python(py: Python<'_>, cols: Vec<(String, Column)>) -> PyResult<Vec<(Strin
         .collect()
 }
 
+/// What a finished or stopped run returns: the summary.json text, the wheels.csv columns,
+/// and for a run that stopped (derailed or unstable) its message.
+type RunResult = (String, Vec<(String, PyObject)>, Option<String>);
+
 /// Runs a scenario file (the GIL released while it runs; `progress(distance_m,
 /// realtime_factor)` called every few hundred steps with the GIL taken back); returns the
-/// summary.json text and the wheels.csv columns. Results stay in `out_dir` if given.
+/// summary.json text, the wheels.csv columns and, when the run derailed or went unstable, its
+/// message (the results are then those up to it). Results stay in `out_dir` if given.
 #[pyfunction]
 #[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None))]
 fn simulate(
@@ -152,7 +331,7 @@ fn simulate(
     speed_kmh: Option<f64>,
     out_dir: Option<PathBuf>,
     progress: Option<PyObject>,
-) -> PyResult<(String, Vec<(String, PyObject)>)> {
+) -> PyResult<RunResult> {
     let mut sc = Scenario::from_file(&scenario_path).map_err(py_error)?;
     if let Some(v) = speed_kmh {
         sc = sc.with_speed_kmh(v).map_err(py_error)?;
@@ -172,12 +351,23 @@ fn simulate(
                 });
             }
         });
+        // a run that stopped wrote what it recorded up to the stop
+        let stopped = match ran {
+            Ok(_) => Ok(None),
+            Err(ScenarioError::Sim { scenario, source })
+                if matches!(*source, SimError::Derailed(_) | SimError::Unstable { .. }) =>
+            {
+                let e = ScenarioError::Sim { scenario, source };
+                Ok(Some(e.to_string()))
+            }
+            Err(e) => Err(e),
+        };
         let read = || -> Result<(String, Vec<(String, Column)>), String> {
             let summary = std::fs::read_to_string(dir.join("summary.json"))
                 .map_err(|e| format!("summary.json: {e}"))?;
             Ok((summary, read_columns(&dir.join("wheels.csv"))?))
         };
-        let out = ran.map(|_| read());
+        let out = stopped.map(|s| read().map(|(summary, cols)| (summary, cols, s)));
         if !keep {
             let _ = std::fs::remove_dir_all(&dir);
         }
@@ -186,8 +376,8 @@ fn simulate(
     if let Some(e) = failed.lock().ok().and_then(|mut f| f.take()) {
         return Err(e);
     }
-    let (summary, cols) = ran.map_err(py_error)?.map_err(PyRuntimeError::new_err)?;
-    Ok((summary, to_python(py, cols)?))
+    let (summary, cols, stopped) = ran.map_err(py_error)?.map_err(PyRuntimeError::new_err)?;
+    Ok((summary, to_python(py, cols)?, stopped))
 }
 
 /// The library's version.
@@ -200,6 +390,11 @@ fn version() -> &'static str {
 #[pymodule]
 fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cli_output, m)?)?;
+    m.add_function(wrap_pyfunction!(contact, m)?)?;
+    m.add_function(wrap_pyfunction!(conicity, m)?)?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    m.add("Derailed", m.py().get_type::<Derailed>())?;
     m.add_function(wrap_pyfunction!(pressure_grids, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;

@@ -210,3 +210,56 @@ def test_every_numeric_column_has_a_numeric_dtype_and_equals_read_csv(tmp_path):
     assert partly_empty > 0
     assert df["p2_normal_force_n"].max() == ref["p2_normal_force_n"].max()
     assert np.isfinite(df["p2_normal_force_n"].mean())
+
+
+def test_public_names_are_the_api():
+    public = {n for n in dir(rr) if not n.startswith("_")}
+    assert public == set(rr.__all__) - {"__version__"}, public ^ set(rr.__all__)
+    for name in rr.__all__:
+        assert getattr(rr, name) is not None
+
+
+def test_input_errors_name_the_python_parameter_without_usage_text():
+    with pytest.raises(rr.InputError) as e:
+        rr.contact(-5.0)
+    message = str(e.value)
+    assert "load_n -5" in message and "Usage" not in message and "--load" not in message
+    assert isinstance(e.value, ValueError)
+    with pytest.raises(rr.InputError) as e:
+        rr.contact(6e4, radius_m=1e-6)
+    assert "radius_m" in str(e.value)
+    with pytest.raises(rr.InputError) as e:
+        rr.conicity(gauge_m=1.6)
+    assert "no contact" in str(e.value)
+
+
+@needs_bin
+def test_contact_defaults_are_the_command_lines():
+    # nothing given on either side: the same defaults, the same numbers
+    assert rr.contact(50_000.0) == cli("contact", "--load", "50000", "--json")
+    assert rr.contact(50_000.0, friction=0.2, zones=True) == cli(
+        "contact", "--load", "50000", "--friction", "0.2", "--zones", "--json")
+
+
+def test_a_derailment_raises_derailed_with_the_results_up_to_it():
+    f = REPO / "tracks" / "scenarios" / "flange_climb.toml"
+    with pytest.raises(rr.Derailed) as e:
+        rr.simulate(f)
+    err = e.value
+    assert isinstance(err, rr.SimulationError) and isinstance(err, RuntimeError)
+    assert "derailment" in str(err)
+    d = err.derailment
+    assert d["wheelset"] == "wheelset_1" and 1.0 < d["time_s"] < 4.0
+    run = err.partial
+    t = run.wheels["time_s"]
+    assert t.dtype == np.float64 and len(t) > 100
+    # recorded up to the derailment, not beyond
+    assert t.max() <= d["time_s"] + 1e-9
+    assert run.summary["simulated_s"] == pytest.approx(d["time_s"], abs=0.01)
+
+
+def test_python_m_rapier_rail_version():
+    import sys
+    out = subprocess.run([sys.executable, "-m", "rapier_rail", "--version"],
+                         capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == f"rapier_rail {rr.__version__}"

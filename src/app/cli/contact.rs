@@ -72,6 +72,16 @@ pub struct ContactOutput {
 
 /// `rapier-rail contact`: the loaded contact of one wheelset, as a table or JSON.
 pub fn contact(args: &ContactArgs, format: Format) -> CliResult {
+    let out = contact_output(args)?;
+    if format == Format::Json {
+        return Ok(serde_json::to_string_pretty(&out)?);
+    }
+    Ok(contact_table(&out))
+}
+
+/// The loaded contact of one wheelset (what `contact --json` prints, and the Python
+/// binding's result), the values checked as on the command line.
+pub fn contact_output(args: &ContactArgs) -> Result<ContactOutput, Box<dyn std::error::Error>> {
     let (_, c) = args.solve(Patches::AsAsked)?;
     let wheels = Side::BOTH
         .iter()
@@ -103,14 +113,15 @@ pub fn contact(args: &ContactArgs, format: Format) -> CliResult {
                 .collect(),
         })
         .collect();
-    let out = ContactOutput {
+    Ok(ContactOutput {
         wheels,
         axle_height_m: c.z_m,
         roll_rad: c.roll_rad,
-    };
-    if format == Format::Json {
-        return Ok(serde_json::to_string_pretty(&out)?);
-    }
+    })
+}
+
+/// The table `contact` prints without `--json`.
+fn contact_table(out: &ContactOutput) -> String {
     let mut t = format!(
         "axle height {:.6} m, roll {:.3e} rad\n{:>6} {:>9} {:>9} {:>8} {:>10} {:>7} {:>7} {:>8}\n",
         out.axle_height_m,
@@ -139,7 +150,7 @@ pub fn contact(args: &ContactArgs, format: Format) -> CliResult {
             ));
         }
     }
-    Ok(t.trim_end().to_string())
+    t.trim_end().to_string()
 }
 
 /// `rapier-rail profile NAME --out FILE`: a built-in profile as a plain y–z file.

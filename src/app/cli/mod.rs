@@ -59,11 +59,12 @@ mod vehicle;
 
 pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
 pub use climb::{ClimbArgs, ClimbOutput};
-pub use contact::{ContactOutput, PatchOutput, WheelOutput};
+pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput};
 pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
 pub use statics::{BodyOutput, ElementOutput, StaticsOutput};
 pub use step_study::StepStudyRequest;
+pub use track::conicity_output;
 pub use vehicle::{Coordinates, ModesOutput};
 
 use std::path::PathBuf;

@@ -57,6 +57,23 @@ pub fn track(
 
 /// `rapier-rail conicity`: equivalent conicity against amplitude.
 pub fn conicity(pair: &PairArgs, roll: Roll, format: Format) -> CliResult {
+    let out = conicity_output(pair, roll)?;
+    if format == Format::Json {
+        return Ok(serde_json::to_string_pretty(&out)?);
+    }
+    let mut t = format!("{:>8} {:>8}\n", "ŷ [mm]", "tan γe");
+    for (a, c) in out.amplitude_m.iter().zip(&out.conicity) {
+        t.push_str(&format!("{:>8.1} {:>8.4}\n", a * 1e3, c));
+    }
+    Ok(t.trim_end().to_string())
+}
+
+/// The equivalent conicity curve of `pair` (what `conicity --json` prints, and the Python
+/// binding's result); no contact at any shift is an error.
+pub fn conicity_output(
+    pair: &PairArgs,
+    roll: Roll,
+) -> Result<ConicityCurve, Box<dyn std::error::Error>> {
     let ws = pair.build(ContactMaterial::default())?;
     let out = ConicityCurve::of(&ws, roll);
     if out.conicity.is_empty() {
@@ -70,12 +87,5 @@ pub fn conicity(pair: &PairArgs, roll: Roll, format: Format) -> CliResult {
         )
         .into());
     }
-    if format == Format::Json {
-        return Ok(serde_json::to_string_pretty(&out)?);
-    }
-    let mut t = format!("{:>8} {:>8}\n", "ŷ [mm]", "tan γe");
-    for (a, c) in out.amplitude_m.iter().zip(&out.conicity) {
-        t.push_str(&format!("{:>8.1} {:>8.4}\n", a * 1e3, c));
-    }
-    Ok(t.trim_end().to_string())
+    Ok(out)
 }
