@@ -53,6 +53,15 @@ pub const MIN_DT_S: f64 = 1e-6;
 /// Most time steps one run may take (about 14 h at 50 µs a step).
 pub const MAX_STEPS: f64 = 1e9;
 
+/// The most coordinates of a vehicle's linear model (6 per body, and the rail inputs): its
+/// matrices are dense and its eigenvalue problems are solved in full, so time grows with the
+/// cube. 600 coordinates are 100 bodies (a rake of 14 coaches of 7 bodies); at the limit the
+/// modes at a speed take about 5 s and the critical-speed scan about 15 s on 2 cores, at 330
+/// bodies the modes at a speed took 4 minutes, and 3 000 wheelsets aborted on a failed
+/// allocation. The linear model also gives the static loads a run starts from, so one vehicle
+/// of a run is bounded by it too.
+pub const MAX_LINEAR_COORDINATES: usize = 600;
+
 /// Coulomb friction of wheel and rail: below this \[–\] (dry steel about 0.6; no measured
 /// wheel–rail value reaches 1; a climb at μ = 5 is not one).
 pub const MAX_FRICTION: f64 = 2.0;

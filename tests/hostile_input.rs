@@ -387,3 +387,59 @@ fn statics_refuses_loads_that_lift_a_wheel() {
         .flatten()
         .all(|q| q.as_f64().is_some_and(|q| q > 0.0)));
 }
+
+/// A URDF of one carbody on `n` wheelsets 2 m apart, each on two axle-box springs.
+fn long_vehicle(n: usize) -> String {
+    let mut t = String::from(
+        "<?xml version=\"1.0\"?>\n<robot name=\"long\" xmlns:rail=\"https://rapier-rail.org/urdf/1\">\n<link name=\"track\"/>\n",
+    );
+    let m = 11_000.0 * n as f64;
+    t += &format!("<link name=\"carbody\"><inertial><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"{m}\"/><inertia ixx=\"{m}\" ixy=\"0\" ixz=\"0\" iyy=\"{}\" iyz=\"0\" izz=\"{}\"/></inertial></link>\n", 1e5 * (n * n * n) as f64, 1e5 * (n * n * n) as f64);
+    t += "<joint name=\"carbody_free\" type=\"floating\"><parent link=\"track\"/><child link=\"carbody\"/><origin xyz=\"0 0 1.5\" rpy=\"0 0 0\"/></joint>\n";
+    for i in 0..n {
+        let x = -(n as f64) + 1.0 + 2.0 * i as f64;
+        t += &format!("<link name=\"ws{i}\"><inertial><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"1400\"/><inertia ixx=\"700\" ixy=\"0\" ixz=\"0\" iyy=\"100\" iyz=\"0\" izz=\"700\"/></inertial></link>\n");
+        t += &format!("<joint name=\"ws{i}_free\" type=\"floating\"><parent link=\"carbody\"/><child link=\"ws{i}\"/><origin xyz=\"{x} 0 -1.04\" rpy=\"0 0 0\"/></joint>\n");
+        t += &format!("<rail:wheelset link=\"ws{i}\" nominal_rolling_radius=\"0.46\" flange_back_distance=\"1.360\"/>\n");
+        for (s, y) in [("l", 1.0), ("r", -1.0)] {
+            t += &format!("<rail:suspension name=\"ab{i}{s}\" parent=\"carbody\" child=\"ws{i}\" xyz=\"{x} {y} -1.04\" kx=\"2e6\" ky=\"1e6\" kz=\"1.2e6\" cx=\"1e4\" cy=\"1e4\" cz=\"1.5e4\"/>\n");
+        }
+    }
+    t + "</robot>\n"
+}
+
+#[test]
+fn a_vehicle_beyond_the_linear_models_size_is_rejected_before_allocating() {
+    // 3 000 wheelsets aborted `modes` on a failed allocation (dense matrices of every
+    // coordinate, and every element's Jacobian over all of them); now the size is checked
+    // first, by modes, statics and a run alike
+    let d = scratch("long-vehicle");
+    let urdf = d.join("long.urdf");
+    std::fs::write(&urdf, long_vehicle(3000)).unwrap();
+    let u = urdf.display().to_string();
+    let needles = [
+        "3001 bodies",
+        "18006 coordinates",
+        "more than the 600",
+        "10.4 GB",
+    ];
+    rejects(&["modes", &u], &needles);
+    rejects(&["statics", &u], &needles);
+    let sc = d.join("long.toml");
+    let track = repo("tracks/straight.toml").display().to_string();
+    std::fs::write(
+        &sc,
+        format!("name = \"long\"\nvehicle = \"{u}\"\ntrack = \"{track}\"\nrails = \"rigid\"\nstart_m = 3100.0\ndistance_m = 1.0\n"),
+    )
+    .unwrap();
+    let out = d.join("out").display().to_string();
+    rejects(
+        &["simulate", &sc.display().to_string(), "--out", &out],
+        &needles,
+    );
+    // at the limit (99 wheelsets: 600 coordinates) the model is built and solved
+    std::fs::write(&urdf, long_vehicle(99)).unwrap();
+    let (ok, table, err) = run_cli(&["modes", &u]);
+    assert!(ok, "{err}");
+    assert!(table.contains("carbody"), "{table}");
+}

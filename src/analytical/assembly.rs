@@ -249,10 +249,23 @@ pub(super) fn full_matrices(
     let mut k_full = DMatrix::zeros(n_full, n_full);
     let mut c_full = DMatrix::zeros(n_full, n_full);
     for e in elements {
-        let kd = DMatrix::from_diagonal(&DVector::from_column_slice(&e.k.to_array()));
-        let cd = DMatrix::from_diagonal(&DVector::from_column_slice(&e.c.to_array()));
-        k_full += e.j.transpose() * kd * &e.j;
-        c_full += e.j.transpose() * cd * &e.j;
+        // Jᵀ diag(k) J over the few coordinates the element touches (its two bodies': the
+        // dense products over every coordinate made assembly grow with the cube of the model)
+        let cols: Vec<usize> = (0..n_full)
+            .filter(|&c| e.j.column(c).iter().any(|&v| v != 0.0))
+            .collect();
+        for &a in &cols {
+            for &b in &cols {
+                let (mut kab, mut cab) = (0.0, 0.0);
+                for r in 0..3 {
+                    let jj = e.j[(r, a)] * e.j[(r, b)];
+                    kab += e.k[r] * jj;
+                    cab += e.c[r] * jj;
+                }
+                k_full[(a, b)] += kab;
+                c_full[(a, b)] += cab;
+            }
+        }
     }
     let mut m_full = DMatrix::zeros(n_full, n_full);
     let mut g_full = DVector::zeros(n_full);

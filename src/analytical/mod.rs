@@ -170,6 +170,25 @@ pub enum LinearModelError {
         /// Value given.
         value: f64,
     },
+    /// The model has more coordinates than a dense linear model may have
+    /// ([`crate::limits::MAX_LINEAR_COORDINATES`]).
+    #[error(
+        "vehicle `{vehicle}`: {bodies} bodies make {coordinates} coordinates, more than the \
+         {limit} a linear model may have (its dense matrices and eigenvalue problem grow with \
+         the square and the cube of them: {memory})"
+    )]
+    TooLarge {
+        /// Vehicle name.
+        vehicle: String,
+        /// Its bodies.
+        bodies: usize,
+        /// The model's coordinates (6 per body, and the rail inputs).
+        coordinates: usize,
+        /// The limit.
+        limit: usize,
+        /// What the eigenvalue problem alone would need, as text.
+        memory: String,
+    },
     /// The eigenvalue iteration did not converge (see [`eigen`]).
     #[error("vehicle `{vehicle}`: {source}")]
     Eigen {
@@ -272,6 +291,22 @@ impl LinearModel {
             0
         };
         let n_full = 6 * nb + n_rail;
+        let limit = crate::limits::MAX_LINEAR_COORDINATES;
+        if n_full > limit {
+            // the state matrix of the eigenvalue problem: (2 n)² numbers
+            let bytes = (2.0 * n_full as f64).powi(2) * 8.0;
+            return Err(LinearModelError::TooLarge {
+                vehicle: vehicle.name.clone(),
+                bodies: nb,
+                coordinates: n_full,
+                limit,
+                memory: if bytes < 1e9 {
+                    format!("{:.0} MB for its state matrix", bytes / 1e6)
+                } else {
+                    format!("{:.1} GB for its state matrix", bytes / 1e9)
+                },
+            });
+        }
         let coms: Vec<Vector> = vehicle.bodies.iter().map(|b| b.com_vehicle_m()).collect();
         let part = assembly::partition(vehicle, options, n_rail, options.running.is_some());
         let mut elements = assembly::suspension_elements(vehicle, &coms, n_full);

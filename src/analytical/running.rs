@@ -273,7 +273,28 @@ pub fn linearise_vehicle(
 ) -> Result<Vec<WheelRailLinearisation>, LineariseError> {
     let statics = super::LinearModel::new(vehicle, &Default::default())?;
     let mut out: Vec<WheelRailLinearisation> = Vec::new();
+    // wheelsets of the same geometry share their equivalent conicity (rigid contact: it does
+    // not depend on the load; it is the costly part, a second a wheelset), and with the same
+    // load the whole linearisation
+    let mut seen: Vec<(WheelsetKey, WheelRailLinearisation)> = Vec::new();
     for (ws, (l, r)) in vehicle.wheelsets.iter().zip(&statics.static_wheel_loads_n) {
+        let key = WheelsetKey::of(ws);
+        let load = 0.5 * (l + r);
+        if let Some((_, lin)) = seen
+            .iter()
+            .find(|(k, lin)| *k == key && lin.wheel_load_n == load)
+        {
+            out.push(lin.clone());
+            continue;
+        }
+        let known = seen
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, lin)| lin.conicity);
+        let options = LinearisationOptions {
+            conicity: options.conicity.or(known),
+            ..*options
+        };
         let name = &vehicle.bodies[ws.body].name;
         let context = |source| LineariseError::Contact {
             vehicle: vehicle.name.clone(),
@@ -296,11 +317,29 @@ pub fn linearise_vehicle(
             model.clone(),
         )
         .map_err(context)?;
-        out.push(
-            WheelRailLinearisation::from_pair(&pair, 0.5 * (l + r), options).map_err(context)?,
-        );
+        let lin = WheelRailLinearisation::from_pair(&pair, load, &options).map_err(context)?;
+        seen.push((key, lin.clone()));
+        out.push(lin);
     }
     Ok(out)
+}
+
+/// What a wheelset's contact geometry depends on: its profile, nominal radius, flange-back
+/// distance and tread datum (bit for bit).
+#[derive(Clone, Debug, PartialEq)]
+struct WheelsetKey(String, [u64; 3]);
+
+impl WheelsetKey {
+    fn of(ws: &crate::vehicle::WheelsetModel) -> Self {
+        Self(
+            ws.wheel_profile.clone(),
+            [
+                ws.nominal_rolling_radius_m.to_bits(),
+                ws.flange_back_distance_m.to_bits(),
+                ws.tread_datum_from_flange_back_m.to_bits(),
+            ],
+        )
+    }
 }
 
 #[cfg(test)]
