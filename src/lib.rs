@@ -56,6 +56,7 @@
 
 pub mod analytical;
 pub mod contact;
+pub mod fingerprint;
 pub mod limits;
 pub mod profile;
 pub mod sim;

@@ -185,3 +185,48 @@ fn resume_neither_blocks_nor_reads_without_end_on_planted_summaries() {
         Some(2)
     );
 }
+
+#[test]
+fn the_fingerprint_is_of_the_vehicle_as_parsed_with_its_wheel_profiles() {
+    // the vehicle file changed after the scenario was read (during a study): the run's
+    // fingerprint was taken from the file as it was then on disk, so a resume took the old
+    // results for the new file's
+    use rapier_rail::app::scenario::Scenario;
+    let d = scratch("parsed-hash");
+    let coach = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
+    let urdf = d.join("coach.urdf");
+    std::fs::write(
+        &urdf,
+        coach.replace("wheel_profile=\"S1002\"", "wheel_profile=\"own.csv\""),
+    )
+    .unwrap();
+    std::fs::copy(repo("tracks/profiles/S1002.csv"), d.join("own.csv")).unwrap();
+    let sc = d.join("s.toml");
+    let track = repo("tracks/straight.toml");
+    std::fs::write(
+        &sc,
+        format!(
+            "name = \"s\"\nvehicle = \"coach.urdf\"\ntrack = \"{}\"\nrails = \"rigid\"\n",
+            track.display()
+        ),
+    )
+    .unwrap();
+    let read = Scenario::from_file(&sc).unwrap();
+    let before = read.input_hash().unwrap();
+    // the URDF changes on disk: the parsed scenario's fingerprint does not
+    std::fs::write(
+        &urdf,
+        coach.replace("wheel_profile=\"S1002\"", "wheel_profile=\"own.csv\"")
+            + "\n<!-- edited -->\n",
+    )
+    .unwrap();
+    assert_eq!(read.input_hash().unwrap(), before);
+    let reread = Scenario::from_file(&sc).unwrap().input_hash().unwrap();
+    assert_ne!(reread, before, "a changed URDF is another input");
+    // a changed wheel profile file is another input too
+    let mut profile = std::fs::read_to_string(d.join("own.csv")).unwrap();
+    profile.push_str("\n");
+    std::fs::write(d.join("own.csv"), profile).unwrap();
+    let changed = Scenario::from_file(&sc).unwrap().input_hash().unwrap();
+    assert_ne!(changed, reread, "a changed wheel profile is another input");
+}

@@ -148,6 +148,10 @@ pub struct VehicleModel {
     pub name: String,
     /// The file it was read from, if any (for messages).
     pub source: Option<std::path::PathBuf>,
+    /// The fingerprint of the bytes it was read from (the URDF, then each wheel profile file
+    /// in wheelset order: [`crate::fingerprint::Fnv`]), if read from a file: a result is
+    /// matched to the inputs as parsed, not as they are on disk later.
+    pub input_hash: Option<u64>,
     /// Rigid bodies (one per URDF link with inertia, fixed children merged).
     pub bodies: Vec<BodyModel>,
     /// Suspension force elements between bodies.

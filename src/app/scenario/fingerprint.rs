@@ -7,24 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::{Scenario, ScenarioError, COACH_URDF};
 
-/// FNV-1a, 64 bits: stable across builds and platforms (std's hasher is not promised to be).
-pub(crate) struct Fnv(pub(crate) u64);
-
-impl Fnv {
-    /// The empty hash.
-    pub(crate) fn new() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-
-    /// Feeds `bytes`, their length first.
-    pub(crate) fn feed(&mut self, bytes: &[u8]) {
-        // the length first, so that the boundaries between the parts count
-        for b in (bytes.len() as u64).to_le_bytes().iter().chain(bytes) {
-            self.0 ^= u64::from(*b);
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-}
+pub(crate) use crate::fingerprint::Fnv;
 
 impl Scenario {
     /// The fingerprint of this run's inputs (hex).
@@ -39,9 +22,12 @@ impl Scenario {
             value: String::new(),
         })?;
         h.feed(spec.as_bytes());
-        match &self.vehicle.source {
-            Some(p) => h.feed(&self.bytes(p)?),
-            None => h.feed(COACH_URDF.as_bytes()),
+        // the bytes the vehicle was read from (its URDF and wheel profile files, hashed as
+        // they were parsed: a file changed since does not pass for the model's)
+        match (&self.vehicle.source, self.vehicle.input_hash) {
+            (_, Some(read)) => h.feed(&read.to_le_bytes()),
+            (Some(p), None) => h.feed(&self.bytes(p)?),
+            (None, None) => h.feed(COACH_URDF.as_bytes()),
         }
         for f in self.data_files() {
             h.feed(&self.bytes(&f)?);

@@ -63,6 +63,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
         Ok(VehicleModel {
             name: robot.name.clone(),
             source: None,
+            input_hash: None,
             bodies,
             suspensions,
             anti_roll_bars,

@@ -66,18 +66,22 @@ pub fn read_file(path: &Path) -> Result<VehicleModel, VehicleError> {
     })?;
     let mut model = read_str(&text, &file)?;
     model.source = Some(path.to_path_buf());
-    resolve_wheel_profiles(&mut model, path, &file)?;
+    let mut hash = crate::fingerprint::Fnv::new();
+    hash.feed(text.as_bytes());
+    resolve_wheel_profiles(&mut model, path, &file, &mut hash)?;
+    model.input_hash = Some(hash.0);
     Ok(model)
 }
 
 /// Each wheelset's `wheel_profile` that is not a built-in name, resolved against the URDF's
 /// own folder (a relative path was taken from the working directory: a same-named file there
 /// gave another vehicle), and loaded once to check it: an unknown or broken profile is an
-/// error of the vehicle file, with its line.
+/// error of the vehicle file, with its line. Each profile file's bytes are fed to `hash`.
 fn resolve_wheel_profiles(
     model: &mut VehicleModel,
     path: &Path,
     file: &str,
+    hash: &mut crate::fingerprint::Fnv,
 ) -> Result<(), VehicleError> {
     let folder = path.parent().unwrap_or(Path::new(""));
     for ws in &mut model.wheelsets {
@@ -104,6 +108,8 @@ fn resolve_wheel_profiles(
                 ),
             });
         }
+        // what was parsed (a file changed in between is caught by the next read)
+        hash.feed(&std::fs::read(&resolved).unwrap_or_default());
         ws.wheel_profile = shown;
     }
     Ok(())
