@@ -225,7 +225,7 @@ fn the_fingerprint_is_of_the_vehicle_as_parsed_with_its_wheel_profiles() {
     assert_ne!(reread, before, "a changed URDF is another input");
     // a changed wheel profile file is another input too
     let mut profile = std::fs::read_to_string(d.join("own.csv")).unwrap();
-    profile.push_str("\n");
+    profile.push('\n');
     std::fs::write(d.join("own.csv"), profile).unwrap();
     let changed = Scenario::from_file(&sc).unwrap().input_hash().unwrap();
     assert_ne!(changed, reread, "a changed wheel profile is another input");
