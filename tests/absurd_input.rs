@@ -186,3 +186,23 @@ fn statics_passes_a_lateral_load_to_the_rails_and_says_so() {
     let (_, plain, _) = common::run_cli(&["statics", &urdf]);
     assert!(!plain.contains("on the rails along"), "{plain}");
 }
+
+#[test]
+fn a_load_that_is_not_a_number_names_its_line() {
+    // "invalid load on body `carbody`: force y [N]: NaN", without the file or line
+    let d = scratch("nan-load");
+    let (sc, line) = scenario_with(
+        &d,
+        "[output]",
+        "[[loads]]\nbody = \"carbody\"\nforce_n = [0.0, nan, 0.0]\n\n[output]",
+    );
+    let out = d.join("out").display().to_string();
+    let err = rejects(
+        &["simulate", &sc, "--out", &out],
+        &["force_n", "its y", "NaN"],
+    );
+    assert!(
+        err.contains(&format!("scenario.toml:{}", line + 2)),
+        "{err}"
+    );
+}

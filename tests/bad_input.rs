@@ -316,3 +316,64 @@ fn a_closed_output_pipe_is_no_panic() {
         assert!(out.status.success(), "{:?}: {stderr}", out.status);
     }
 }
+
+/// The coach's URDF with `from` (once) replaced by `to`, read: its error's text.
+fn coach_error(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
+    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once");
+    let edited = text.replacen(from, to, 1);
+    match VehicleModel::from_urdf_str(&edited, "c.urdf") {
+        Ok(_) => panic!("`{to}` must be rejected"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn urdf_messages_name_the_line_and_what_is_missing() {
+    // urdf-rs said only "missing field `geometry`"
+    let e = coach_error(
+        "<link name=\"carbody\">",
+        "<link name=\"carbody\"><visual/>",
+    );
+    println!("{e}");
+    assert!(
+        e.starts_with("c.urdf:")
+            && e.contains("<visual> needs a <geometry>")
+            && e.contains("carbody"),
+        "{e}"
+    );
+    let e = coach_error(
+        "<link name=\"carbody\">",
+        "<link name=\"carbody\"><collision><geometry/></collision>",
+    );
+    assert!(e.contains("needs a shape"), "{e}");
+    // "the vehicle has no <rail:wheelset> element" when the namespace's URI was another
+    let e = coach_error(
+        "xmlns:rail=\"https://rapier-rail.org/urdf/1\"",
+        "xmlns:rail=\"https://example.org/other\"",
+    );
+    assert!(
+        e.contains("https://example.org/other")
+            && e.contains("declare xmlns:rail=\"https://rapier-rail.org/urdf/1\""),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_suspended_leaf_without_rail_wheelset_is_named_as_a_missing_wheelset() {
+    use rapier_rail::analytical::LinearModel;
+    let text = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.contains("<rail:wheelset link=\"wheelset_4\""))
+        .unwrap();
+    let v = VehicleModel::from_urdf_str(&text.replace(line, ""), "c.urdf").unwrap();
+    let e = LinearModel::new(&v, &Default::default())
+        .unwrap_err()
+        .to_string();
+    println!("{e}");
+    assert!(
+        e.contains("wheelset_4") && e.contains("<rail:wheelset link=\"wheelset_4\">"),
+        "{e}"
+    );
+}

@@ -155,12 +155,14 @@ impl Default for LinearModelOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum LinearModelError {
     /// The stiffness matrix of the free coordinates is singular (a body is not supported).
-    #[error("vehicle `{vehicle}`: the stiffness matrix is singular: {coordinate} is not held by any element")]
+    #[error("vehicle `{vehicle}`: the stiffness matrix is singular: {coordinate} is not held by any element{hint}")]
     Singular {
         /// Vehicle name.
         vehicle: String,
         /// The coordinate found unsupported.
         coordinate: String,
+        /// What may be missing (a leading `; `), or empty.
+        hint: String,
     },
     /// An option is out of range.
     #[error("invalid option {option}: {value}")]
@@ -587,9 +589,27 @@ fn static_preloads_of(
         let diag = (0..model.nrows())
             .min_by(|&a, &b| model[(a, a)].abs().total_cmp(&model[(b, b)].abs()))
             .unwrap_or(0);
+        let coordinate = describe(&free[diag], vehicle);
+        let mut hint = String::new();
+        // a body that should stand on the rails but has no <rail:wheelset>
+        if let Coordinate::Body { body, .. } = free[diag] {
+            // a leaf of the suspension tree (a child of its elements, parent of none), as a
+            // wheelset is
+            let child = vehicle.suspensions.iter().any(|e| e.child == body);
+            let parent = vehicle.suspensions.iter().any(|e| e.parent == body);
+            let on_rails = vehicle.wheelsets.iter().any(|w| w.body == body);
+            if child && !parent && !on_rails {
+                let name = &vehicle.bodies[body].name;
+                hint = format!(
+                    "; if `{name}` is a wheelset, it needs its <rail:wheelset link=\"{name}\"> \
+                     to stand on the rails"
+                );
+            }
+        }
         LinearModelError::Singular {
             vehicle: vehicle.name.clone(),
-            coordinate: describe(&free[diag], vehicle),
+            coordinate,
+            hint,
         }
     };
     let chol = k_ff.clone().cholesky().ok_or_else(|| singular(&k_ff))?;

@@ -231,6 +231,19 @@ fn check_spec(
             s.fastsim_points.to_string(),
         ));
     }
+    for l in &s.loads {
+        if let Some(k) = l.force_n.iter().position(|f| !f.is_finite()) {
+            return Err(invalid(
+                "force_n",
+                &format!(
+                    "[[loads]] on `{}`: force_n is [x, y, z] in newtons, each finite; its {} is not",
+                    l.body,
+                    ["x", "y", "z"][k]
+                ),
+                crate::limits::show(l.force_n[k]),
+            ));
+        }
+    }
     check_wear(&s.wear, invalid)?;
     check_output(s, invalid)
 }

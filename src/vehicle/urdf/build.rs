@@ -370,12 +370,21 @@ impl<'a, 'i> Ctx<'a, 'i> {
             });
         }
         if wheelsets.is_empty() {
-            return Err(self.invalid(
-                index.robot,
-                &quoted("robot", &robot.name),
-                "none",
-                "the vehicle has no <rail:wheelset> element: nothing to run on",
-            ));
+            // `rail:` elements bound to another namespace are not ours: say which
+            let elsewhere = index
+                .robot
+                .descendants()
+                .filter(|n| n.is_element() && n.tag_name().name() == "wheelset")
+                .find_map(|n| n.tag_name().namespace().filter(|ns| *ns != super::RAIL_NS));
+            let problem = match elsewhere {
+                Some(ns) => format!(
+                    "the vehicle has no <rail:wheelset> element in rapier-rail's namespace: its \
+                     wheelsets are in xmlns {ns}; declare xmlns:rail=\"{}\"",
+                    super::RAIL_NS
+                ),
+                None => "the vehicle has no <rail:wheelset> element: nothing to run on".into(),
+            };
+            return Err(self.invalid(index.robot, &quoted("robot", &robot.name), "none", problem));
         }
         Ok(wheelsets)
     }

@@ -146,6 +146,31 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 ),
             ));
         }
+        // a <visual> or <collision> needs its <geometry> with one shape (urdf-rs reported only
+        // "missing field `geometry`", without a line)
+        for shape in node
+            .children()
+            .filter(|c| c.is_element() && !is_rail(*c))
+            .filter(|c| matches!(c.tag_name().name(), "visual" | "collision"))
+        {
+            let what = shape.tag_name().name();
+            let Some(geometry) = child_elem(shape, "geometry") else {
+                return Err(self.invalid(
+                    shape,
+                    &ctx,
+                    "missing",
+                    format!("<{what}> needs a <geometry> (box, cylinder, sphere or mesh)"),
+                ));
+            };
+            if !geometry.children().any(|c| c.is_element()) {
+                return Err(self.invalid(
+                    geometry,
+                    &ctx,
+                    "empty",
+                    format!("<{what}>'s <geometry> needs a shape (box, cylinder, sphere or mesh)"),
+                ));
+            }
+        }
         let inertial = child_elem(node, "inertial");
         if let Some(inertial) = inertial {
             self.check_origin(inertial, &ctx)?;
