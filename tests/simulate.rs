@@ -544,3 +544,44 @@ fn nadal_ratio_and_limit_only_on_flange_contact() {
     assert!(blank > 0, "no tread samples");
     println!("nadal_limit: {given} samples on the flange, {blank} blank");
 }
+
+#[test]
+fn a_plot_that_cannot_be_written_keeps_the_runs_numbers() {
+    // on a full disk the run ended with the plot's error and its summary.json was lost; here a
+    // directory where a plot goes makes the plot fail the same way
+    let d = std::env::temp_dir().join(format!("rr-plot-fails-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(d.join("out/normal_force.png")).unwrap();
+    let sc = d.join("s.toml");
+    std::fs::write(
+        &sc,
+        format!(
+            "name = \"s\"\nvehicle = \"{}\"\ntrack = \"{}\"\nrails = \"rigid\"\nstart_m = 50.0\ndistance_m = 2.0\n",
+            common::repo("urdf/coach.urdf").display(),
+            common::repo("tracks/straight.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = d.join("out");
+    let (ok, _, err) = common::run_cli(&[
+        "simulate",
+        &sc.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(!ok && err.contains("normal_force.png"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["plot_error"]
+        .as_str()
+        .unwrap()
+        .contains("normal_force.png"));
+    assert!(summary["wheels"].as_array().unwrap().len() == 8);
+    assert!(
+        std::fs::read_to_string(out.join("wheels.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            > 10
+    );
+}

@@ -368,6 +368,10 @@ pub struct Summary {
     /// error's message, saying when and where; everything above covers the steps before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stopped: Option<String>,
+    /// Present when the plots could not be written (a full disk): the error; the numbers
+    /// above and `wheels.csv` are complete.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plot_error: Option<String>,
     /// The fingerprint of the run's inputs (code version, resolved scenario, the bytes of its
     /// files): `study --resume` reuses results whose fingerprint matches.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -321,6 +321,7 @@ impl Scenario {
                 _ => None,
             },
             stopped: derailed.as_ref().map(|e| e.to_string()),
+            plot_error: None,
             input_hash: Some(input_hash),
             elements: element_maxima,
             anti_roll_bars: bar_maxima,
@@ -353,14 +354,19 @@ impl Scenario {
                 mine.and(theirs)
             })
         };
-        // the CSV in place whatever became of the plots
+        // the CSV in place whatever became of the plots, and the summary too: a plot that
+        // could not be written (a full disk) does not lose the run's numbers
         csv.finish()?;
-        plotted?;
+        let mut summary = summary;
+        if let Err(e) = &plotted {
+            summary.plot_error = Some(e.to_string());
+        }
         let json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError::Io {
             file: out_dir.join("summary.json").display().to_string(),
             source: std::io::Error::other(e),
         })?;
         write_atomic(&out_dir.join("summary.json"), json.as_bytes())?;
+        plotted?;
         Ok(summary)
     }
 
