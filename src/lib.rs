@@ -54,6 +54,10 @@
 // `!(x > 0.0)` is the NaN-rejecting range check used on every input here.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+/// The rapier build this crate is made with (f64), re-exported so that a user's bodies and
+/// vectors are of the same version.
+pub use rapier3d_f64;
+
 pub mod analytical;
 pub mod contact;
 pub mod fingerprint;

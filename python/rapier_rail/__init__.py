@@ -29,7 +29,7 @@ SimulationError = _rapier_rail.SimulationError
 Derailed = _rapier_rail.Derailed
 
 __all__ = [
-    "contact", "pressure", "conicity", "modes", "simulate", "Simulation",
+    "contact", "pressure", "conicity", "modes", "statics", "simulate", "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
 
@@ -149,14 +149,36 @@ def conicity(
     return out
 
 
-def modes(urdf_path: "_os.PathLike[str] | str", vertical: bool = False) -> _List[_Dict[str, _Any]]:
+def modes(
+    urdf_path: "_os.PathLike[str] | str", vertical: bool = False, *,
+    speed_kmh: _Optional[float] = None, conicity: _Optional[float] = None,
+    contact_stiffness_n_per_m: _Optional[float] = None, contact_damping_n_s_per_m: float = 0.0,
+) -> _List[_Dict[str, _Any]]:
     """The natural modes of a vehicle's linear model: a list of dicts (``frequency_hz``,
-    ``damping_ratio``, ``label``, …), as ``rapier-rail modes --json``; ``vertical`` keeps the
-    vertical coordinates only (bounce, pitch)."""
-    argv = ["modes", _os.fspath(urdf_path), "--json"]
-    if vertical:
-        argv.append("--vertical")
-    return _json(argv)["modes"]
+    ``damping_ratio``, ``label``, …), as ``rapier-rail modes --json``, from the library's
+    result. ``vertical`` keeps the vertical coordinates only (bounce, pitch); ``speed_kmh``
+    gives the running model's modes on straight track (the wheelsets free laterally and in
+    yaw on the linearised wheel–rail forces; ``conicity`` instead of the profiles' equivalent
+    conicity); ``contact_stiffness_n_per_m`` puts vertical contact springs under the wheels."""
+    return _lists(_rapier_rail.modes(
+        _os.fspath(urdf_path), vertical=bool(vertical),
+        speed_kmh=None if speed_kmh is None else float(speed_kmh),
+        conicity=None if conicity is None else float(conicity),
+        contact_stiffness_n_per_m=None if contact_stiffness_n_per_m is None
+        else float(contact_stiffness_n_per_m),
+        contact_damping_n_s_per_m=float(contact_damping_n_s_per_m)))["modes"]
+
+
+def statics(
+    urdf_path: "_os.PathLike[str] | str",
+    loads: _Optional[_Dict[str, "tuple[float, float, float]"]] = None,
+) -> _Dict[str, _Any]:
+    """The vehicle on level rigid track in its static equilibrium under gravity and ``loads``
+    (body name → force ``(x, y, z)`` [N], track frame: x along, y left, z up): the dict of
+    ``rapier-rail statics --json`` (``wheel_loads_n``, ``rail_tangential_forces_n``,
+    ``elements``, ``bodies``, …)."""
+    given = [(str(k), tuple(float(x) for x in v)) for k, v in (loads or {}).items()]
+    return _lists(_rapier_rail.statics(_os.fspath(urdf_path), given))
 
 
 class Simulation:

@@ -1,5 +1,5 @@
 import os
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -35,7 +35,15 @@ def conicity(
     flange_back_m: Optional[float] = None, radius_m: Optional[float] = None,
     roll: bool = True,
 ) -> Dict[str, np.ndarray]: ...
-def modes(urdf_path: os.PathLike[str] | str, vertical: bool = False) -> List[Dict[str, Any]]: ...
+def modes(
+    urdf_path: os.PathLike[str] | str, vertical: bool = False, *,
+    speed_kmh: Optional[float] = None, conicity: Optional[float] = None,
+    contact_stiffness_n_per_m: Optional[float] = None, contact_damping_n_s_per_m: float = 0.0,
+) -> List[Dict[str, Any]]: ...
+def statics(
+    urdf_path: os.PathLike[str] | str,
+    loads: Optional[Dict[str, Tuple[float, float, float]]] = None,
+) -> Dict[str, Any]: ...
 
 class Simulation:
     summary: Dict[str, Any]

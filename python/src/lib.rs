@@ -14,11 +14,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 
 use rapier_rail::app::cli::{
-    conicity_output, contact_output, output_of, pressure_grids_of, Cli, Command, ContactArgs,
-    PairArgs,
+    conicity_output, contact_output, modes_output, output_of, pressure_grids_of, statics_output,
+    Cli, Command, ContactArgs, Coordinates, ModesRequest, PairArgs,
 };
 use rapier_rail::contact::quasi_static::Roll;
-use rapier_rail::sim::SimError;
+use rapier_rail::sim::{SimError, StaticLoad};
 
 pyo3::create_exception!(
     _rapier_rail,
@@ -380,6 +380,73 @@ fn simulate(
     Ok((summary, to_python(py, cols)?, stopped))
 }
 
+/// The natural modes of the vehicle in `urdf_path`: the dict of `modes --json`; with
+/// `speed_kmh` the running model's (the wheelsets free laterally and in yaw on the wheel–rail
+/// forces linearised about centred running, `conicity` instead of the profiles' if given).
+#[pyfunction]
+#[pyo3(signature = (urdf_path, *, vertical=false, speed_kmh=None, conicity=None,
+    contact_stiffness_n_per_m=None, contact_damping_n_s_per_m=0.0))]
+fn modes(
+    py: Python<'_>,
+    urdf_path: PathBuf,
+    vertical: bool,
+    speed_kmh: Option<f64>,
+    conicity: Option<f64>,
+    contact_stiffness_n_per_m: Option<f64>,
+    contact_damping_n_s_per_m: f64,
+) -> PyResult<PyObject> {
+    let argv = ["rapier-rail".into(), "modes".into(), urdf_path.clone()];
+    let mut running = match Cli::try_parse_args(argv).map(|c| c.command) {
+        Ok(Some(Command::Modes { running, .. })) => running,
+        _ => return Err(PyRuntimeError::new_err("the modes defaults did not parse")),
+    };
+    running.conicity = conicity;
+    let req = ModesRequest {
+        contact_stiffness: contact_stiffness_n_per_m,
+        contact_damping: contact_damping_n_s_per_m,
+        coordinates: if vertical {
+            Coordinates::Vertical
+        } else {
+            Coordinates::All
+        },
+        speed_kmh,
+        running: &running,
+    };
+    let out = py
+        .allow_threads(|| {
+            let names = |e: Box<dyn std::error::Error>| {
+                python_names(&e.to_string())
+                    .replace("--speed-kmh", "speed_kmh")
+                    .replace("--conicity", "conicity")
+            };
+            modes_output(&urdf_path, &req).map_err(names)
+        })
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
+/// The static equilibrium of the vehicle in `urdf_path` under gravity and `loads` (body name
+/// → force \[N\], track frame): the dict of `statics --json`.
+#[pyfunction]
+#[pyo3(signature = (urdf_path, loads=Vec::new()))]
+fn statics(
+    py: Python<'_>,
+    urdf_path: PathBuf,
+    loads: Vec<(String, [f64; 3])>,
+) -> PyResult<PyObject> {
+    let loads: Vec<StaticLoad> = loads
+        .into_iter()
+        .map(|(body, f)| StaticLoad {
+            body,
+            force_n: rapier_rail::rapier3d_f64::math::Vector::new(f[0], f[1], f[2]),
+        })
+        .collect();
+    let out = py
+        .allow_threads(|| statics_output(&urdf_path, &loads).map_err(|e| e.to_string()))
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
 /// The library's version.
 #[pyfunction]
 fn version() -> &'static str {
@@ -392,6 +459,8 @@ fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cli_output, m)?)?;
     m.add_function(wrap_pyfunction!(contact, m)?)?;
     m.add_function(wrap_pyfunction!(conicity, m)?)?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(statics, m)?)?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("Derailed", m.py().get_type::<Derailed>())?;

@@ -263,3 +263,20 @@ def test_python_m_rapier_rail_version():
     out = subprocess.run([sys.executable, "-m", "rapier_rail", "--version"],
                          capture_output=True, text=True, check=True)
     assert out.stdout.strip() == f"rapier_rail {rr.__version__}"
+
+
+@needs_bin
+def test_modes_at_a_speed_and_statics_equal_the_command_line():
+    coach = str(REPO / "urdf" / "coach.urdf")
+    assert rr.modes(coach, speed_kmh=120.0) == cli("modes", coach, "--speed-kmh", "120", "--json")["modes"]
+    assert rr.modes(coach, speed_kmh=120.0, conicity=0.2) == cli(
+        "modes", coach, "--speed-kmh", "120", "--conicity", "0.2", "--json")["modes"]
+    s = rr.statics(coach, {"carbody": (0.0, 20_000.0, -1e5)})
+    assert s == cli("statics", coach, "--load", "carbody:0,20000,-1e5", "--json")
+    assert sum(f[1] for f in s["rail_tangential_forces_n"]) == pytest.approx(20_000.0, rel=1e-3)
+    with pytest.raises(rr.InputError) as e:
+        rr.modes(coach, speed_kmh=120.0, conicity=5.0)
+    assert "conicity 5" in str(e.value) and "--" not in str(e.value)
+    with pytest.raises(rr.InputError) as e:
+        rr.statics(coach, {"nobody": (0.0, 0.0, 1.0)})
+    assert "nobody" in str(e.value)

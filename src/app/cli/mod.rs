@@ -62,10 +62,10 @@ pub use climb::{ClimbArgs, ClimbOutput};
 pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput};
 pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
-pub use statics::{BodyOutput, ElementOutput, StaticsOutput};
+pub use statics::{parse_load, statics_output, BodyOutput, ElementOutput, StaticsOutput};
 pub use step_study::StepStudyRequest;
 pub use track::conicity_output;
-pub use vehicle::{Coordinates, ModesOutput};
+pub use vehicle::{modes_output, Coordinates, ModesOutput, ModesRequest};
 
 use std::path::PathBuf;
 

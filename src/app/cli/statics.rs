@@ -94,6 +94,19 @@ pub fn parse_load(text: &str) -> Result<StaticLoad, String> {
 /// `rapier-rail statics`: the vehicle on level rigid track in its static equilibrium under
 /// gravity and `loads` (see [`crate::sim::statics`]).
 pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
+    let out = statics_output(urdf, loads)?;
+    if format == Format::Json {
+        return Ok(serde_json::to_string_pretty(&out)?);
+    }
+    Ok(text(&out))
+}
+
+/// The static equilibrium of the vehicle in `urdf` under `loads` (what `statics --json`
+/// prints, and the Python binding's result).
+pub fn statics_output(
+    urdf: &Path,
+    loads: &[StaticLoad],
+) -> Result<StaticsOutput, Box<dyn std::error::Error>> {
     let vehicle = VehicleModel::from_urdf_file(urdf)?;
     let eq = static_equilibrium(&vehicle, loads)?;
     // the rails only push: a pulling wheel load is no equilibrium on them (the loads lift the
@@ -158,10 +171,7 @@ pub fn statics(urdf: &Path, loads: &[StaticLoad], format: Format) -> CliResult {
         iterations: eq.iterations,
         residual_n: eq.residual_n,
     };
-    if format == Format::Json {
-        return Ok(serde_json::to_string_pretty(&out)?);
-    }
-    Ok(text(&out))
+    Ok(out)
 }
 
 /// The table `statics` prints without `--json`.

@@ -39,6 +39,27 @@ pub struct ModesRequest<'a> {
 
 /// `rapier-rail modes`: natural frequencies, damping ratios and labels of the linear model.
 pub fn modes(urdf: &Path, req: &ModesRequest<'_>, format: Format) -> CliResult {
+    let ModesOutput { modes } = modes_output(urdf, req)?;
+    if format == Format::Json {
+        Ok(serde_json::to_string_pretty(&ModesOutput { modes })?)
+    } else {
+        let mut out = format!("{:>10} {:>8}  {}\n", "f [Hz]", "zeta", "mode");
+        for m in &modes {
+            out.push_str(&format!(
+                "{:>10.4} {:>8.4}  {}\n",
+                m.frequency_hz, m.damping_ratio, m.label
+            ));
+        }
+        Ok(out.trim_end().to_string())
+    }
+}
+
+/// The modes of the linear model of the vehicle in `urdf` (what `modes --json` prints, and
+/// the Python binding's result).
+pub fn modes_output(
+    urdf: &Path,
+    req: &ModesRequest<'_>,
+) -> Result<ModesOutput, Box<dyn std::error::Error>> {
     let vehicle = VehicleModel::from_urdf_file(urdf)?;
     let running = match req.speed_kmh {
         Some(v) => Some(Running {
@@ -59,19 +80,9 @@ pub fn modes(urdf: &Path, req: &ModesRequest<'_>, format: Format) -> CliResult {
         ..Default::default()
     };
     let model = LinearModel::new(&vehicle, &options)?;
-    let modes = model.modes()?;
-    if format == Format::Json {
-        Ok(serde_json::to_string_pretty(&ModesOutput { modes })?)
-    } else {
-        let mut out = format!("{:>10} {:>8}  {}\n", "f [Hz]", "zeta", "mode");
-        for m in &modes {
-            out.push_str(&format!(
-                "{:>10.4} {:>8.4}  {}\n",
-                m.frequency_hz, m.damping_ratio, m.label
-            ));
-        }
-        Ok(out.trim_end().to_string())
-    }
+    Ok(ModesOutput {
+        modes: model.modes()?,
+    })
 }
 
 /// `rapier-rail simulate`: runs the scenario with a progress bar and reports where the
