@@ -56,6 +56,7 @@
 
 pub(crate) mod fingerprint;
 mod parse;
+mod plots;
 pub(crate) use parse::check_speed;
 mod run;
 mod spec;
