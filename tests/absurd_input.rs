@@ -168,12 +168,7 @@ fn statics_passes_a_lateral_load_to_the_rails_and_says_so() {
     assert!((sum(0) - 3000.0).abs() < 1e-3 * 3000.0, "{}", sum(0));
     assert!((sum(1) - 20000.0).abs() < 1e-3 * 20000.0, "{}", sum(1));
     let weight = json["weight_n"].as_f64().unwrap();
-    let loads: f64 = json["wheel_loads_n"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|w| w.as_array().unwrap().iter().map(|q| q.as_f64().unwrap()))
-        .sum();
+    let loads = common::total_wheel_load(&json);
     assert!((loads / weight - 1.0).abs() < 1e-6);
     // the table says it too
     let (ok, table, err) = common::run_cli(&["statics", &urdf, "--load", "carbody:0,20000,0"]);

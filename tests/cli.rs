@@ -433,12 +433,7 @@ fn statics_json_has_the_contract_fields_and_carries_the_weight() {
     let g = rapier_rail::STANDARD_GRAVITY_M_S2;
     let weight = model.total_mass_kg() * g;
     // the wheels carry the weight
-    let loads: f64 = json["wheel_loads_n"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|w| w.as_array().unwrap().iter().map(|q| q.as_f64().unwrap()))
-        .sum();
+    let loads = common::total_wheel_load(&json);
     assert!((loads / weight - 1.0).abs() < 1e-6, "{loads} vs {weight}");
     // the secondary springs carry the carbody, the primary ones everything above the axles
     let mass = |name: &str| model.bodies[model.body_index(name).unwrap()].mass_kg;
@@ -563,12 +558,7 @@ fn statics_under_a_payload_closes_the_bump_stops_as_the_closed_form_says() {
             assert!((stop / (ks * (expected - c)) - 1.0).abs() < 1e-5, "{stop}");
         }
     }
-    let loads: f64 = json["wheel_loads_n"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|w| w.as_array().unwrap().iter().map(|q| q.as_f64().unwrap()))
-        .sum();
+    let loads = common::total_wheel_load(&json);
     let weight = json["weight_n"].as_f64().unwrap();
     assert!(((loads - weight) / extra - 1.0).abs() < 1e-6, "{loads}");
     assert!(json["iterations"].as_u64().unwrap() > 0);

@@ -67,3 +67,14 @@ pub fn untimed(study: &serde_json::Value) -> Vec<serde_json::Value> {
         })
         .collect()
 }
+
+/// The sum of every wheel's load in a `statics --json` output \[N\].
+pub fn total_wheel_load(statics: &serde_json::Value) -> f64 {
+    statics["wheel_loads_n"]
+        .as_array()
+        .expect("wheel_loads_n")
+        .iter()
+        .flat_map(|w| w.as_array().expect("a wheelset's loads").iter())
+        .map(|q| q.as_f64().expect("a load"))
+        .sum()
+}
