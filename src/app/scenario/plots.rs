@@ -6,8 +6,49 @@ use std::path::Path;
 use super::run::PlotRow;
 use super::{Scenario, ScenarioError};
 use crate::app::output::plot::{line_chart, Series};
+use crate::app::output::OutputError;
+
+/// Every wheelset's name and track shift force points (distance \[m\], ΣY \[N\]), with
+/// Prud'homme's limit \[N\].
+pub(super) type ShiftSeries<'a> = (&'a [String], &'a [Vec<(f64, f64)>], f64);
 
 impl Scenario {
+    /// Every plot of a run, on two threads (two cores: the plotted wheelset's three here, the
+    /// track shift forces and the shakedown map beside them): `wheelset` and its plot rows,
+    /// every wheelset's name and track shift force points with Prud'homme's limit \[N\], and
+    /// the patches' points on the shakedown map.
+    pub(super) fn draw_plots(
+        &self,
+        out_dir: &Path,
+        (wheelset, plot): (&str, &[Vec<PlotRow>; 2]),
+        (names, shift, prud_homme_n): ShiftSeries<'_>,
+        rcf_points: &[(f64, f64)],
+    ) -> Result<(), ScenarioError> {
+        let title = format!(
+            "{}: every wheel's patches on the shakedown map (rail steel), {:.0} km/h",
+            self.name, self.spec.speed_kmh
+        );
+        std::thread::scope(|scope| {
+            let others = scope.spawn(|| {
+                self.shift_plot(out_dir, names, shift, prud_homme_n)?;
+                crate::app::output::subsurface_plot::shakedown_map(
+                    &out_dir.join("shakedown_map.png"),
+                    &title,
+                    rcf_points,
+                )
+                .map_err(ScenarioError::from)
+            });
+            let mine = self.plots(out_dir, wheelset, plot);
+            let theirs = others.join().unwrap_or_else(|_| {
+                Err(ScenarioError::from(OutputError::Plot {
+                    file: out_dir.join("track_shift_force.png").display().to_string(),
+                    message: "the plotting thread panicked".into(),
+                }))
+            });
+            mine.and(theirs)
+        })
+    }
+
     /// `track_shift_force.png`: ΣY of every wheelset against the distance run, with
     /// Prud'homme's limit.
     pub(super) fn shift_plot(

@@ -304,7 +304,7 @@ impl Scenario {
         // the CSV's writer thread finishes the file (its sync to disk) while the plots are drawn
         csv.close()?;
         let (element_maxima, bar_maxima) = elements.finish()?;
-        let summary = Summary {
+        let mut summary = Summary {
             scenario: self.name.clone(),
             realtime_factor: simulated_s / wall_s.max(1e-9),
             simulated_s,
@@ -325,38 +325,20 @@ impl Scenario {
             elements: element_maxima,
             anti_roll_bars: bar_maxima,
         };
-        let plotted = if !s.output.plots {
-            Ok(())
+        let plotted = if s.output.plots {
+            let wheelset = &names[plot_wheelset];
+            self.draw_plots(
+                out_dir,
+                (wheelset, &plot),
+                (&names, &shift, prud_homme_n),
+                &rcf_points,
+            )
         } else {
-            let title = format!(
-                "{}: every wheel's patches on the shakedown map (rail steel), {:.0} km/h",
-                self.name, s.speed_kmh
-            );
-            // two cores: the wheelset's plots here, the track's and the map's beside them
-            std::thread::scope(|scope| {
-                let others = scope.spawn(|| {
-                    self.shift_plot(out_dir, &names, &shift, prud_homme_n)?;
-                    crate::app::output::subsurface_plot::shakedown_map(
-                        &out_dir.join("shakedown_map.png"),
-                        &title,
-                        &rcf_points,
-                    )
-                    .map_err(ScenarioError::from)
-                });
-                let mine = self.plots(out_dir, &names[plot_wheelset], &plot);
-                let theirs = others.join().unwrap_or_else(|_| {
-                    Err(ScenarioError::from(OutputError::Plot {
-                        file: out_dir.join("track_shift_force.png").display().to_string(),
-                        message: "the plotting thread panicked".into(),
-                    }))
-                });
-                mine.and(theirs)
-            })
+            Ok(())
         };
         // the CSV in place whatever became of the plots, and the summary too: a plot that
         // could not be written (a full disk) does not lose the run's numbers
         csv.finish()?;
-        let mut summary = summary;
         if let Err(e) = &plotted {
             summary.plot_error = Some(e.to_string());
         }
