@@ -245,22 +245,7 @@ impl LinearModel {
             0
         };
         let n_full = 6 * nb + n_rail;
-        let limit = crate::limits::MAX_LINEAR_COORDINATES;
-        if n_full > limit {
-            // the state matrix of the eigenvalue problem: (2 n)² numbers
-            let bytes = (2.0 * n_full as f64).powi(2) * 8.0;
-            return Err(LinearModelError::TooLarge {
-                vehicle: vehicle.name.clone(),
-                bodies: nb,
-                coordinates: n_full,
-                limit,
-                memory: if bytes < 1e9 {
-                    format!("{:.0} MB for its state matrix", bytes / 1e6)
-                } else {
-                    format!("{:.1} GB for its state matrix", bytes / 1e9)
-                },
-            });
-        }
+        check_size(vehicle, n_full)?;
         let coms: Vec<Vector> = vehicle.bodies.iter().map(|b| b.com_vehicle_m()).collect();
         let part = assembly::partition(vehicle, options, n_rail, options.running.is_some());
         let mut elements = assembly::suspension_elements(vehicle, &coms, n_full);
@@ -577,4 +562,25 @@ fn static_preloads_of(
             -(e.k * Vector::new(d[0], d[1], d[2]))
         })
         .collect())
+}
+
+/// A linear model of `n_full` coordinates within [`crate::limits::MAX_LINEAR_COORDINATES`].
+fn check_size(vehicle: &VehicleModel, n_full: usize) -> Result<(), LinearModelError> {
+    let limit = crate::limits::MAX_LINEAR_COORDINATES;
+    if n_full > limit {
+        // the state matrix of the eigenvalue problem: (2 n)² numbers
+        let bytes = (2.0 * n_full as f64).powi(2) * 8.0;
+        return Err(LinearModelError::TooLarge {
+            vehicle: vehicle.name.clone(),
+            bodies: vehicle.bodies.len(),
+            coordinates: n_full,
+            limit,
+            memory: if bytes < 1e9 {
+                format!("{:.0} MB for its state matrix", bytes / 1e6)
+            } else {
+                format!("{:.1} GB for its state matrix", bytes / 1e9)
+            },
+        });
+    }
+    Ok(())
 }

@@ -171,21 +171,6 @@ fn check_spec(
             o.record_from_m.to_string(),
         ));
     }
-    let distance = match (s.distance_m, s.duration_s) {
-        (Some(d), _) => d,
-        (None, Some(t)) => t * s.speed_kmh / 3.6,
-        (None, None) => 300.0,
-    };
-    if o.record_from_m >= distance {
-        return Err(invalid(
-            "record_from_m",
-            &format!(
-                "record_from_m must be shorter than the run ({} m): nothing would be recorded",
-                crate::limits::show(distance)
-            ),
-            crate::limits::show(o.record_from_m),
-        ));
-    }
     if !s.start_m.is_finite() {
         return Err(invalid(
             "start_m",
@@ -231,7 +216,42 @@ fn check_spec(
             s.fastsim_points.to_string(),
         ));
     }
-    for l in &s.loads {
+    check_recording(s, invalid)?;
+    check_loads(&s.loads, invalid)?;
+    check_wear(&s.wear, invalid)?;
+    check_output(s, invalid)
+}
+
+/// `record_from_m` within the run.
+fn check_recording(
+    s: &ScenarioSpec,
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    let o = &s.output;
+    let distance = match (s.distance_m, s.duration_s) {
+        (Some(d), _) => d,
+        (None, Some(t)) => t * s.speed_kmh / 3.6,
+        (None, None) => 300.0,
+    };
+    if o.record_from_m >= distance {
+        return Err(invalid(
+            "record_from_m",
+            &format!(
+                "record_from_m must be shorter than the run ({} m): nothing would be recorded",
+                crate::limits::show(distance)
+            ),
+            crate::limits::show(o.record_from_m),
+        ));
+    }
+    Ok(())
+}
+
+/// Every `[[loads]]` force finite.
+fn check_loads(
+    loads: &[super::spec::LoadSpec],
+    invalid: &dyn Fn(&str, &str, String) -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    for l in loads {
         if let Some(k) = l.force_n.iter().position(|f| !f.is_finite()) {
             return Err(invalid(
                 "force_n",
@@ -244,8 +264,7 @@ fn check_spec(
             ));
         }
     }
-    check_wear(&s.wear, invalid)?;
-    check_output(s, invalid)
+    Ok(())
 }
 
 /// The `[wear]` table: Archard's k in [0, 1], the hardness 10 MPa … 100 GPa.
