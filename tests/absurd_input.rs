@@ -201,3 +201,16 @@ fn a_load_that_is_not_a_number_names_its_line() {
         "{err}"
     );
 }
+
+#[test]
+fn a_contact_that_does_not_converge_says_what_the_residual_is_and_what_to_try() {
+    // "(residual 1.376043133561399)" without a unit or a way out
+    let err = rejects(
+        &["contact", "--load", "60000", "--shift", "0.0063"],
+        &["0.0063 m", "differ by 1.376 of the load", "try --zones"],
+    );
+    assert!(!err.contains("1.376043"), "{err}");
+    let (ok, _, err) =
+        common::run_cli(&["contact", "--load", "60000", "--shift", "0.0063", "--zones"]);
+    assert!(ok, "--zones solves it: {err}");
+}

@@ -43,7 +43,8 @@ pyo3::create_exception!(
 
 /// The command line's option names in a message, as the Python parameters are named.
 fn python_names(message: &str) -> String {
-    const NAMES: [(&str, &str); 14] = [
+    const NAMES: [(&str, &str); 15] = [
+        ("--zones", "zones=True"),
         ("--load", "load_n"),
         ("--shift", "shift_m"),
         ("--yaw", "yaw_rad"),

@@ -104,7 +104,22 @@ impl ContactArgs {
             } else {
                 PatchModel::Points
             });
-        let c = ws.loaded_contact(a.shift, a.yaw, a.load, a.speed)?;
+        let c =
+            ws.loaded_contact(a.shift, a.yaw, a.load, a.speed).map_err(
+                |e| -> Box<dyn std::error::Error> {
+                    match e {
+                        // at the flange the points' minima jump: a zone's patch moves smoothly
+                        crate::contact::quasi_static::EquilibriumError::NoConvergence {
+                            ..
+                        } if !zones => format!(
+                            "{e}; try --zones (one patch per interpenetration zone, as the time \
+                             simulation takes it, continuous where the points' minima jump)"
+                        )
+                        .into(),
+                        e => e.into(),
+                    }
+                },
+            )?;
         Ok((ws, c))
     }
 }

@@ -49,11 +49,16 @@ pub enum EquilibriumError {
         beyond_m: f64,
     },
     /// Newton's method did not converge.
-    #[error("the contact equilibrium did not converge at lateral shift {shift_m} m (residual {residual})")]
+    #[error(
+        "the contact equilibrium did not converge at lateral shift {} m (residual: the two \
+         wheels' loads differ by {:.3} of the load, against 1e-3)",
+        crate::limits::show(*shift_m),
+        residual
+    )]
     NoConvergence {
         /// Lateral shift \[m\].
         shift_m: f64,
-        /// Last residual.
+        /// Last residual: the difference of the two wheels' loads over the load [–].
         residual: f64,
     },
     /// An input is out of range.
