@@ -5,5 +5,11 @@ fn main() {
         Ok(cli) => cli,
         Err(e) => e.exit(),
     };
-    std::process::exit(rapier_rail::app::cli::run(cli));
+    // run on a thread of rayon's pool: work the runs hand to the pool (a study's cases, the
+    // contact of a run's wheelsets) is then shared with the caller instead of waited for
+    let code = match rayon::ThreadPoolBuilder::new().build() {
+        Ok(pool) => pool.install(|| rapier_rail::app::cli::run(cli)),
+        Err(_) => rapier_rail::app::cli::run(cli),
+    };
+    std::process::exit(code);
 }

@@ -4,7 +4,7 @@
 
 use rapier3d_f64::dynamics::{IntegrationParameters, RigidBodySet, RigidBodyVelocity};
 
-use super::{RailSystem, SimError};
+use super::{ContactWheelset, RailSystem, SimError};
 
 /// Whether [`RailSystem::place_wheelsets`] moves the prescribed wheelsets or only sets their
 /// velocity.
@@ -157,16 +157,37 @@ impl RailSystem {
                     veh.anti_roll_readings.push(r);
                 }
             }
-            for w in &mut veh.contact_wheelsets {
-                w.apply(
-                    &self.track,
-                    &self.rail_origins,
-                    &self.contact,
-                    bodies,
-                    self.flexible.as_mut(),
-                    dt_s,
-                );
-            }
+        }
+        self.apply_contact(bodies, dt_s);
+    }
+
+    /// Evaluates every wheelset's contact (on rayon's pool with
+    /// [`super::RailSystemBuilder::parallel_contact`]: the wheelsets are independent, and each
+    /// one's result goes to the bodies and rails in the same order as one after another, so the
+    /// run is the same to the bit) and applies the forces.
+    fn apply_contact(&mut self, bodies: &mut RigidBodySet, dt_s: f64) {
+        use rayon::prelude::*;
+        let (track, origins, model) = (&self.track, &self.rail_origins, &self.contact);
+        let flex = self.flexible.as_ref();
+        let shared: &RigidBodySet = bodies;
+        let mut wheelsets: Vec<_> = self
+            .vehicles
+            .iter_mut()
+            .flat_map(|v| &mut v.contact_wheelsets)
+            .collect();
+        let evaluate =
+            |w: &mut &mut ContactWheelset| w.evaluate(track, origins, model, shared, flex, dt_s);
+        let evaluated: Vec<_> = if self.parallel_contact {
+            wheelsets
+                .par_iter_mut()
+                .with_max_len(1)
+                .map(evaluate)
+                .collect()
+        } else {
+            wheelsets.iter_mut().map(evaluate).collect()
+        };
+        for (w, e) in wheelsets.iter().zip(evaluated) {
+            w.apply_evaluated(e, bodies, self.flexible.as_mut());
         }
     }
 

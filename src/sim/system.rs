@@ -34,6 +34,8 @@ pub struct RailSystem {
     pub(crate) loads: Vec<super::loads::AttachedLoad>,
     /// Whether the force pass predicts the velocities (see [`RailSystemBuilder::velocity_predictor`]).
     pub(crate) predict_velocities: bool,
+    /// Whether the contact is evaluated on rayon's pool (see [`RailSystemBuilder::parallel_contact`]).
+    pub(crate) parallel_contact: bool,
 }
 
 /// Builder of a [`RailSystem`]: `RailSystem::builder(track).gravity(g).contact(model).build()`.
@@ -43,6 +45,7 @@ pub struct RailSystemBuilder {
     gravity: Vector,
     contact: ContactModel,
     predict_velocities: bool,
+    parallel_contact: bool,
 }
 
 impl RailSystemBuilder {
@@ -71,6 +74,17 @@ impl RailSystemBuilder {
         self
     }
 
+    /// Whether the force pass evaluates the wheelsets' contact on rayon's thread pool (default
+    /// false). The run is the same to the bit (each wheelset's forces are applied in the same
+    /// order as one after another). It pays where the steps are short and the calling thread is
+    /// one of the pool's (`ThreadPool::install`): on rigid rails it took 0.7–0.8 of the time on
+    /// two cores. With flexible rails the pool's threads fall asleep during the rails' own step
+    /// and waking them every step costs about what the second core saves.
+    pub fn parallel_contact(mut self, on: bool) -> Self {
+        self.parallel_contact = on;
+        self
+    }
+
     /// The system.
     pub fn build(self) -> RailSystem {
         let rail_origins = rail_origins(&self.track);
@@ -86,6 +100,7 @@ impl RailSystemBuilder {
             flexible: None,
             loads: Vec::new(),
             predict_velocities: self.predict_velocities,
+            parallel_contact: self.parallel_contact,
         }
     }
 }
@@ -98,6 +113,7 @@ impl RailSystem {
             gravity: GRAVITY,
             contact: ContactModel::default().with_patches(PatchModel::Zones),
             predict_velocities: true,
+            parallel_contact: false,
         }
     }
 

@@ -445,7 +445,13 @@ impl Scenario {
             .with_conformal(s.conformal_contact.then(ConformalContact::default))
             .with_patches(patches)
             .with_tangential(tangential);
-        let system = RailSystem::builder(track).contact(contact).build();
+        // the second core pays on rigid rails, called from a thread of rayon's pool (the
+        // command line's); see RailSystemBuilder::parallel_contact
+        let parallel = track.flexible.is_none() && rayon::current_thread_index().is_some();
+        let system = RailSystem::builder(track)
+            .contact(contact)
+            .parallel_contact(parallel)
+            .build();
         RailWorld::from_system(system, s.dt_s).map_err(|e| self.sim_error(e))
     }
 

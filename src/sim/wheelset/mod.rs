@@ -249,8 +249,20 @@ impl ContactWheelset {
         flexible: Option<&mut FlexibleTrack>,
         dt_s: f64,
     ) {
-        let flex = flexible.as_deref();
-        if let Some((f, t)) = self.evaluate(track, origins, model, bodies, flex, dt_s) {
+        let evaluated = self.evaluate(track, origins, model, bodies, flexible.as_deref(), dt_s);
+        self.apply_evaluated(evaluated, bodies, flexible);
+    }
+
+    /// The second half of [`ContactWheelset::apply`]: adds the force and torque an
+    /// [`ContactWheelset::evaluate`] returned (world frame, about the centre of mass: N, N·m) to
+    /// the wheelset body and the patches' forces, equal and opposite, to the flexible rails.
+    pub fn apply_evaluated(
+        &self,
+        evaluated: Option<(Vector, Vector)>,
+        bodies: &mut RigidBodySet,
+        flexible: Option<&mut FlexibleTrack>,
+    ) {
+        if let Some((f, t)) = evaluated {
             if let Some(rb) = bodies.get_mut(self.body) {
                 rb.add_force(f, false);
                 rb.add_torque(t, false);

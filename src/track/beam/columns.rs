@@ -29,6 +29,33 @@ pub(super) struct ColumnCache {
     solved: u64,
 }
 
+/// A [`ColumnCache`] the contact of several wheelsets, evaluated on several threads, may fill
+/// at once (a clone copies the kept columns).
+#[derive(Debug, Default)]
+pub(super) struct SharedColumns(std::sync::Mutex<ColumnCache>);
+
+impl Clone for SharedColumns {
+    fn clone(&self) -> Self {
+        Self(std::sync::Mutex::new(self.lock().clone()))
+    }
+}
+
+impl SharedColumns {
+    /// The cache (a panic while it was held left it consistent: it is only ever extended).
+    pub(super) fn lock(&self) -> std::sync::MutexGuard<'_, ColumnCache> {
+        self.0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// The cache, from a unique borrow.
+    pub(super) fn get_mut(&mut self) -> &mut ColumnCache {
+        self.0
+            .get_mut()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+}
+
 impl ColumnCache {
     /// The window moved on by `dofs` degrees of freedom; `ends` at each end of it changed.
     pub(super) fn window_moved(&mut self, dofs: usize, ends: usize) {
@@ -65,7 +92,7 @@ impl BeamLayer {
         f: impl FnOnce(usize, &[f64]) -> R,
     ) -> Option<R> {
         let eff = self.eff.as_ref()?;
-        let mut guard = self.column_cache.borrow_mut();
+        let mut guard = self.column_cache.lock();
         let cache = &mut *guard;
         if cache.generation != self.generation {
             cache.renew(self.generation, self.n);

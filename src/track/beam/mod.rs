@@ -115,7 +115,7 @@ pub struct BeamLayer {
     responses: Option<LoadResponses>,
     /// Responses solved once per factorisation along a varying section (see
     /// [`columns::ColumnCache`]).
-    column_cache: std::cell::RefCell<columns::ColumnCache>,
+    column_cache: columns::SharedColumns,
     /// The degrees of freedom loaded since the last step.
     loaded: Vec<usize>,
     /// The time step of a step begun by `predict`.

@@ -10,6 +10,7 @@
 //! scenario = "straight_irregular.toml" # relative to this file
 //! speed_kmh = 100.0                    # optional: overrides the scenario's
 //! distance_m = 250.0                   # optional: overrides the scenario's
+//! dt_s = 5e-4                          # optional: overrides the scenario's
 //!
 //! [ellipse]                            # optional: the contact ellipse against lateral shift
 //! loads_n = [12000.0, 13000.0, 17000.0, 22000.0]
@@ -101,6 +102,9 @@ impl Study {
         if let Some(d) = c.distance_m {
             s.spec.distance_m = Some(d);
             s.spec.duration_s = None;
+        }
+        if let Some(dt) = c.dt_s {
+            s.spec.dt_s = dt;
         }
         s.check_override(&format!("{}, case `{}`", self.file.display(), c.name))?;
         Ok(s)

@@ -24,6 +24,10 @@ pub struct CaseSpec {
     /// Distance instead of the scenario's \[m\].
     #[serde(default)]
     pub distance_m: Option<f64>,
+    /// Time step instead of the scenario's \[s\] (a case at a lower speed may take a longer
+    /// one at the same accuracy: check it with `rapier-rail step-study`).
+    #[serde(default)]
+    pub dt_s: Option<f64>,
 }
 
 /// The `[ellipse]` table: the contact ellipse of S1002 on 60E1 1:40 (standard gauge,
@@ -176,6 +180,11 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
         if let Some(v) = c.speed_kmh {
             if let Err(problem) = crate::app::scenario::check_speed(v) {
                 return Err(invalid("speed_kmh", problem, v.to_string()));
+            }
+        }
+        if let Some(v) = c.dt_s {
+            if let Err(problem) = crate::app::scenario::parse::check_dt(v) {
+                return Err(invalid("dt_s", problem, crate::limits::show(v)));
             }
         }
         if let Some(v) = c.distance_m.filter(|v| !(v.is_finite() && *v > 0.0)) {

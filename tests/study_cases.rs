@@ -1,0 +1,63 @@
+//! What a study's case may change of its scenario, and the checks of those overrides.
+#![cfg(feature = "cli")]
+
+mod common;
+
+use common::hostile::{rejects, scratch};
+use common::run_cli;
+
+/// A study of one short rigid case (`extra` added to the case) in `dir`; returns its path.
+fn study_with(dir: &std::path::Path, extra: &str) -> String {
+    let sc = dir.join("short.toml");
+    std::fs::write(
+        &sc,
+        format!(
+            "vehicle = {:?}\ntrack = {:?}\nrails = \"rigid\"\nspeed_kmh = 100.0\nstart_m = 50.0\n\
+             distance_m = 3.0\ndt_s = 2.5e-4\n[output]\nplots = false\n",
+            common::repo("urdf/coach.urdf"),
+            common::repo("tracks/straight.toml")
+        ),
+    )
+    .unwrap();
+    let st = dir.join("study.toml");
+    std::fs::write(
+        &st,
+        format!("name = \"cases\"\n[[case]]\nname = \"one\"\nscenario = \"short.toml\"\n{extra}"),
+    )
+    .unwrap();
+    st.display().to_string()
+}
+
+#[test]
+fn a_case_runs_at_its_own_time_step() {
+    let dir = scratch("case-dt");
+    let st = study_with(&dir, "speed_kmh = 72.0\ndt_s = 5e-4\n");
+    let out = dir.join("out");
+    let (ok, _, err) = run_cli(&["study", "--study", &st, "--out", &out.display().to_string()]);
+    assert!(ok, "{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("one/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["dt_s"].as_f64(), Some(5e-4), "{s}");
+    // 3 m at 20 m/s in steps of 0.5 ms
+    let steps = s["steps"].as_u64().unwrap();
+    assert!((299..=301).contains(&steps), "{steps} steps");
+}
+
+#[test]
+fn a_case_time_step_out_of_range_names_the_study_line() {
+    let dir = scratch("case-dt-bad");
+    for (bad, says) in [("0.01", "dt_s"), ("-1e-4", "dt_s"), ("nan", "dt_s")] {
+        let st = study_with(&dir, &format!("speed_kmh = 72.0\ndt_s = {bad}\n"));
+        rejects(
+            &[
+                "study",
+                "--study",
+                &st,
+                "--out",
+                &dir.join("o").display().to_string(),
+            ],
+            &["study.toml:6", says],
+        );
+    }
+}
