@@ -230,3 +230,98 @@ fn the_fingerprint_is_of_the_vehicle_as_parsed_with_its_wheel_profiles() {
     let changed = Scenario::from_file(&sc).unwrap().input_hash().unwrap();
     assert_ne!(changed, reread, "a changed wheel profile is another input");
 }
+
+#[test]
+fn resume_runs_again_a_case_whose_wheels_csv_is_missing_or_cut_short() {
+    let dir = scratch("cut-csv");
+    let study = small_study(&dir, 3);
+    let out = dir.join("out");
+    assert!(study_cmd(&study, &out, &[]).status().unwrap().success());
+    let wall = |c: &str| read_json(&out.join(c).join("summary.json"))["wall_s"].clone();
+    let before: Vec<_> = ["c0", "c1", "c2"].iter().map(|c| wall(c)).collect();
+    // the summary lists what was written
+    let s = read_json(&out.join("c0/summary.json"));
+    let listed: Vec<_> = s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(listed, ["wheels.csv"], "{s}");
+    std::fs::remove_file(out.join("c0/wheels.csv")).unwrap();
+    let csv = out.join("c1/wheels.csv");
+    let text = std::fs::read(&csv).unwrap();
+    std::fs::write(&csv, &text[..text.len() / 2]).unwrap();
+    assert!(study_cmd(&study, &out, &["--resume"])
+        .status()
+        .unwrap()
+        .success());
+    let after: Vec<_> = ["c0", "c1", "c2"].iter().map(|c| wall(c)).collect();
+    assert_ne!(before[0], after[0], "c0 (no wheels.csv) was reused");
+    assert_ne!(before[1], after[1], "c1 (wheels.csv cut short) was reused");
+    assert_eq!(before[2], after[2], "c2 (intact) was run again");
+    assert_eq!(std::fs::read(&csv).unwrap().len(), text.len());
+}
+
+#[test]
+fn a_run_into_an_earlier_runs_directory_leaves_none_of_its_files() {
+    // a run with plots, then one without into the same directory: the plots of the first
+    // would sit beside the second's numbers; and a run that stops before the end leaves no
+    // summary beside files of its own
+    let dir = scratch("stale");
+    let scen = |plots: bool, distance: f64| {
+        let p = dir.join(format!("s{plots}.toml"));
+        std::fs::write(
+            &p,
+            format!(
+                "vehicle = {:?}\ntrack = {:?}\nrails = \"rigid\"\nstart_m = 50.0\ndistance_m = {distance}\n\
+                 [output]\nplots = {plots}\n",
+                repo("urdf/coach.urdf"),
+                repo("tracks/straight.toml"),
+            ),
+        )
+        .unwrap();
+        p
+    };
+    let out = dir.join("out");
+    let run = |p: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+            .arg("simulate")
+            .arg(p)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    assert!(run(&scen(true, 5.0)).status.success());
+    assert!(out.join("normal_force.png").exists());
+    assert!(run(&scen(false, 5.0)).status.success());
+    assert!(!out.join("normal_force.png").exists(), "a stale plot kept");
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["files"].as_array().map(Vec::len), Some(1), "{s}");
+    // killed mid-run: the earlier summary is gone with the earlier files
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+        .arg("simulate")
+        .arg(scen(false, 2000.0))
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = std::time::Instant::now();
+    while out.join("summary.json").exists() {
+        assert!(
+            t.elapsed() < Duration::from_secs(60),
+            "the earlier summary stayed"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(child.try_wait().unwrap().is_none(), "the long run ended");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    for f in ["summary.json", "wheels.csv"] {
+        assert!(!out.join(f).exists(), "{f} of the earlier run left");
+    }
+}

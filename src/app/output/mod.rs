@@ -2,7 +2,10 @@
 //! the seed's "mean of the five largest values"), the `wheels.csv` time history, the
 //! `summary.json` contract, and PNG plots ([`plot`]). Every file is written atomically (a
 //! hidden temporary file in the same directory, then a rename), so an interrupted run leaves no
-//! half-written result.
+//! half-written result; a run first removes an earlier run's result files (its `summary.json`
+//! first) and writes its own `summary.json` last, listing the other files it wrote with their
+//! sizes ([`Summary::files`]): a directory with a summary whose files are as listed holds one
+//! run's complete results.
 //!
 //! ## Wear and safety quantities
 //! * Wear number `Tγ = |Fx νx + Fy νy|` \[N\] per patch (energy dissipated per metre rolled).
@@ -28,7 +31,7 @@ mod wheels_csv;
 pub use crate::contact::geometry::RailKind;
 pub use elements::{AntiRollSummary, ElementRecorder, ElementSummary};
 pub use sample::{PatchSample, WearModel, WheelSample};
-pub use stats::{SignalStats, SlidingMean, Stats, Summary, WheelStats, WheelSummary};
+pub use stats::{ResultFile, SignalStats, SlidingMean, Stats, Summary, WheelStats, WheelSummary};
 pub use wheels_csv::{CsvWriter, CSV_PATCHES};
 
 use std::fs::File;

@@ -382,6 +382,32 @@ pub struct Summary {
     /// Every anti-roll bar: its largest twist and torque over the run.
     #[serde(default)]
     pub anti_roll_bars: Vec<super::AntiRollSummary>,
+    /// The other files of the run's result set as written, with their sizes: `summary.json` is
+    /// written last (an earlier one is removed when a run starts), so a directory whose files
+    /// are not the ones listed here is not one run's complete results.
+    #[serde(default)]
+    pub files: Vec<ResultFile>,
+}
+
+/// One file of a run's result set (`summary.json` `files`).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ResultFile {
+    /// File name in the run's directory.
+    pub name: String,
+    /// Size \[bytes\].
+    pub bytes: u64,
+}
+
+impl Summary {
+    /// Whether every file of [`Summary::files`] is in `dir`, a regular file of the size
+    /// written (false for a summary that lists none: one written before the list existed).
+    pub fn files_intact(&self, dir: &std::path::Path) -> bool {
+        !self.files.is_empty()
+            && self.files.iter().all(|f| {
+                std::fs::symlink_metadata(dir.join(&f.name))
+                    .is_ok_and(|m| m.file_type().is_file() && m.len() == f.bytes)
+            })
+    }
 }
 
 #[cfg(test)]

@@ -7,8 +7,8 @@ use std::time::Instant;
 
 use super::{Progress, RailsChoice, Scenario, ScenarioError, Tangential};
 use crate::app::output::{
-    write_atomic, CsvWriter, ElementRecorder, OutputError, Summary, WearModel, WheelSample,
-    WheelStats, WheelSummary,
+    write_atomic, CsvWriter, ElementRecorder, OutputError, ResultFile, Summary, WearModel,
+    WheelSample, WheelStats, WheelSummary,
 };
 use crate::contact::geometry::Side;
 use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
@@ -30,6 +30,41 @@ pub const OUTPUT_FILES: [&str; 7] = [
     "peak_pressure.png",
     "track_shift_force.png",
 ];
+
+/// Removes an earlier run's result files from `dir`, `summary.json` first.
+fn remove_earlier_results(dir: &Path) -> Result<(), ScenarioError> {
+    let others = OUTPUT_FILES.iter().filter(|n| **n != "summary.json");
+    for name in std::iter::once(&"summary.json").chain(others) {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(OutputError::Io {
+                    file: path.display().to_string(),
+                    source: e,
+                }
+                .into())
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The result files this run wrote (of [`OUTPUT_FILES`], but the summary) in `dir`, with
+/// their sizes.
+fn written_files(dir: &Path) -> Vec<ResultFile> {
+    OUTPUT_FILES
+        .iter()
+        .filter(|n| **n != "summary.json")
+        .filter_map(|n| {
+            let m = std::fs::symlink_metadata(dir.join(n)).ok()?;
+            m.file_type().is_file().then(|| ResultFile {
+                name: (*n).into(),
+                bytes: m.len(),
+            })
+        })
+        .collect()
+}
 
 /// A scenario's world at its start (see [`Scenario::start`]).
 pub struct Started {
@@ -254,6 +289,10 @@ impl Scenario {
             vehicle: h,
             rails,
         } = self.start()?;
+        // the summary marks a complete result set: an earlier run's goes first, then its other
+        // files, so this run's never sit beside another's (one killed half-way leaves no
+        // summary)
+        remove_earlier_results(out_dir)?;
         let mut rec = self.recorder(&world, h, out_dir)?;
         let wall = Instant::now();
         let ran = world.run_until(self.duration_s(), |w| {
@@ -324,6 +363,7 @@ impl Scenario {
             input_hash: Some(input_hash),
             elements: element_maxima,
             anti_roll_bars: bar_maxima,
+            files: Vec::new(),
         };
         let plotted = if s.output.plots {
             let wheelset = &names[plot_wheelset];
@@ -342,6 +382,7 @@ impl Scenario {
         if let Err(e) = &plotted {
             summary.plot_error = Some(e.to_string());
         }
+        summary.files = written_files(out_dir);
         let json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError::Io {
             file: out_dir.join("summary.json").display().to_string(),
             source: std::io::Error::other(e),

@@ -212,6 +212,10 @@ fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, Scenario
     if summary.stopped.is_some() {
         return Ok(None);
     }
+    // the files the summary lists, as written (a wheels.csv missing or cut short is run again)
+    if !summary.files_intact(dir) {
+        return Ok(None);
+    }
     let here = scenario.input_hash()?;
     Ok((summary.input_hash.as_deref() == Some(here.as_str())).then_some(summary))
 }
