@@ -5,6 +5,7 @@ fn main() {
         Ok(cli) => cli,
         Err(e) => e.exit(),
     };
+    rapier_rail::app::interrupt::install();
     // run on a thread of rayon's pool: work the runs hand to the pool (a study's cases, the
     // contact of a run's wheelsets) is then shared with the caller instead of waited for
     let code = match rayon::ThreadPoolBuilder::new().build() {

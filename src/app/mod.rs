@@ -7,8 +7,10 @@
 //! * [`stability`]: the nonlinear critical speed by simulation.
 //! * [`signal`]: the standards' filters (the 20 Hz force low pass).
 //! * [`cli`]: the command line, one function per subcommand.
+//! * [`interrupt`]: Ctrl-C and termination signals: a run stops and writes what it has.
 
 pub mod cli;
+pub mod interrupt;
 pub mod output;
 pub mod scenario;
 pub mod signal;

@@ -381,7 +381,11 @@ pub fn run(cli: Cli) -> i32 {
         }
         Err(e) => {
             eprintln!("rapier-rail: error: {e}");
-            1
+            if crate::app::interrupt::requested() {
+                crate::app::interrupt::EXIT_CODE
+            } else {
+                1
+            }
         }
     }
 }

@@ -145,6 +145,19 @@ pub enum ScenarioError {
     /// Writing the results.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A signal stopped the run (its results up to then are written, flagged `stopped`).
+    #[error(
+        "scenario {scenario}: interrupted at t = {time_s:.4} s, {distance_m:.2} m run: the \
+         results up to then are written (summary.json `stopped`)"
+    )]
+    Interrupted {
+        /// Scenario name.
+        scenario: String,
+        /// Simulated time reached \[s\].
+        time_s: f64,
+        /// Distance run \[m\].
+        distance_m: f64,
+    },
 }
 
 /// The file's name without extension (`fallback` when it has none).

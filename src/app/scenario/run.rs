@@ -21,7 +21,7 @@ use rapier3d_f64::math::Vector;
 use crate::contact::subsurface::Steel;
 
 /// The files a run writes into its output directory.
-pub const OUTPUT_FILES: [&str; 7] = [
+pub const OUTPUT_FILES: [&str; 8] = [
     "wheels.csv",
     "summary.json",
     "elements.csv",
@@ -29,7 +29,16 @@ pub const OUTPUT_FILES: [&str; 7] = [
     "contact_ellipse.png",
     "peak_pressure.png",
     "track_shift_force.png",
+    "shakedown_map.png",
 ];
+
+/// Why a run ended before its end.
+enum Stop {
+    /// Derailed or unstable.
+    Sim(SimError),
+    /// A signal asked the process to stop (see [`crate::app::interrupt`]).
+    Interrupted,
+}
 
 /// Removes an earlier run's result files from `dir`, `summary.json` first.
 fn remove_earlier_results(dir: &Path) -> Result<(), ScenarioError> {
@@ -279,6 +288,14 @@ impl Scenario {
         out_dir: &Path,
         mut progress: impl FnMut(Progress),
     ) -> Result<Summary, ScenarioError> {
+        // (a study's case not begun when a signal came is left as it is: no results lost)
+        if crate::app::interrupt::requested() {
+            return Err(ScenarioError::Interrupted {
+                scenario: self.name.clone(),
+                time_s: 0.0,
+                distance_m: 0.0,
+            });
+        }
         self.check_outputs_spare_inputs(out_dir, &OUTPUT_FILES)?;
         crate::app::output::create_dir(out_dir)?;
         // the shakedown map's table (tens of milliseconds, once a process) while the world is
@@ -295,21 +312,40 @@ impl Scenario {
         remove_earlier_results(out_dir)?;
         let mut rec = self.recorder(&world, h, out_dir)?;
         let wall = Instant::now();
-        let ran = world.run_until(self.duration_s(), |w| {
-            rec.observe(w, h, &wall, &mut progress)
-        });
-        // a derailment or an instability ends the run: what was recorded up to it (every
-        // step before the one that failed) is written, flagged
-        let derailed = match ran {
+        let (end, dt) = (self.duration_s(), world.dt_s());
+        let mut interrupted = false;
+        let ran = loop {
+            if world.time_s() + 0.5 * dt >= end {
+                break Ok(());
+            }
+            if crate::app::interrupt::requested() {
+                interrupted = true;
+                break Ok(());
+            }
+            if let Err(e) = world.step() {
+                break Err(e);
+            }
+            rec.observe(&world, h, &wall, &mut progress);
+        };
+        // a derailment, an instability or an interrupt ends the run: what was recorded up to
+        // it (every step before the one that failed) is written, flagged
+        let stop = match ran {
+            Ok(()) if interrupted => Some(Stop::Interrupted),
             Ok(()) => None,
-            Err(e @ (SimError::Derailed(_) | SimError::Unstable { .. })) => Some(e),
+            Err(e @ (SimError::Derailed(_) | SimError::Unstable { .. })) => Some(Stop::Sim(e)),
             Err(e) => return Err(self.sim_error(e)),
         };
         std::mem::replace(&mut rec.result, Ok(()))?;
         let wall_s = wall.elapsed().as_secs_f64();
-        let summary = self.write_results(out_dir, rec, world.time_s(), wall_s, rails, &derailed)?;
-        match derailed {
-            Some(e) => Err(self.sim_error(e)),
+        let (t, x) = (world.time_s(), rec.eval_distance_m);
+        let summary = self.write_results(out_dir, rec, t, wall_s, rails, &stop)?;
+        match stop {
+            Some(Stop::Sim(e)) => Err(self.sim_error(e)),
+            Some(Stop::Interrupted) => Err(ScenarioError::Interrupted {
+                scenario: self.name.clone(),
+                time_s: t,
+                distance_m: x,
+            }),
             None => Ok(summary),
         }
     }
@@ -323,7 +359,7 @@ impl Scenario {
         simulated_s: f64,
         wall_s: f64,
         rails: &str,
-        derailed: &Option<SimError>,
+        stop: &Option<Stop>,
     ) -> Result<Summary, ScenarioError> {
         let s = &self.spec;
         let wheels = rec.wheel_summaries();
@@ -354,11 +390,16 @@ impl Scenario {
             steps: step,
             rails: rails.into(),
             wheels,
-            derailed: match derailed {
-                Some(SimError::Derailed(d)) => Some((**d).clone()),
+            derailed: match stop {
+                Some(Stop::Sim(SimError::Derailed(d))) => Some((**d).clone()),
                 _ => None,
             },
-            stopped: derailed.as_ref().map(|e| e.to_string()),
+            stopped: stop.as_ref().map(|e| match e {
+                Stop::Sim(e) => e.to_string(),
+                Stop::Interrupted => {
+                    format!("interrupted by a signal at t = {simulated_s:.4} s")
+                }
+            }),
             plot_error: None,
             input_hash: Some(input_hash),
             elements: element_maxima,
