@@ -214,3 +214,147 @@ fn a_contact_that_does_not_converge_says_what_the_residual_is_and_what_to_try() 
         common::run_cli(&["contact", "--load", "60000", "--shift", "0.0063", "--zones"]);
     assert!(ok, "--zones solves it: {err}");
 }
+
+/// 60E1 as `rapier-rail profile` writes it, its points `(y, z)` in mm.
+fn e60e1_points(dir: &std::path::Path) -> Vec<(f64, f64)> {
+    let file = dir.join("60e1.csv");
+    let (ok, _, err) = common::run_cli(&["profile", "60E1", "--out", &file.display().to_string()]);
+    assert!(ok, "{err}");
+    std::fs::read_to_string(&file)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .filter_map(|l| {
+            let mut it = l.split(',').map(|v| v.trim().parse::<f64>());
+            match (it.next(), it.next()) {
+                (Some(Ok(y)), Some(Ok(z))) => Some((y, z)),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn a_profile_upside_down_in_metres_zig_zag_or_with_a_stray_point_is_refused() {
+    let dir = scratch("profiles");
+    let pts = e60e1_points(&dir);
+    let write = |name: &str, head: &str, p: &[(f64, f64)]| {
+        let f = dir.join(name);
+        let body: String = p.iter().map(|(y, z)| format!("{y:.6}, {z:.6}\n")).collect();
+        std::fs::write(&f, format!("{head}{body}")).unwrap();
+        f.display().to_string()
+    };
+    let contact = |rail: &str, needles: &[&str]| {
+        rejects(&["contact", "--load", "7e4", "--rail", rail], needles);
+    };
+    // 230 kN for a 70 kN load
+    let upside: Vec<_> = pts.iter().map(|&(y, z)| (y, -z)).collect();
+    contact(
+        &write("upside.csv", "", &upside),
+        &["upside.csv:1", "upside down", "# z: down"],
+    );
+    // read as millimetres: a head 0.07 mm wide
+    let metres: Vec<_> = pts.iter().map(|&(y, z)| (y * 1e-3, z * 1e-3)).collect();
+    contact(
+        &write("metres.csv", "", &metres),
+        &["metres.csv", "# units: m"],
+    );
+    // a reading 2 mm off in the middle, and one out of order (a line `1.0; 2.0`)
+    let mut spike = pts.clone();
+    let m = pts.len() / 3;
+    spike[m].1 += 2.0;
+    contact(
+        &write("spike.csv", "# units: mm\n", &spike),
+        &[&format!("spike.csv:{}", m + 2), "stray or noisy"],
+    );
+    let mut stray = pts.clone();
+    stray.insert(pts.len() / 2, (1.0, 2.0));
+    contact(
+        &write("stray.csv", "", &stray),
+        &["stray.csv:", "one direction"],
+    );
+    // ±0.05 mm from point to point
+    let zigzag: Vec<_> = pts
+        .iter()
+        .enumerate()
+        .map(|(i, &(y, z))| (y, z + if i % 2 == 0 { 0.05 } else { -0.05 }))
+        .collect();
+    contact(
+        &write("zigzag.csv", "", &zigzag),
+        &["zigzag.csv:", "stray or noisy"],
+    );
+    // the same points in order, reversed or not, are a rail
+    for (name, p) in [
+        ("same.csv", pts.clone()),
+        ("back.csv", pts.iter().rev().copied().collect()),
+    ] {
+        let (ok, _, err) =
+            common::run_cli(&["contact", "--load", "7e4", "--rail", &write(name, "", &p)]);
+        assert!(ok, "{name}: {err}");
+    }
+}
+
+#[test]
+fn the_published_profiles_pass_the_checks_in_their_roles() {
+    let Some(dir) = common::shared("profiles") else {
+        println!("skipped: ../shared/reference/profiles is not here");
+        return;
+    };
+    let run = |args: &[&str]| {
+        let (ok, _, err) = common::run_cli(args);
+        assert!(ok, "{args:?}: {err}");
+    };
+    let p = |f: &str| dir.join(f).display().to_string();
+    run(&[
+        "contact",
+        "--load",
+        "7e4",
+        "--wheel",
+        &p("S1002_MBench_v3.prw"),
+    ]);
+    run(&[
+        "contact",
+        "--load",
+        "7e4",
+        "--wheel",
+        &p("S1002_MBench_v3_yz.csv"),
+    ]);
+    run(&[
+        "contact",
+        "--load",
+        "7e4",
+        "--rail",
+        &p("UIC60_MBench_v3_canted_1in40.prr"),
+        "--rail-inclination",
+        "0",
+    ]);
+    // EN 15302's wheels give z = −F: with the line that says so they pass, without it they
+    // are upside down
+    let scratch_dir = scratch("published");
+    let rail = p("EN15302_reference/SUIC519A.dat");
+    for w in ["A", "B", "H", "I"] {
+        let src = dir.join(format!("EN15302_reference/RUIC519{w}.dat"));
+        let text = std::fs::read_to_string(&src).unwrap();
+        let down = scratch_dir.join(format!("w{w}.dat"));
+        std::fs::write(&down, format!("# z: down\n{text}")).unwrap();
+        run(&[
+            "contact",
+            "--load",
+            "7e4",
+            "--wheel",
+            &down.display().to_string(),
+            "--rail",
+            &rail,
+        ]);
+        rejects(
+            &[
+                "contact",
+                "--load",
+                "7e4",
+                "--wheel",
+                &src.display().to_string(),
+            ],
+            &["upside down"],
+        );
+    }
+}

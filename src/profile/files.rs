@@ -28,18 +28,30 @@ pub fn read_points(path: &Path, kind: FileKind) -> Result<Vec<(f64, f64)>, Profi
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    if ext == "prw" || ext == "prr" {
-        parse_simpack(&text, &file, kind)
+    let (pts, lines) = if ext == "prw" || ext == "prr" {
+        (parse_simpack(&text, &file, kind)?, None)
     } else {
-        parse_plain(&text, &file)
-    }
+        let (pts, lines) = parse_plain_lines(&text, &file)?;
+        (pts, Some(lines))
+    };
+    super::plausible::check_points(&pts, kind, &file, lines.as_deref())?;
+    Ok(pts)
 }
 
 /// Parses the plain format; returns points in metres, z up.
 pub fn parse_plain(text: &str, file: &str) -> Result<Vec<(f64, f64)>, ProfileError> {
+    parse_plain_lines(text, file).map(|(pts, _)| pts)
+}
+
+/// [`parse_plain`] with the 1-based line of each point.
+fn parse_plain_lines(
+    text: &str,
+    file: &str,
+) -> Result<(Vec<(f64, f64)>, Vec<usize>), ProfileError> {
     let mut scale = 1e-3;
     let mut z_sign = 1.0;
     let mut pts = Vec::new();
+    let mut lines = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.is_empty() {
@@ -86,6 +98,7 @@ pub fn parse_plain(text: &str, file: &str) -> Result<Vec<(f64, f64)>, ProfileErr
                     return Err(err(&format!("more than {MAX_PROFILE_POINTS} points")));
                 }
                 pts.push((v[0] * scale, z_sign * v[1] * scale));
+                lines.push(i + 1);
             }
             _ if pts.is_empty() => continue, // a header line
             _ => return Err(err("expected two numbers")),
@@ -97,7 +110,7 @@ pub fn parse_plain(text: &str, file: &str) -> Result<Vec<(f64, f64)>, ProfileErr
             source: CurveError::TooFewPoints(pts.len()),
         });
     }
-    Ok(pts)
+    Ok((pts, lines))
 }
 
 /// Parses a SIMPACK profile (`.prw` wheel, `.prr` rail): the `spline` block's settings

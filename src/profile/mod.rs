@@ -22,11 +22,13 @@
 //! * [`blade`]: switch-blade sections cut from a rail.
 //! * [`files`]: the plain and SIMPACK readers and the plain writer.
 //! * [`flange`]: the flange's tip, height and largest angle.
+//! * [`plausible`]: the checks of a profile file's points (units, order, orientation, kinks).
 
 pub mod blade;
 pub mod curve;
 pub mod files;
 pub mod flange;
+pub mod plausible;
 pub mod rail_head;
 pub mod s1002;
 
@@ -68,6 +70,16 @@ pub enum ProfileError {
         file: String,
         /// Cause.
         source: CurveError,
+    },
+    /// The points are not a plausible wheel or rail section (see [`plausible`]).
+    #[error("{}: not a plausible profile: {problem}", crate::track::file::at(file, *line))]
+    Implausible {
+        /// File name.
+        file: String,
+        /// 1-based line of the point concerned (0: the file as a whole).
+        line: usize,
+        /// What is wrong.
+        problem: String,
     },
     /// A profile name that is not built in and not a file.
     #[error("unknown profile `{0}`: give a file (.csv, .txt, .dat, .prw, .prr) or one of S1002, 60E1, UIC60, CONE1:20, CONE1:40")]

@@ -297,6 +297,10 @@ impl Scenario {
             });
         }
         self.check_outputs_spare_inputs(out_dir, &OUTPUT_FILES)?;
+        // the input files' fingerprint before they are read and after (the recorder's): equal,
+        // the run's results are of the bytes it stores (a file changed while the track and
+        // irregularities were read would pass for the one parsed)
+        let before = self.input_hash()?;
         crate::app::output::create_dir(out_dir)?;
         // the shakedown map's table (tens of milliseconds, once a process) while the world is
         // built: the recorder waits for it
@@ -306,6 +310,17 @@ impl Scenario {
             vehicle: h,
             rails,
         } = self.start()?;
+        let after = self.input_hash()?;
+        if after != before {
+            return Err(ScenarioError::Invalid {
+                file: self.file.display().to_string(),
+                line: 0,
+                problem: "an input file (track, irregularities) changed while the run read it: \
+                          run it again"
+                    .into(),
+                value: format!("fingerprint {before} before, {after} after"),
+            });
+        }
         // the summary marks a complete result set: an earlier run's goes first, then its other
         // files, so this run's never sit beside another's (one killed half-way leaves no
         // summary)
