@@ -43,11 +43,11 @@ pub fn parse_plain(text: &str, file: &str) -> Result<Vec<(f64, f64)>, ProfileErr
     parse_plain_lines(text, file).map(|(pts, _)| pts)
 }
 
+/// Points \[m\] and the 1-based line of each.
+type PointsAndLines = (Vec<(f64, f64)>, Vec<usize>);
+
 /// [`parse_plain`] with the 1-based line of each point.
-fn parse_plain_lines(
-    text: &str,
-    file: &str,
-) -> Result<(Vec<(f64, f64)>, Vec<usize>), ProfileError> {
+fn parse_plain_lines(text: &str, file: &str) -> Result<PointsAndLines, ProfileError> {
     let mut scale = 1e-3;
     let mut z_sign = 1.0;
     let mut pts = Vec::new();
