@@ -210,9 +210,32 @@ pub fn show(v: f64) -> String {
     }
 }
 
+/// A value for a message to four significant digits: fixed between 1e-3 and 1e6, with an
+/// exponent otherwise (`1621`, `2.031`, `4.341e103`).
+pub fn show_short(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        let digits = if v == 0.0 || !v.is_finite() {
+            0
+        } else {
+            (3 - v.abs().log10().floor() as i32).max(0) as usize
+        };
+        format!("{v:.digits$}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn short_values_keep_four_digits() {
+        assert_eq!(show_short(1621.37), "1621");
+        assert_eq!(show_short(2.0312), "2.031");
+        assert_eq!(show_short(4.3411e103), "4.341e103");
+        assert_eq!(show_short(0.0), "0");
+    }
 
     #[test]
     fn budget_names_the_size() {

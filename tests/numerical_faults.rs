@@ -277,12 +277,38 @@ fn a_time_step_at_the_upper_limit_is_stopped_at_the_first_step_naming_the_contac
     assert!(!ok);
     for needle in [
         "too long",
-        "wheel–rail contact of `wheelset_1`",
+        "`wheelset_1`",
+        "wheel–rail contact",
         "use dt_s below",
     ] {
         assert!(err.contains(needle), "`{needle}` missing: {err}");
     }
     assert!(!out.join("summary.json").exists());
+}
+
+#[test]
+fn a_wheelset_without_roll_inertia_is_stopped_at_the_first_step_naming_its_roll() {
+    // a wheelset of 1e-200 kg·m² about every axis ran to exit 0; 1e-6 and 1 were reported as
+    // a flange climb a few steps in: its roll on its contact is beyond the explicit step
+    for v in ["1e-200", "1e-6", "1"] {
+        let (ok, err, out) = run_edited_coach(
+            &format!("roll{v}"),
+            "<inertia ixx=\"717\" ixy=\"0\" ixz=\"0\" iyy=\"120\" iyz=\"0\" izz=\"717\"",
+            &format!("<inertia ixx=\"{v}\" ixy=\"0\" ixz=\"0\" iyy=\"{v}\" iyz=\"0\" izz=\"{v}\""),
+        );
+        println!("{err}");
+        assert!(!ok, "{v}: must stop");
+        for needle in [
+            "too long",
+            "the roll of `wheelset_",
+            "roll inertia",
+            "use dt_s below",
+        ] {
+            assert!(err.contains(needle), "{v}: `{needle}` missing: {err}");
+        }
+        assert!(!err.contains("derail"), "{err}");
+        assert!(!out.join("summary.json").exists());
+    }
 }
 
 #[test]

@@ -40,7 +40,7 @@ pub enum SimError {
     Derailed(Box<Derailed>),
     /// The time step is beyond the explicit step's stability limit for one of the vehicle's
     /// couplings (see [`step_limit`](super::step_limit)).
-    #[error("time step {dt_s:e} s too long at t = {dt_s:e} s for {what} of vehicle `{vehicle}`: ω = {omega_rad_s:.0} rad/s, ω·dt = {:.2} > 2, the explicit step's stability limit; use dt_s below {limit_s:.2e} s", omega_rad_s * dt_s)]
+    #[error("time step {dt_s:e} s too long at t = {dt_s:e} s for {what} of vehicle `{vehicle}`: ω = {} rad/s, ω·dt = {} > 2, the explicit step's stability limit; use dt_s below {limit_s:.2e} s", crate::limits::show_short(*omega_rad_s), crate::limits::show_short(omega_rad_s * dt_s))]
     StepTooLong {
         /// Vehicle name.
         vehicle: String,

@@ -2,7 +2,8 @@
 //! Euler step, stable for an undamped oscillator only while ω·dt < 2. At a vehicle's first
 //! step its stiffest couplings are checked against it — each suspension element's axes
 //! (ω² = k (1/m₁ + 1/m₂), the two bodies' masses) and each wheelset on its rails (ω² = the
-//! linearised Hertz stiffness 3N/(2δ) of its patches over the wheelset's mass) — so that a
+//! linearised Hertz stiffness 3N/(2δ) of its patches over the wheelset's mass, and their roll
+//! stiffness Σ k (y − ȳ)² over its roll moment of inertia) — so that a
 //! time step too long for them stops at once, saying which coupling and what step would do,
 //! instead of blowing up as a "derailment" a few steps later. Stiffness grows with the
 //! contact load (as N^⅓): this is a necessary condition, not a sufficient one.
@@ -42,15 +43,37 @@ fn stiffest(veh: &VehicleInstance, bodies: &RigidBodySet) -> Option<(String, f64
             .bodies
             .get(w.model_body())
             .map_or("?", |b| b.name.as_str());
-        let k: f64 = (0..2)
+        // each patch's linearised stiffness and lateral place (track frame)
+        let springs: Vec<(f64, f64)> = (0..2)
             .flat_map(|s| w.patches(s))
             .filter(|p| p.hertz.approach_m > 0.0)
-            .map(|p| 1.5 * p.hertz.normal_force_n / p.hertz.approach_m)
-            .sum();
+            .map(|p| {
+                let k = 1.5 * p.hertz.normal_force_n / p.hertz.approach_m;
+                (k, p.point.y_track_m)
+            })
+            .collect();
+        let k: f64 = springs.iter().map(|s| s.0).sum();
         consider(
             format!("the wheel–rail contact of `{name}` (Hertz, {k:.3e} N/m)"),
             (k / rb.mass()).sqrt(),
         );
+        // its roll on the patches: Σ k (y − ȳ)² about their stiffness centre, over the roll
+        // moment of inertia (the link's x axis, along the track)
+        if k > 0.0 {
+            let centre = springs.iter().map(|s| s.0 * s.1).sum::<f64>() / k;
+            let k_roll: f64 = springs.iter().map(|s| s.0 * (s.1 - centre).powi(2)).sum();
+            let i_roll = model
+                .bodies
+                .get(w.model_body())
+                .map_or(f64::INFINITY, |b| b.inertia_local_kg_m2.x_axis.x);
+            consider(
+                format!(
+                    "the roll of `{name}` on its wheel–rail contact ({k_roll:.3e} N·m/rad, \
+                     roll inertia {i_roll:.3e} kg·m²)"
+                ),
+                (k_roll / i_roll).sqrt(),
+            );
+        }
     }
     worst
 }

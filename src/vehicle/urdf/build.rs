@@ -390,9 +390,15 @@ impl<'a, 'i> Ctx<'a, 'i> {
     }
 
     fn check_inertia(&self, node: Node, ctx: &str, t: &Matrix) -> Result<(), VehicleError> {
+        let show = crate::limits::show;
         let value = format!(
             "ixx={} ixy={} ixz={} iyy={} iyz={} izz={}",
-            t.x_axis.x, t.y_axis.x, t.z_axis.x, t.y_axis.y, t.z_axis.y, t.z_axis.z
+            show(t.x_axis.x),
+            show(t.y_axis.x),
+            show(t.z_axis.x),
+            show(t.y_axis.y),
+            show(t.z_axis.y),
+            show(t.z_axis.z)
         );
         let eig = principal_moments(t);
         if eig.iter().any(|&e| e <= 0.0) {
