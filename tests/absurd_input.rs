@@ -358,3 +358,47 @@ fn the_published_profiles_pass_the_checks_in_their_roles() {
         );
     }
 }
+
+#[test]
+fn a_route_needs_a_turnout_and_the_diverging_one_straight_track() {
+    let dir = scratch("route");
+    let out = dir.join("o").display().to_string();
+    // no turnout to take the route through: the key was ignored
+    let (sc, _) = scenario_with(
+        &dir,
+        "rails = \"rigid\"",
+        "rails = \"rigid\"\nroute = \"diverging\"",
+    );
+    rejects(
+        &["simulate", &sc, "--out", &out],
+        &["has no [turnout]", "diverging"],
+    );
+    // a curve in the track file, dropped by the diverging route's own alignment
+    let turnout = std::fs::read_to_string(common::repo("tracks/turnout_r1200.toml")).unwrap();
+    let (text, line) = common::hostile::edit(
+        &turnout,
+        "[[segment]]\ntype = \"straight\"\nlength_m = 5000.0\n",
+        "[[segment]]\ntype = \"straight\"\nlength_m = 50.0\n\n\
+         [[segment]]\ntype = \"curve\"\nlength_m = 4000.0\nradius_m = 3000.0\n",
+    );
+    let track = dir.join("turnout.toml");
+    std::fs::write(&track, text).unwrap();
+    let scen = dir.join("diverging.toml");
+    std::fs::write(
+        &scen,
+        format!(
+            "vehicle = {:?}\ntrack = {:?}\nrails = \"rigid\"\nstart_m = 20.0\ndistance_m = 50.0\n",
+            common::repo("urdf/coach.urdf"),
+            track
+        ),
+    )
+    .unwrap();
+    rejects(
+        &["simulate", &scen.display().to_string(), "--out", &out],
+        &[
+            &format!("turnout.toml:{}", line + 4),
+            "would be dropped",
+            "through",
+        ],
+    );
+}

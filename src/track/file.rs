@@ -229,6 +229,7 @@ impl TrackFile {
         if let (Some(t), Some(r)) = (&mut turnout_spec, route) {
             t.route = r;
         }
+        src.check_route(&spec, turnout_spec.as_ref(), route)?;
         let segments = match &turnout_spec {
             Some(t) if t.route == Route::Diverging => Turnout::diverging_segments(t),
             _ if spec.segments.is_empty() => vec![Segment::Straight { length_m: 1e5 }],
@@ -307,6 +308,46 @@ struct Source<'a> {
 }
 
 impl Source<'_> {
+    /// A route only for a track with a turnout, and the diverging one only where the track's
+    /// own segments are straight: its alignment is the turnout's (straight to the toe, the
+    /// turnout curve, straight on), which would silently replace a curve of the file's.
+    fn check_route(
+        &self,
+        spec: &TrackFile,
+        turnout: Option<&crate::track::turnout::TurnoutSpec>,
+        route: Option<Route>,
+    ) -> Result<(), TrackError> {
+        let Some(t) = turnout else {
+            return match route {
+                Some(r) => Err(self.invalid(
+                    0,
+                    "a route is chosen (the scenario's `route`) but the track file has no \
+                     [turnout] to take it through",
+                    format!("{r:?}").to_lowercase(),
+                )),
+                None => Ok(()),
+            };
+        };
+        if t.route != Route::Diverging {
+            return Ok(());
+        }
+        match spec
+            .segments
+            .iter()
+            .position(|s| !matches!(s, Segment::Straight { .. }))
+        {
+            Some(i) => Err(self.invalid(
+                line_of(self.text, "[[segment]]", i),
+                "the diverging route's alignment is the turnout's own (straight to the toe, \
+                 its curve, straight on): this segment of the track file would be dropped \
+                 (a turnout on a curved track is not modelled; take route = \"through\" or \
+                 straight segments)",
+                format!("segment {}", i + 1),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// An invalid value on `line`.
     fn invalid(&self, line: usize, problem: &str, value: String) -> TrackError {
         TrackError::Invalid {
