@@ -61,3 +61,30 @@ fn a_case_time_step_out_of_range_names_the_study_line() {
         );
     }
 }
+
+#[test]
+fn a_case_override_that_does_not_fit_is_blamed_on_the_case_line() {
+    // a case's distance beyond the track was reported at the scenario's distance_m line
+    let dir = scratch("case-blame");
+    for (extra, line, says) in [
+        (
+            "speed_kmh = 72.0\ndistance_m = 1e5\n",
+            6,
+            "beyond the track",
+        ),
+        ("speed_kmh = 1e-300\n", 5, "time steps"),
+    ] {
+        let st = study_with(&dir, extra);
+        let (ok, _, err) = run_cli(&[
+            "study",
+            "--study",
+            &st,
+            "--out",
+            &dir.join("o").display().to_string(),
+        ]);
+        assert!(!ok, "{extra}: ran");
+        let want = format!("rapier-rail: error: {}:{line} (case `one`)", st);
+        assert!(err.contains(&want) && err.contains(says), "{extra}: {err}");
+        assert!(!err.contains("short.toml:"), "{err}");
+    }
+}

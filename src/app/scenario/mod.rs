@@ -182,16 +182,45 @@ pub struct Scenario {
     pub(crate) key_lines: KeyLines,
 }
 
-/// The lines of a scenario file's keys, for messages about values derived after parsing.
+/// The lines of a scenario file's keys, for messages about values derived after parsing, and
+/// where a key's value came from instead when a study's case set it.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct KeyLines {
     text: std::sync::Arc<str>,
+    /// Keys a study's case overrides: (key, the study file, line and case).
+    overrides: Vec<(&'static str, String)>,
 }
 
 impl KeyLines {
     /// Of this file's text.
     pub(crate) fn of(text: &str) -> Self {
-        Self { text: text.into() }
+        Self {
+            text: text.into(),
+            overrides: Vec::new(),
+        }
+    }
+
+    /// Notes that `key` was set by a study's case (`origin`: the study file, the line and the
+    /// case, as a message names them).
+    pub(crate) fn overridden(&mut self, key: &'static str, origin: String) {
+        self.overrides.push((key, origin));
+    }
+
+    /// Whether a study's case set any key.
+    pub(crate) fn is_overridden(&self) -> bool {
+        !self.overrides.is_empty()
+    }
+
+    /// Where the value of the first of `keys` came from, as (file, line) for a message: the
+    /// study's case that set it (its line within the first), else this scenario `file` and
+    /// the line of the first key it sets.
+    pub(crate) fn blame(&self, file: &Path, keys: &[&str]) -> (String, usize) {
+        for k in keys {
+            if let Some((_, origin)) = self.overrides.iter().find(|o| o.0 == *k) {
+                return (origin.clone(), 0);
+            }
+        }
+        (file.display().to_string(), self.line(keys))
     }
 
     /// The line of the first of `keys` the file sets (0 if none: all defaults).
@@ -242,12 +271,26 @@ impl Scenario {
 
     /// The run's size checked again after an override (`what` names it in the message).
     pub(crate) fn check_override(&self, what: &str) -> Result<(), ScenarioError> {
-        let file = format!("{} ({what})", self.file.display());
-        parse::check_samples(self, &|_, problem, value| ScenarioError::Invalid {
-            file: file.clone(),
-            line: 0,
-            problem: problem.into(),
-            value,
+        parse::check_samples(self, &|key, problem, value| {
+            // the study case's line of the value it overrides, if it set one
+            let (file, line) = self
+                .key_lines
+                .blame(&self.file, &[key, "speed_kmh", "dt_s"]);
+            let file = if self.key_lines.is_overridden() {
+                file
+            } else {
+                format!("{} ({what})", self.file.display())
+            };
+            ScenarioError::Invalid {
+                file,
+                line: if self.key_lines.is_overridden() {
+                    line
+                } else {
+                    0
+                },
+                problem: problem.into(),
+                value,
+            }
         })
     }
 

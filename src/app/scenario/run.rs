@@ -230,11 +230,13 @@ impl Scenario {
         }
         let end = s.start_m + self.distance_m();
         if end > track.alignment.length_m() - 40.0 {
+            let (file, line) = self.key_lines.blame(
+                &self.file,
+                &["distance_m", "duration_s", "start_m", "track"],
+            );
             return Err(ScenarioError::Invalid {
-                file: scen,
-                line: self
-                    .key_lines
-                    .line(&["distance_m", "duration_s", "start_m", "track"]),
+                file,
+                line,
                 problem: format!(
                     "the run ends at {end:.1} m, beyond the track (length {:.1} m, less 40 m for the vehicle and the rail window)",
                     track.alignment.length_m()

@@ -96,14 +96,23 @@ impl Study {
         let mut s = Scenario::from_file(base.join(&c.scenario))?;
         s.name = c.name.clone();
         // (the speed is checked with the study file's cases)
+        let text = crate::limits::read_text(&self.file).unwrap_or_default();
+        let mut set = |key: &'static str| {
+            let line = spec::case_key_line(&text, i, key);
+            let origin = format!("{}:{line} (case `{}`)", self.file.display(), c.name);
+            s.key_lines.overridden(key, origin);
+        };
         if let Some(v) = c.speed_kmh {
+            set("speed_kmh");
             s.spec.speed_kmh = v;
         }
         if let Some(d) = c.distance_m {
+            set("distance_m");
             s.spec.distance_m = Some(d);
             s.spec.duration_s = None;
         }
         if let Some(dt) = c.dt_s {
+            set("dt_s");
             s.spec.dt_s = dt;
         }
         s.check_override(&format!("{}, case `{}`", self.file.display(), c.name))?;

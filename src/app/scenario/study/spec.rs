@@ -140,17 +140,7 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
     }
     let mut seen = std::collections::HashSet::new();
     for (i, c) in cases.iter().enumerate() {
-        // the line of the case's key, else of its table
-        let key_line = |key: &str| {
-            let table = line_of(text, "[[case]]", i);
-            let next = line_of(text, "[[case]]", i + 1);
-            text.lines()
-                .enumerate()
-                .skip(table)
-                .take_while(|(l, _)| next == 0 || *l + 1 < next)
-                .find(|(_, l)| l.trim_start().starts_with(key))
-                .map_or(table, |(l, _)| l + 1)
-        };
+        let key_line = |key: &str| case_key_line(text, i, key);
         let invalid = |key: &str, problem: String, value: String| ScenarioError::Invalid {
             file: path.display().to_string(),
             line: key_line(key),
@@ -196,6 +186,19 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
         }
     }
     Ok(())
+}
+
+/// The 1-based line of `key` in case `i` (0-based) of a study file's `text`, else of the
+/// case's `[[case]]` line.
+pub(super) fn case_key_line(text: &str, i: usize, key: &str) -> usize {
+    let table = line_of(text, "[[case]]", i);
+    let next = line_of(text, "[[case]]", i + 1);
+    text.lines()
+        .enumerate()
+        .skip(table)
+        .take_while(|(l, _)| next == 0 || *l + 1 < next)
+        .find(|(_, l)| l.trim_start().starts_with(key))
+        .map_or(table, |(l, _)| l + 1)
 }
 
 /// The most cases of a study.
