@@ -325,3 +325,36 @@ fn a_run_into_an_earlier_runs_directory_leaves_none_of_its_files() {
         assert!(!out.join(f).exists(), "{f} of the earlier run left");
     }
 }
+
+#[test]
+fn shards_of_a_study_changed_between_them_are_not_joined() {
+    // shard 1/2 of cases a, b, c, d, then the study file's cases reordered before shard 2/2:
+    // the join gave `a, a, c, c`
+    let dir = scratch("changed-shards");
+    let study = small_study(&dir, 4);
+    let out = dir.join("out");
+    assert!(study_cmd(&study, &out, &["--shard", "1/2"])
+        .status()
+        .unwrap()
+        .success());
+    let text = std::fs::read_to_string(&study).unwrap();
+    let cases: Vec<&str> = text.split("[[case]]").collect();
+    let reordered = format!(
+        "{}[[case]]{}[[case]]{}[[case]]{}[[case]]{}",
+        cases[0], cases[2], cases[1], cases[4], cases[3]
+    );
+    std::fs::write(&study, reordered).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+        .arg("study")
+        .arg("--study")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .args(["--shard", "2/2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "joined: {err}");
+    assert!(err.contains("another study file"), "{err}");
+    assert!(!out.join("study.json").exists());
+}

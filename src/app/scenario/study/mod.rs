@@ -83,6 +83,17 @@ impl Study {
         })
     }
 
+    /// The fingerprint of the study's contents as parsed (hex).
+    pub fn hash(&self) -> String {
+        let mut h = crate::fingerprint::Fnv::new();
+        h.feed(
+            serde_json::to_string(&self.spec)
+                .unwrap_or_default()
+                .as_bytes(),
+        );
+        format!("{:016x}", h.0)
+    }
+
     /// Number of jobs: the cases, plus one for the ellipse sweep and the switch-blade maps.
     pub fn job_count(&self) -> usize {
         self.spec.cases.len()
@@ -195,6 +206,7 @@ impl Study {
             study: self.name.clone(),
             total_cases: self.job_count(),
             shard: shard.map(|s| format!("{}/{}", s.index, s.count)),
+            study_hash: Some(self.hash()),
             wall_s: wall.elapsed().as_secs_f64(),
             cases,
             ellipse,

@@ -75,6 +75,10 @@ pub struct StudyResult {
     /// `I/N` for a shard's file, absent for the whole study.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<String>,
+    /// Fingerprint of the study file's contents (its cases and sweeps as parsed): shards
+    /// joined must have been run from the same study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study_hash: Option<String>,
     /// Wall time \[s\] (of the shard, or the sum of the shards' when joined).
     pub wall_s: f64,
     /// Case results in study order.

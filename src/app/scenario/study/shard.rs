@@ -96,6 +96,7 @@ fn merge_with(
         }
         parts.push(r);
     }
+    check_parts(&parts, &shards, count)?;
     if once && !claim(out_dir, fingerprint.0)? {
         return Ok(None);
     }
@@ -103,6 +104,7 @@ fn merge_with(
         study: parts[0].study.clone(),
         total_cases: parts[0].total_cases,
         shard: None,
+        study_hash: parts[0].study_hash.clone(),
         wall_s: parts.iter().map(|p| p.wall_s).sum(),
         cases: parts.iter().flat_map(|p| p.cases.clone()).collect(),
         ellipse: parts.iter().flat_map(|p| p.ellipse.clone()).collect(),
@@ -114,6 +116,56 @@ fn merge_with(
     joined.cases.sort_by_key(|c| c.index);
     write_study(out_dir, &joined, "study.json")?;
     Ok(Some(joined))
+}
+
+/// The shards of one join were run from the same study (fingerprint, case count) and hold
+/// each case once.
+fn check_parts(
+    parts: &[StudyResult],
+    shards: &[(Shard, PathBuf)],
+    count: usize,
+) -> Result<(), ScenarioError> {
+    let path = |i: usize| {
+        shards
+            .iter()
+            .find(|s| s.0.count == count && s.0.index == i + 1)
+            .map_or_else(String::new, |s| s.1.display().to_string())
+    };
+    let first = &parts[0];
+    for (i, p) in parts.iter().enumerate().skip(1) {
+        if p.study_hash != first.study_hash || p.total_cases != first.total_cases {
+            return Err(ScenarioError::Invalid {
+                file: path(i),
+                line: 0,
+                problem: format!(
+                    "shard {}/{count} was run from another study file than shard 1/{count} \
+                     ({}: the study changed between the shards): run every shard again from \
+                     one study file",
+                    i + 1,
+                    path(0)
+                ),
+                value: format!(
+                    "study fingerprint {} against {}",
+                    p.study_hash.as_deref().unwrap_or("none"),
+                    first.study_hash.as_deref().unwrap_or("none")
+                ),
+            });
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    for (i, p) in parts.iter().enumerate() {
+        if let Some(c) = p.cases.iter().find(|c| !seen.insert(c.index)) {
+            return Err(ScenarioError::Invalid {
+                file: path(i),
+                line: 0,
+                problem: "a case is in two shards' results: the shards were not cut from one \
+                          study"
+                    .into(),
+                value: format!("case {} `{}`", c.index + 1, c.name),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The shard result files in `out_dir`: `study_shard_I_of_N.json`.
