@@ -443,3 +443,42 @@ fn a_vehicle_beyond_the_linear_models_size_is_rejected_before_allocating() {
     assert!(ok, "{err}");
     assert!(table.contains("carbody"), "{table}");
 }
+
+/// A URDF chain of `n` links, each fixed to the one before, with a wheelset at its end.
+fn fixed_chain(n: usize) -> String {
+    let coach = std::fs::read_to_string(repo("urdf/coach.urdf")).unwrap();
+    let end = coach.rfind("</robot>").unwrap();
+    let mut t = coach[..end].to_string();
+    t += "<link name=\"c0\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n\
+          <joint name=\"cj0\" type=\"fixed\"><parent link=\"carbody\"/><child link=\"c0\"/></joint>\n";
+    for i in 1..n {
+        t += &format!("<link name=\"c{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n\
+                       <joint name=\"cj{i}\" type=\"fixed\"><parent link=\"c{}\"/><child link=\"c{i}\"/></joint>\n", i - 1);
+    }
+    t + "</robot>\n"
+}
+
+#[test]
+fn a_long_chain_of_fixed_joints_is_read_in_time_linear_in_its_length() {
+    // each link's owning body was found by walking the chain up: 10 000 links took 3.9 s,
+    // 100 000 about a quarter of an hour. The times of 4 000 and 16 000 links, measured
+    // alternately in one process, must grow as the length (4×), not its square (16×)
+    use rapier_rail::vehicle::VehicleModel;
+    let (short, long) = (fixed_chain(4_000), fixed_chain(16_000));
+    let time = |text: &str| {
+        let t = Instant::now();
+        let m = VehicleModel::from_urdf_str(text, "chain.urdf").expect("a valid vehicle");
+        assert_eq!(m.wheelsets.len(), 4);
+        t.elapsed().as_secs_f64()
+    };
+    let (mut a, mut b) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..2 {
+        a = a.min(time(&short));
+        b = b.min(time(&long));
+    }
+    println!(
+        "4 000 links {a:.3} s, 16 000 links {b:.3} s: ratio {:.1}",
+        b / a
+    );
+    assert!(b / a < 8.0, "{:.1}× for 4× the links", b / a);
+}
