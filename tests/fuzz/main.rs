@@ -3,7 +3,8 @@
 //! line, asserting no panic, no abort, an error naming the file (never line 0), and each case
 //! within [`runner::CASE_TIME`] and [`runner::CASE_MEMORY`] (counted by a global allocator).
 //!
-//! `cargo test --release --test fuzz` runs 2 000 cases per parser (`FUZZ_CASES=N` to change);
+//! `cargo test --release --test fuzz` runs 2 000 cases per parser (`FUZZ_CASES=N` to change)
+//! and 30 of the size dimensions ([`sizes`], `FUZZ_SIZE_CASES=N`);
 //! `cargo test --release --test fuzz -- --ignored` soaks each parser for 10 minutes
 //! (`FUZZ_SECONDS=S` to change) and prints the cases run.
 
@@ -16,6 +17,7 @@ mod alloc;
 mod cli;
 mod mutate;
 mod runner;
+mod sizes;
 
 use std::path::Path;
 

@@ -125,7 +125,10 @@ fn thread_cpu_time() -> Option<Duration> {
 }
 
 /// One case: bounded in time and memory, an error naming the file.
-fn one_case(file: &Path, parse: &dyn Fn(&Path) -> Result<(), String>) -> Result<(), TestCaseError> {
+pub fn one_case(
+    file: &Path,
+    parse: &dyn Fn(&Path) -> Result<(), String>,
+) -> Result<(), TestCaseError> {
     let (t, cpu) = (Instant::now(), thread_cpu_time());
     let (r, peak) = peak_of(|| parse(file));
     let wall = t.elapsed();
