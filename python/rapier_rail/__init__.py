@@ -29,7 +29,7 @@ SimulationError = _rapier_rail.SimulationError
 Derailed = _rapier_rail.Derailed
 
 __all__ = [
-    "contact", "pressure", "conicity", "modes", "statics", "simulate", "Simulation",
+    "contact", "pressure", "conicity", "climb", "modes", "statics", "simulate", "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
 
@@ -107,6 +107,27 @@ def contact(
             wheel=wheel, rail=rail, rail_inclination=rail_inclination, gauge_m=gauge_m,
             flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
             poisson=poisson, friction=friction, speed_m_s=speed_m_s)))
+
+
+def climb(
+    load_n: float, yaw_rad: float, friction: float, *,
+    speed_m_s: _Optional[float] = None, max_force_n: _Optional[float] = None,
+    wheel: _Optional[str] = None, rail: _Optional[str] = None,
+    rail_inclination: _Optional[float] = None, gauge_m: _Optional[float] = None,
+    flange_back_m: _Optional[float] = None, radius_m: _Optional[float] = None,
+) -> _Dict[str, _Any]:
+    """Flange climb: one wheelset under ``load_n`` [N] per wheel at an angle of attack
+    ``yaw_rad`` (positive: the left flange leads), pushed sideways by a slowly growing force
+    until the flange climbs, with Coulomb friction ``friction`` (FASTSIM creep). Returns the
+    dict of ``rapier-rail climb --json``: ``climbed``, ``y_q_at_climb``, ``nadal_limit``,
+    ``nadal_limit_at_contact``, ``max_contact_angle_rad``, ``lateral_force_at_climb_n``,
+    ``wheel_lift_m``, ``tipped`` and the ``path`` of steady states. ``max_force_n`` stops the
+    force growing; the rest as :func:`contact` (speed default 5 m/s)."""
+    return _lists(_rapier_rail.climb(
+        float(load_n), float(yaw_rad), float(friction), **_given(
+            speed_m_s=speed_m_s, max_force_n=max_force_n, wheel=wheel, rail=rail,
+            rail_inclination=rail_inclination, gauge_m=gauge_m, flange_back_m=flange_back_m,
+            radius_m=radius_m)))
 
 
 def pressure(

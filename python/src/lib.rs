@@ -14,8 +14,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 
 use rapier_rail::app::cli::{
-    conicity_output, contact_output, modes_output, output_of, pressure_grids_of, statics_output,
-    Cli, Command, ContactArgs, Coordinates, ModesRequest, PairArgs,
+    climb_output, conicity_output, contact_output, modes_output, output_of, pressure_grids_of,
+    statics_output, ClimbArgs, Cli, Command, ContactArgs, Coordinates, ModesRequest, PairArgs,
 };
 use rapier_rail::contact::quasi_static::Roll;
 use rapier_rail::sim::{SimError, StaticLoad};
@@ -43,7 +43,8 @@ pyo3::create_exception!(
 
 /// The command line's option names in a message, as the Python parameters are named.
 fn python_names(message: &str) -> String {
-    const NAMES: [(&str, &str); 15] = [
+    const NAMES: [(&str, &str); 16] = [
+        ("--max-force", "max_force_n"),
         ("--zones", "zones=True"),
         ("--load", "load_n"),
         ("--shift", "shift_m"),
@@ -146,6 +147,55 @@ fn contact(
     };
     let out = py
         .allow_threads(|| contact_output(&args).map_err(|e| python_names(&e.to_string())))
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
+/// Flange climb of one wheelset at an angle of attack under a growing lateral force: the dict
+/// of `climb --json` (Y/Q at the climb point against Nadal's limit, the path of steady
+/// states), from the library's result.
+#[pyfunction]
+#[pyo3(signature = (load_n, yaw_rad, friction, *, speed_m_s=None, max_force_n=None,
+    wheel=None, rail=None, rail_inclination=None, gauge_m=None, flange_back_m=None,
+    radius_m=None))]
+#[allow(clippy::too_many_arguments)]
+fn climb(
+    py: Python<'_>,
+    load_n: f64,
+    yaw_rad: f64,
+    friction: f64,
+    speed_m_s: Option<f64>,
+    max_force_n: Option<f64>,
+    wheel: Option<String>,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    flange_back_m: Option<f64>,
+    radius_m: Option<f64>,
+) -> PyResult<PyObject> {
+    let argv = ["rapier-rail", "climb", "--load", "1", "--yaw", "0", "--friction", "0.3"];
+    let d = match Cli::try_parse_args(argv).map(|c| c.command) {
+        Ok(Some(Command::Climb { args, .. })) => args,
+        _ => return Err(PyRuntimeError::new_err("the climb defaults did not parse")),
+    };
+    let args = ClimbArgs {
+        pair: pair_of(
+            d.pair,
+            wheel,
+            rail,
+            rail_inclination,
+            gauge_m,
+            flange_back_m,
+            radius_m,
+        ),
+        load: load_n,
+        yaw: yaw_rad,
+        friction,
+        speed: speed_m_s.unwrap_or(d.speed),
+        max_force: max_force_n.or(d.max_force),
+    };
+    let out = py
+        .allow_threads(|| climb_output(&args).map_err(|e| python_names(&e.to_string())))
         .map_err(InputError::new_err)?;
     Ok(pythonize::pythonize(py, &out)?.unbind())
 }
@@ -459,6 +509,7 @@ fn version() -> &'static str {
 fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cli_output, m)?)?;
     m.add_function(wrap_pyfunction!(contact, m)?)?;
+    m.add_function(wrap_pyfunction!(climb, m)?)?;
     m.add_function(wrap_pyfunction!(conicity, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(statics, m)?)?;

@@ -62,6 +62,24 @@ def test_pressure_equals_the_command_line_and_carries_its_grid():
 
 
 @needs_bin
+def test_climb_equals_the_command_line_and_names_its_parameters():
+    py = rr.climb(60_000.0, 0.005, 0.3)
+    sh = cli("climb", "--load", "60000", "--yaw", "0.005", "--friction", "0.3", "--json")
+    assert py == sh
+    assert py["climbed"] and isinstance(py["y_q_at_climb"], float)
+    # Nadal's limit at the contact angle reached bounds the climb (Y/Q just at or below it)
+    assert py["y_q_at_climb"] <= py["nadal_limit_at_contact"] * 1.05
+    # a negative yaw (the flange trailing) is a value, not an option
+    trailing = rr.climb(60_000.0, -0.005, 0.3, max_force_n=2e4)
+    assert trailing == cli("climb", "--load", "60000", "--yaw=-0.005", "--friction", "0.3",
+                           "--max-force", "20000", "--json")
+    with pytest.raises(rr.InputError, match="friction"):
+        rr.climb(60_000.0, 0.005, 5.0)
+    with pytest.raises(rr.InputError, match="max_force_n"):
+        rr.climb(60_000.0, 0.005, 0.3, max_force_n=-1.0)
+
+
+@needs_bin
 def test_conicity_and_modes_equal_the_command_line():
     c = rr.conicity(wheel="CONE1:20", rail_inclination=0)
     sh = cli("conicity", "--wheel", "CONE1:20", "--rail-inclination", "0", "--json")

@@ -62,6 +62,32 @@ pub struct ClimbOutput {
 
 /// `rapier-rail climb`: the climb test as a table or JSON.
 pub fn climb(args: &ClimbArgs, format: Format) -> CliResult {
+    let out = climb_output(args)?;
+    if format == Format::Json {
+        return Ok(serde_json::to_string_pretty(&out)?);
+    }
+    Ok(format!(
+        "climbed: {}{}\nY/Q at climb {:.3} (Nadal's limit {:.3} at {:.1}°)\nlateral force at climb {:.0} N at shift {:.2} mm\nlargest contact angle {:.1}°\nwheel lift {:.2} / {:.2} mm",
+        out.climbed,
+        if out.tipped {
+            " (the wheelset tipped over its right wheel first)"
+        } else {
+            ""
+        },
+        out.y_q_at_climb,
+        out.nadal_limit,
+        out.max_flange_angle_rad.to_degrees(),
+        out.lateral_force_at_climb_n,
+        out.shift_at_climb_m * 1e3,
+        out.max_contact_angle_rad.to_degrees(),
+        out.wheel_lift_m[0] * 1e3,
+        out.wheel_lift_m[1] * 1e3
+    ))
+}
+
+/// The climb test of `args` (checked as the command line checks them): what
+/// `rapier-rail climb --json` prints, as data (the Python bindings' `climb`).
+pub fn climb_output(args: &ClimbArgs) -> Result<ClimbOutput, Box<dyn std::error::Error>> {
     use crate::limits::{check_positive, check_range, MAX_FRICTION, MAX_WHEEL_LOAD_N};
     check_positive("--load", args.load, MAX_WHEEL_LOAD_N, "N")?;
     check_range("--friction", args.friction, (0.0, MAX_FRICTION), "")?;
@@ -96,7 +122,7 @@ pub fn climb(args: &ClimbArgs, format: Format) -> CliResult {
     };
     let c = ws.flange_climb(&case)?;
     let upto = c.max_contact_angle_rad();
-    let out = ClimbOutput {
+    Ok(ClimbOutput {
         climbed: c.climbed,
         y_q_at_climb: c.peak.y_q,
         nadal_limit: c.nadal_limit,
@@ -108,25 +134,5 @@ pub fn climb(args: &ClimbArgs, format: Format) -> CliResult {
         tipped: c.tipped,
         shift_at_climb_m: c.peak.shift_m,
         path: c.path,
-    };
-    if format == Format::Json {
-        return Ok(serde_json::to_string_pretty(&out)?);
-    }
-    Ok(format!(
-        "climbed: {}{}\nY/Q at climb {:.3} (Nadal's limit {:.3} at {:.1}°)\nlateral force at climb {:.0} N at shift {:.2} mm\nlargest contact angle {:.1}°\nwheel lift {:.2} / {:.2} mm",
-        out.climbed,
-        if out.tipped {
-            " (the wheelset tipped over its right wheel first)"
-        } else {
-            ""
-        },
-        out.y_q_at_climb,
-        out.nadal_limit,
-        out.max_flange_angle_rad.to_degrees(),
-        out.lateral_force_at_climb_n,
-        out.shift_at_climb_m * 1e3,
-        out.max_contact_angle_rad.to_degrees(),
-        out.wheel_lift_m[0] * 1e3,
-        out.wheel_lift_m[1] * 1e3
-    ))
+    })
 }

@@ -58,7 +58,7 @@ mod track;
 mod vehicle;
 
 pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
-pub use climb::{ClimbArgs, ClimbOutput};
+pub use climb::{climb_output, ClimbArgs, ClimbOutput};
 pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput};
 pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
