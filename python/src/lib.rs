@@ -15,7 +15,7 @@ use pyo3::types::PyList;
 
 use rapier_rail::app::cli::{
     climb_output, conicity_output, contact_output, modes_output, output_of, pressure_grids_of,
-    statics_output, ClimbArgs, Cli, Command, ContactArgs, Coordinates, ModesRequest, PairArgs,
+    statics_output, Cli, ClimbArgs, Command, ContactArgs, Coordinates, ModesRequest, PairArgs,
 };
 use rapier_rail::contact::quasi_static::Roll;
 use rapier_rail::sim::{SimError, StaticLoad};
@@ -173,7 +173,16 @@ fn climb(
     flange_back_m: Option<f64>,
     radius_m: Option<f64>,
 ) -> PyResult<PyObject> {
-    let argv = ["rapier-rail", "climb", "--load", "1", "--yaw", "0", "--friction", "0.3"];
+    let argv = [
+        "rapier-rail",
+        "climb",
+        "--load",
+        "1",
+        "--yaw",
+        "0",
+        "--friction",
+        "0.3",
+    ];
     let d = match Cli::try_parse_args(argv).map(|c| c.command) {
         Ok(Some(Command::Climb { args, .. })) => args,
         _ => return Err(PyRuntimeError::new_err("the climb defaults did not parse")),
