@@ -183,7 +183,7 @@ fn inertia_not_positive_definite() {
         from,
         "<inertia ixx=\"7.06e5\" ixy=\"3e6\" ixz=\"0\" iyy=\"2.27e6\"",
         "inertia",
-        "ixy=3000000",
+        "ixy=3e6",
     );
     assert!(err.to_string().contains("positive definite"));
     // positive definite but not a rigid body (triangle inequality)

@@ -45,6 +45,10 @@ fn remove_earlier_results(dir: &Path) -> Result<(), ScenarioError> {
     let others = OUTPUT_FILES.iter().filter(|n| **n != "summary.json");
     for name in std::iter::once(&"summary.json").chain(others) {
         let path = dir.join(name);
+        // only files (a directory of that name is not a result of ours: left to fail the write)
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
+            continue;
+        }
         match std::fs::remove_file(&path) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
                 return Err(OutputError::Io {
