@@ -402,3 +402,23 @@ fn a_route_needs_a_turnout_and_the_diverging_one_straight_track() {
         ],
     );
 }
+
+#[test]
+fn a_missing_track_file_is_named_as_the_track_file_with_its_resolved_path() {
+    // the run's fingerprint read it first and called it "the scenario"
+    let dir = scratch("missing-track");
+    let sc = dir.join("s.toml");
+    std::fs::write(&sc, "track = \"nope.toml\"\n").unwrap();
+    rejects(
+        &[
+            "simulate",
+            &sc.display().to_string(),
+            "--out",
+            &dir.join("o").display().to_string(),
+        ],
+        &[
+            &dir.join("nope.toml").display().to_string(),
+            "cannot read the track file",
+        ],
+    );
+}

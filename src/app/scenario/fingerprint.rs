@@ -30,7 +30,11 @@ impl Scenario {
             (None, None) => h.feed(COACH_URDF.as_bytes()),
         }
         for f in self.data_files() {
-            h.feed(&self.bytes(&f)?);
+            // a file that does not read counts as missing here: its own reader says why
+            match std::fs::read(&f) {
+                Ok(bytes) => h.feed(&bytes),
+                Err(_) => h.feed(b"\0unreadable\0"),
+            }
         }
         Ok(format!("{:016x}", h.0))
     }
