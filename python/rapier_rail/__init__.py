@@ -29,7 +29,8 @@ SimulationError = _rapier_rail.SimulationError
 Derailed = _rapier_rail.Derailed
 
 __all__ = [
-    "contact", "pressure", "conicity", "climb", "modes", "statics", "simulate", "Simulation",
+    "contact", "pressure", "conicity", "climb", "profile", "modes", "statics", "simulate",
+    "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
 
@@ -128,6 +129,16 @@ def climb(
             speed_m_s=speed_m_s, max_force_n=max_force_n, wheel=wheel, rail=rail,
             rail_inclination=rail_inclination, gauge_m=gauge_m, flange_back_m=flange_back_m,
             radius_m=radius_m)))
+
+
+def profile(name: str, kind: _Optional[str] = None) -> _Dict[str, _Any]:
+    """A wheel or rail profile as the contact uses it (its tabulated curve, 0.05 mm apart):
+    a built-in name (S1002, CONE1:20, CONE1:40, 60E1, UIC60) or a profile file, checked as the
+    command line checks it (``kind="wheel"`` or ``"rail"`` for a file). A wheel gives the
+    arrays ``s_m`` (from the tread datum, positive towards the field side) and
+    ``radius_increase_m``; a rail (uninclined, origin at its highest point) ``y_m`` (positive
+    towards the field side) and ``z_m`` (up)."""
+    return _rapier_rail.profile(str(name), kind)
 
 
 def pressure(

@@ -209,6 +209,51 @@ fn climb(
     Ok(pythonize::pythonize(py, &out)?.unbind())
 }
 
+/// A wheel or rail profile's tabulated curve, as the contact uses it: a built-in name (S1002,
+/// CONE1:20, CONE1:40, 60E1, UIC60) or a file (plain y–z or SIMPACK, checked as the command
+/// line checks it; `kind` "wheel" or "rail" says which). A wheel gives `s_m` (from the tread
+/// datum, towards the field side) and `radius_increase_m`; a rail (uninclined, origin at its
+/// highest point) `y_m` (towards the field side) and `z_m` (up).
+#[pyfunction]
+#[pyo3(signature = (name, kind=None))]
+fn profile<'py>(
+    py: Python<'py>,
+    name: &str,
+    kind: Option<&str>,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    use rapier_rail::profile::{RailProfile, WheelProfile};
+    let rail = match kind.map(str::to_ascii_lowercase).as_deref() {
+        Some("rail") => true,
+        Some("wheel") => false,
+        Some(k) => {
+            return Err(InputError::new_err(format!(
+                "kind must be \"wheel\" or \"rail\", not {k:?}"
+            )))
+        }
+        None if matches!(name.to_ascii_uppercase().as_str(), "60E1" | "UIC60") => true,
+        None if WheelProfile::is_built_in(name) => false,
+        None => {
+            return Err(InputError::new_err(format!(
+                "{name}: a profile file needs kind=\"wheel\" or kind=\"rail\""
+            )))
+        }
+    };
+    let (curve, name, keys) = if rail {
+        let r = RailProfile::load(name).map_err(|e| InputError::new_err(e.to_string()))?;
+        (r.curve, r.name, ["y_m", "z_m"])
+    } else {
+        let w = WheelProfile::load(name).map_err(|e| InputError::new_err(e.to_string()))?;
+        (w.curve, w.name, ["s_m", "radius_increase_m"])
+    };
+    let (y, z): (Vec<f64>, Vec<f64>) = curve.nodes().unzip();
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("name", name)?;
+    d.set_item("kind", if rail { "rail" } else { "wheel" })?;
+    d.set_item(keys[0], y.into_pyarray(py))?;
+    d.set_item(keys[1], z.into_pyarray(py))?;
+    Ok(d)
+}
+
 /// Equivalent conicity against amplitude (EN 15302): the dict of `conicity --json`.
 #[pyfunction]
 #[pyo3(signature = (*, wheel=None, rail=None, rail_inclination=None, gauge_m=None,
@@ -519,6 +564,7 @@ fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cli_output, m)?)?;
     m.add_function(wrap_pyfunction!(contact, m)?)?;
     m.add_function(wrap_pyfunction!(climb, m)?)?;
+    m.add_function(wrap_pyfunction!(profile, m)?)?;
     m.add_function(wrap_pyfunction!(conicity, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(statics, m)?)?;

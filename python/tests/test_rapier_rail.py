@@ -80,6 +80,37 @@ def test_climb_equals_the_command_line_and_names_its_parameters():
 
 
 @needs_bin
+def test_profiles_are_the_command_lines_tables(tmp_path):
+    for name, keys in [("S1002", ("s_m", "radius_increase_m")), ("60E1", ("y_m", "z_m"))]:
+        p = rr.profile(name)
+        x, z = p[keys[0]], p[keys[1]]
+        assert isinstance(x, np.ndarray) and x.shape == z.shape and x.size > 1000
+        assert np.all(np.diff(x) > 0)
+        # the command line's file of the same profile: the same points (its mm to 4 decimals)
+        f = tmp_path / f"{name}.csv"
+        subprocess.run([str(BIN), "profile", name, "--out", str(f)], check=True)
+        rows = [l.split(",") for l in f.read_text().splitlines()
+                if l and not l.startswith("#") and l[0] in "-0123456789"]
+        assert len(rows) > 100
+        pts = np.array([[float(a), float(b)] for a, b, *_ in rows]) * 1e-3
+        assert np.allclose(np.interp(pts[:, 0], x, z), pts[:, 1], atol=2e-6)
+        # a file of it reads back as the same profile
+        again = rr.profile(str(f), kind=p["kind"])
+        assert np.allclose(np.interp(x, again[keys[0]], again[keys[1]]), z, atol=2e-6)
+    # the rail's top is its origin; the wheel's tread datum is F = 0
+    assert rr.profile("60E1")["z_m"].max() == pytest.approx(0.0, abs=1e-12)
+    s = rr.profile("S1002")
+    assert np.interp(0.0, s["s_m"], s["radius_increase_m"]) == pytest.approx(0.0, abs=1e-6)
+    with pytest.raises(rr.InputError, match="kind"):
+        rr.profile(str(tmp_path / "S1002.csv"))
+    with pytest.raises(rr.InputError, match="upside down"):
+        flipped = tmp_path / "flipped.csv"
+        flipped.write_text("".join(f"{y * 1e3}, {-z * 1e3}\n" for y, z in
+                                   zip(rr.profile("60E1")["y_m"][::20], rr.profile("60E1")["z_m"][::20])))
+        rr.profile(str(flipped), kind="rail")
+
+
+@needs_bin
 def test_conicity_and_modes_equal_the_command_line():
     c = rr.conicity(wheel="CONE1:20", rail_inclination=0)
     sh = cli("conicity", "--wheel", "CONE1:20", "--rail-inclination", "0", "--json")
