@@ -168,24 +168,28 @@ impl RailSystem {
     fn apply_contact(&mut self, bodies: &mut RigidBodySet, dt_s: f64) {
         use rayon::prelude::*;
         let (track, origins, model) = (&self.track, &self.rail_origins, &self.contact);
+        if !self.parallel_contact {
+            for w in self
+                .vehicles
+                .iter_mut()
+                .flat_map(|v| &mut v.contact_wheelsets)
+            {
+                w.apply(track, origins, model, bodies, self.flexible.as_mut(), dt_s);
+            }
+            return;
+        }
         let flex = self.flexible.as_ref();
         let shared: &RigidBodySet = bodies;
-        let mut wheelsets: Vec<_> = self
+        let mut wheelsets: Vec<&mut ContactWheelset> = self
             .vehicles
             .iter_mut()
             .flat_map(|v| &mut v.contact_wheelsets)
             .collect();
-        let evaluate =
-            |w: &mut &mut ContactWheelset| w.evaluate(track, origins, model, shared, flex, dt_s);
-        let evaluated: Vec<_> = if self.parallel_contact {
-            wheelsets
-                .par_iter_mut()
-                .with_max_len(1)
-                .map(evaluate)
-                .collect()
-        } else {
-            wheelsets.iter_mut().map(evaluate).collect()
-        };
+        let evaluated: Vec<_> = wheelsets
+            .par_iter_mut()
+            .with_max_len(1)
+            .map(|w| w.evaluate(track, origins, model, shared, flex, dt_s))
+            .collect();
         for (w, e) in wheelsets.iter().zip(evaluated) {
             w.apply_evaluated(e, bodies, self.flexible.as_mut());
         }

@@ -331,7 +331,7 @@ impl Scenario {
         // files, so this run's never sit beside another's (one killed half-way leaves no
         // summary)
         remove_earlier_results(out_dir)?;
-        let mut rec = self.recorder(&world, h, out_dir)?;
+        let mut rec = self.recorder(&world, h, out_dir, after)?;
         let wall = Instant::now();
         let (end, dt) = (self.duration_s(), world.dt_s());
         let mut interrupted = false;
@@ -580,6 +580,7 @@ impl Scenario {
         world: &RailWorld,
         h: VehicleHandle,
         out_dir: &Path,
+        input_hash: String,
     ) -> Result<Recorder, ScenarioError> {
         let s = &self.spec;
         let front_first = self.front_first(world, h)?;
@@ -623,7 +624,7 @@ impl Scenario {
             friction: s.friction,
             wear: s.wear,
             record_from_m: s.output.record_from_m,
-            input_hash: self.input_hash()?,
+            input_hash,
             eval_distance_m: world
                 .rail
                 .vehicle(h)
