@@ -88,3 +88,59 @@ fn a_case_override_that_does_not_fit_is_blamed_on_the_case_line() {
         assert!(!err.contains("short.toml:"), "{err}");
     }
 }
+
+#[test]
+fn a_derailed_case_is_a_result_and_the_study_goes_on() {
+    // one derailed case aborted the study: no study.json, the later cases never ran
+    let dir = scratch("case-derails");
+    let st = dir.join("study.toml");
+    let scen = |f: &str| {
+        common::repo(&format!("tracks/scenarios/{f}"))
+            .display()
+            .to_string()
+    };
+    std::fs::write(
+        &st,
+        format!(
+            "name = \"derails\"\n\
+             [[case]]\nname = \"climbs\"\nscenario = {:?}\n\
+             [[case]]\nname = \"after\"\nscenario = {:?}\ndistance_m = 5.0\n",
+            scen("flange_climb.toml"),
+            scen("straight_rigid.toml")
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = dir.join("out").display().to_string();
+    let (ok, report, err) = run_cli(&["study", "--study", &st.display().to_string(), "--out", &o]);
+    assert!(ok, "{err}");
+    assert!(
+        report.contains("1 of 2 cases stopped") && report.contains("climbs"),
+        "{report}"
+    );
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    let cases = study["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 2);
+    let climbs = &cases[0]["summary"];
+    assert!(
+        climbs["derailed"]["time_s"].as_f64().unwrap() > 0.2,
+        "{climbs}"
+    );
+    assert!(climbs["stopped"].as_str().unwrap().contains("derailment"));
+    assert!(cases[1]["summary"]["stopped"].is_null());
+    // resumed, the derailment is a result too: not run again
+    let wall = climbs["wall_s"].clone();
+    let (ok, _, err) = run_cli(&[
+        "study",
+        "--study",
+        &st.display().to_string(),
+        "--out",
+        &o,
+        "--resume",
+    ]);
+    assert!(ok, "{err}");
+    let again: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    assert_eq!(again["cases"][0]["summary"]["wall_s"], wall);
+}

@@ -68,6 +68,21 @@ pub fn study(
         }
     }
     let mut report = case_lines(&result);
+    let stopped: Vec<&str> = result
+        .cases
+        .iter()
+        .filter(|c| c.summary.stopped.is_some())
+        .map(|c| c.name.as_str())
+        .collect();
+    if !stopped.is_empty() {
+        report.push_str(&format!(
+            "{} of {} cases stopped before their end (derailed or unstable: results up to the \
+             stop, summary.json `stopped`): {}\n",
+            stopped.len(),
+            result.cases.len(),
+            stopped.join(", ")
+        ));
+    }
     match shard {
         None => {
             write_study(out_dir, &result, "study.json")?;
@@ -106,6 +121,16 @@ pub fn study(
 fn case_lines(result: &StudyResult) -> String {
     let mut report = String::new();
     for c in &result.cases {
+        if let Some(why) = &c.summary.stopped {
+            report.push_str(&format!(
+                "{:<28} {:>6.0} km/h  stopped after {:.1} of {:.1} m: {why}\n",
+                c.name,
+                c.speed_kmh,
+                c.summary.simulated_s * c.speed_kmh / 3.6,
+                c.summary.distance_m,
+            ));
+            continue;
+        }
         let front = c.summary.wheels.first();
         report.push_str(&format!(
             "{:<28} {:>6.0} km/h  {:>7.1} m  {:>6.1}× real time  front-left normal force mean {:>7.2} kN, max {:>7.2} kN, mean of 5 largest {:>7.2} kN\n",

@@ -399,6 +399,13 @@ pub struct ResultFile {
 }
 
 impl Summary {
+    /// Whether the run stopped because it went unstable (its `stopped` message says so).
+    pub fn unstable(&self) -> bool {
+        self.stopped
+            .as_deref()
+            .is_some_and(|m| m.contains("unstable at t ="))
+    }
+
     /// Whether every file of [`Summary::files`] is in `dir`, a regular file of the size
     /// written (false for a summary that lists none: one written before the list existed).
     pub fn files_intact(&self, dir: &std::path::Path) -> bool {

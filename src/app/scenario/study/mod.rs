@@ -18,6 +18,9 @@
 //! shift_step_m = 0.0005                # (default 0.5 mm)
 //! ```
 //!
+//! A case that derails or goes unstable is a result (its summary flagged `stopped`, with
+//! `derailed`), and the study goes on; any other error ends it.
+//!
 //! Results: `DIR/<case>/` as `rapier-rail simulate` writes them, `DIR/contact_ellipse/`
 //! (`ellipse.csv`, `contact_ellipse.png`), and `DIR/study.json`
 //! `{"study", "cases":[{"name", "scenario", "speed_kmh", "summary":{…summary.json…}}],
@@ -45,6 +48,7 @@ pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
 
 use super::{Scenario, ScenarioError};
 use crate::app::output::Summary;
+use crate::sim::SimError;
 use crate::track::file::toml_error_message;
 use spec::check;
 
@@ -171,7 +175,7 @@ impl Study {
                         let done = if resume { reusable(&dir, s)? } else { None };
                         let summary = match done {
                             Some(summary) => summary,
-                            None => s.run(&dir, |p| progress(&s.name, p))?,
+                            None => run_case(s, &dir, progress)?,
                         };
                         Ok(CaseResult {
                             name: s.name.clone(),
@@ -215,6 +219,35 @@ impl Study {
     }
 }
 
+/// Runs one case into `dir`: its summary, also when the run derailed or went unstable (what a
+/// sweep looks for: the run wrote its results up to the stop, flagged `stopped`, and the study
+/// goes on); any other error (a bad input, a signal) ends the study.
+fn run_case(
+    s: &Scenario,
+    dir: &Path,
+    progress: &(dyn Fn(&str, super::Progress) + Sync),
+) -> Result<Summary, ScenarioError> {
+    match s.run(dir, |p| progress(&s.name, p)) {
+        Ok(summary) => Ok(summary),
+        Err(ScenarioError::Sim { source, .. })
+            if matches!(*source, SimError::Derailed(_) | SimError::Unstable { .. }) =>
+        {
+            let path = dir.join("summary.json");
+            let text = crate::limits::read_text(&path).map_err(|source| ScenarioError::Io {
+                file: path.display().to_string(),
+                source,
+            })?;
+            serde_json::from_str(&text).map_err(|e| ScenarioError::Invalid {
+                file: path.display().to_string(),
+                line: 0,
+                problem: format!("the stopped run's summary does not read: {e}"),
+                value: String::new(),
+            })
+        }
+        Err(e) => Err(e),
+    }
+}
+
 /// The summary in `dir` if it is the complete result of `scenario` with its present inputs.
 fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, ScenarioError> {
     // our own results are regular files: a link (to /dev/zero, to another study's), a pipe or
@@ -229,8 +262,8 @@ fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, Scenario
     let Ok(summary) = serde_json::from_str::<Summary>(&text) else {
         return Ok(None);
     };
-    // a run that stopped (derailed, unstable) is run again: uninterrupted, it fails the study
-    if summary.stopped.is_some() {
+    // a run a signal stopped is run again; one that derailed or went unstable is a result
+    if summary.stopped.is_some() && summary.derailed.is_none() && !summary.unstable() {
         return Ok(None);
     }
     // the files the summary lists, as written (a wheels.csv missing or cut short is run again)
