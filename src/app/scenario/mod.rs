@@ -187,8 +187,20 @@ pub struct Scenario {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct KeyLines {
     text: std::sync::Arc<str>,
-    /// Keys a study's case overrides: (key, the study file, line and case).
-    overrides: Vec<(&'static str, String)>,
+    /// Keys a study's case overrides, and the case.
+    overrides: Vec<(&'static str, std::sync::Arc<CaseOrigin>)>,
+}
+
+/// The study case that overrides some of a scenario's keys: its file and text (the line of a
+/// key is found only when a message needs it) and its place.
+#[derive(Debug)]
+pub(crate) struct CaseOrigin {
+    /// The study file.
+    pub(crate) file: PathBuf,
+    /// Its text.
+    pub(crate) text: std::sync::Arc<str>,
+    /// The case's index (0-based) and name.
+    pub(crate) case: (usize, String),
 }
 
 impl KeyLines {
@@ -200,9 +212,8 @@ impl KeyLines {
         }
     }
 
-    /// Notes that `key` was set by a study's case (`origin`: the study file, the line and the
-    /// case, as a message names them).
-    pub(crate) fn overridden(&mut self, key: &'static str, origin: String) {
+    /// Notes that `key` was set by the study's case `origin`.
+    pub(crate) fn overridden(&mut self, key: &'static str, origin: std::sync::Arc<CaseOrigin>) {
         self.overrides.push((key, origin));
     }
 
@@ -216,8 +227,10 @@ impl KeyLines {
     /// the line of the first key it sets.
     pub(crate) fn blame(&self, file: &Path, keys: &[&str]) -> (String, usize) {
         for k in keys {
-            if let Some((_, origin)) = self.overrides.iter().find(|o| o.0 == *k) {
-                return (origin.clone(), 0);
+            if let Some((key, o)) = self.overrides.iter().find(|o| o.0 == *k) {
+                let line = study::case_key_line(&o.text, o.case.0, key);
+                let file = format!("{}:{line} (case `{}`)", o.file.display(), o.case.1);
+                return (file, 0);
             }
         }
         (file.display().to_string(), self.line(keys))

@@ -44,6 +44,7 @@ mod spec;
 pub use figures::{ellipse_sweep, switch_pressure};
 pub use results::{CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
 pub use shard::{merge, merge_once, write_study, Shard};
+pub(crate) use spec::case_key_line;
 pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
 
 use super::{Scenario, ScenarioError};
@@ -61,6 +62,8 @@ pub struct Study {
     pub name: String,
     /// The study file.
     pub file: PathBuf,
+    /// Its text (for the lines of the cases' keys in messages).
+    text: std::sync::Arc<str>,
 }
 
 impl Study {
@@ -84,6 +87,7 @@ impl Study {
             spec,
             name,
             file: path.to_path_buf(),
+            text: text.as_str().into(),
         })
     }
 
@@ -111,12 +115,12 @@ impl Study {
         let mut s = Scenario::from_file(base.join(&c.scenario))?;
         s.name = c.name.clone();
         // (the speed is checked with the study file's cases)
-        let text = crate::limits::read_text(&self.file).unwrap_or_default();
-        let mut set = |key: &'static str| {
-            let line = spec::case_key_line(&text, i, key);
-            let origin = format!("{}:{line} (case `{}`)", self.file.display(), c.name);
-            s.key_lines.overridden(key, origin);
-        };
+        let origin = std::sync::Arc::new(super::CaseOrigin {
+            file: self.file.clone(),
+            text: self.text.clone(),
+            case: (i, c.name.clone()),
+        });
+        let mut set = |key: &'static str| s.key_lines.overridden(key, origin.clone());
         if let Some(v) = c.speed_kmh {
             set("speed_kmh");
             s.spec.speed_kmh = v;

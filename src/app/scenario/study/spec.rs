@@ -190,7 +190,7 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
 
 /// The 1-based line of `key` in case `i` (0-based) of a study file's `text`, else of the
 /// case's `[[case]]` line.
-pub(super) fn case_key_line(text: &str, i: usize, key: &str) -> usize {
+pub(crate) fn case_key_line(text: &str, i: usize, key: &str) -> usize {
     let table = line_of(text, "[[case]]", i);
     let next = line_of(text, "[[case]]", i + 1);
     text.lines()
