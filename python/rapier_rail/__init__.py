@@ -215,9 +215,9 @@ def statics(
 
 class Simulation:
     """A finished run: ``summary`` (the summary.json dict) and ``wheels`` (column name →
-    column of ``wheels.csv``): numbers as float64 arrays (NaN where a wheel has no such
-    patch), ``n_patches`` as an int64 array, the names, sides and patch rails as lists of
-    str."""
+    column of ``wheels.csv``, taken from the run's memory, not read back from the file):
+    numbers as float64 arrays (NaN where a wheel has no such patch), ``n_patches`` as an
+    int64 array, the names, sides and patch rails as lists of str."""
 
     def __init__(self, summary: _Dict[str, _Any], wheels: _Dict[str, _Any]):
         self.summary = summary
@@ -242,8 +242,9 @@ def simulate(
 ) -> Simulation:
     """Runs a scenario file (``speed_kmh`` overrides its speed). The GIL is released while it
     runs, so threads (``concurrent.futures``) run cases in parallel. ``progress(distance_m,
-    realtime_factor)`` is called every few hundred steps. Results are written to ``out_dir``
-    only if given (wheels.csv, summary.json, plots).
+    realtime_factor)`` is called every few hundred steps. The results come from the run's
+    memory; the files (wheels.csv, summary.json, plots) are written to ``out_dir`` only if
+    given (without it the run draws no plots).
 
     A run that derails raises :class:`Derailed`, one that goes unstable
     :class:`SimulationError`; either carries the results up to the stop as ``partial`` (a
@@ -255,7 +256,7 @@ def simulate(
         None if out_dir is None else _os.fspath(out_dir),
         progress,
     )
-    run = Simulation(_json_module.loads(summary), dict(columns))
+    run = Simulation(_lists(summary), dict(columns))
     if stopped is None:
         return run
     derailment = run.summary.get("derailed")

@@ -1,10 +1,11 @@
 //! The Python module `rapier_rail._rapier_rail`: the library's results as Python objects
 //! (`contact`, `conicity` from the library's own argument structs: the command line's
 //! defaults and checks, no argv), the command line's JSON results for the commands not yet
-//! bound so, the half-space pressure grids and whole simulations, for the pure-Python API in
+//! bound so, the half-space pressure grids and whole simulations (their results from the run's
+//! memory: `Scenario::run_keeping`), for the pure-Python API in
 //! `rapier_rail/__init__.py`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Mutex;
 
 use numpy::ndarray::Array2;
@@ -285,7 +286,8 @@ fn conicity(
         .map_err(InputError::new_err)?;
     Ok(pythonize::pythonize(py, &out)?.unbind())
 }
-use rapier_rail::app::scenario::{Progress, Scenario, ScenarioError};
+use rapier_rail::app::output::{TableColumn, WheelTable};
+use rapier_rail::app::scenario::{Progress, RunRecord, Scenario, ScenarioError};
 
 /// What `rapier-rail ARGV…` prints (JSON with `--json`), computed without a process and
 /// without the GIL; a bad argument or input raises ValueError with the command line's message.
@@ -352,82 +354,36 @@ fn py_error(e: ScenarioError) -> PyErr {
     }
 }
 
-/// One column of `wheels.csv`: real numbers (NaN where a cell is empty: a patch the wheel
-/// does not have), counts, or text (names, sides, rails).
-enum Column {
-    Numbers(Vec<f64>),
-    Counts(Vec<i64>),
-    Text(Vec<String>),
-}
-
-/// What a `wheels.csv` column holds, by its name (the file's documented layout): the names,
-/// the side and each patch's rail are text, `n_patches` a count, every other column a number.
-fn column_kind(name: &str) -> Column {
-    if matches!(name, "wheel" | "wheelset" | "side") || name.ends_with("_rail") {
-        Column::Text(Vec::new())
-    } else if name == "n_patches" {
-        Column::Counts(Vec::new())
-    } else {
-        Column::Numbers(Vec::new())
-    }
-}
-
-impl Column {
-    /// Appends one cell; a number or count that does not parse is an error naming its row.
-    fn push(&mut self, cell: &str, name: &str, row: usize) -> Result<(), String> {
-        let bad = || format!("wheels.csv row {row}, column {name}: not a number: {cell:?}");
-        match self {
-            Column::Text(v) => v.push(cell.to_string()),
-            Column::Numbers(v) if cell.is_empty() => v.push(f64::NAN),
-            Column::Numbers(v) => v.push(cell.parse().map_err(|_| bad())?),
-            Column::Counts(v) => v.push(cell.parse().map_err(|_| bad())?),
-        }
-        Ok(())
-    }
-}
-
-/// The columns of `wheels.csv`, read without the GIL (a long run's file is tens of MB).
-fn read_columns(file: &Path) -> Result<Vec<(String, Column)>, String> {
-    let mut r = csv::Reader::from_path(file).map_err(|e| format!("{}: {e}", file.display()))?;
-    let names: Vec<String> = r
-        .headers()
-        .map_err(|e| e.to_string())?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let mut cols: Vec<Column> = names.iter().map(|n| column_kind(n)).collect();
-    for (i, rec) in r.records().enumerate() {
-        let rec = rec.map_err(|e| e.to_string())?;
-        for ((c, v), name) in cols.iter_mut().zip(rec.iter()).zip(&names) {
-            c.push(v, name, i + 2)?;
-        }
-    }
-    Ok(names.into_iter().zip(cols).collect())
-}
-
-/// The columns as Python objects: numbers as float64 arrays, counts as int64 arrays, text as
-/// lists of str.
-fn to_python(py: Python<'_>, cols: Vec<(String, Column)>) -> PyResult<Vec<(String, PyObject)>> {
-    cols.into_iter()
+/// The table's columns as Python objects: numbers as float64 arrays, counts as int64 arrays,
+/// names as lists of str.
+fn to_python(py: Python<'_>, table: WheelTable) -> PyResult<Vec<(String, PyObject)>> {
+    table
+        .into_columns()
+        .into_iter()
         .map(|(name, col)| {
             let obj: PyObject = match col {
-                Column::Numbers(v) => PyArray1::from_vec(py, v).into_any().unbind(),
-                Column::Counts(v) => PyArray1::from_vec(py, v).into_any().unbind(),
-                Column::Text(v) => PyList::new(py, v)?.into_any().unbind(),
+                TableColumn::Numbers(v) => PyArray1::from_vec(py, v).into_any().unbind(),
+                TableColumn::Counts(v) => {
+                    let v: Vec<i64> = v.into_iter().map(|n| n as i64).collect();
+                    PyArray1::from_vec(py, v).into_any().unbind()
+                }
+                TableColumn::Text(v) => PyList::new(py, v)?.into_any().unbind(),
             };
             Ok((name, obj))
         })
         .collect()
 }
 
-/// What a finished or stopped run returns: the summary.json text, the wheels.csv columns,
-/// and for a run that stopped (derailed or unstable) its message.
-type RunResult = (String, Vec<(String, PyObject)>, Option<String>);
+/// What a finished or stopped run returns: the summary (summary.json's fields), the
+/// wheels.csv columns, and for a run that stopped (derailed or unstable) its message.
+type RunResult = (PyObject, Vec<(String, PyObject)>, Option<String>);
 
 /// Runs a scenario file (the GIL released while it runs; `progress(distance_m,
 /// realtime_factor)` called every few hundred steps with the GIL taken back); returns the
-/// summary.json text, the wheels.csv columns and, when the run derailed or went unstable, its
-/// message (the results are then those up to it). Results stay in `out_dir` if given.
+/// summary, the wheels.csv columns (both from memory, as the run recorded them) and, when the
+/// run derailed or went unstable, its message (the results are then those up to it). The
+/// files are written to `out_dir` if given; without it into a scratch directory removed
+/// afterwards, without plots.
 #[pyfunction]
 #[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None))]
 fn simulate(
@@ -442,47 +398,54 @@ fn simulate(
         sc = sc.with_speed_kmh(v).map_err(py_error)?;
     }
     let keep = out_dir.is_some();
+    if !keep {
+        sc = sc.with_plots(false);
+    }
     let dir = out_dir.unwrap_or_else(scratch_dir);
     let failed: Mutex<Option<PyErr>> = Mutex::new(None);
+    let mut record = RunRecord::default();
     let ran = py.allow_threads(|| {
-        let ran = sc.run(&dir, |p: Progress| {
-            if let Some(cb) = &progress {
-                Python::with_gil(|py| {
-                    if let Err(e) = cb.call1(py, (p.distance_m, p.realtime_factor)) {
-                        if let Ok(mut f) = failed.lock() {
-                            f.get_or_insert(e);
+        let ran = sc.run_keeping(
+            &dir,
+            |p: Progress| {
+                if let Some(cb) = &progress {
+                    Python::with_gil(|py| {
+                        if let Err(e) = cb.call1(py, (p.distance_m, p.realtime_factor)) {
+                            if let Ok(mut f) = failed.lock() {
+                                f.get_or_insert(e);
+                            }
                         }
-                    }
-                });
-            }
-        });
-        // a run that stopped wrote what it recorded up to the stop
-        let stopped = match ran {
+                    });
+                }
+            },
+            &mut record,
+        );
+        if !keep {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+        // a run that stopped recorded what it did up to the stop
+        match ran {
             Ok(_) => Ok(None),
             Err(ScenarioError::Sim { scenario, source })
                 if matches!(*source, SimError::Derailed(_) | SimError::Unstable { .. }) =>
             {
-                let e = ScenarioError::Sim { scenario, source };
-                Ok(Some(e.to_string()))
+                Ok(Some(ScenarioError::Sim { scenario, source }.to_string()))
             }
             Err(e) => Err(e),
-        };
-        let read = || -> Result<(String, Vec<(String, Column)>), String> {
-            let summary = std::fs::read_to_string(dir.join("summary.json"))
-                .map_err(|e| format!("summary.json: {e}"))?;
-            Ok((summary, read_columns(&dir.join("wheels.csv"))?))
-        };
-        let out = stopped.map(|s| read().map(|(summary, cols)| (summary, cols, s)));
-        if !keep {
-            let _ = std::fs::remove_dir_all(&dir);
         }
-        out
     });
     if let Some(e) = failed.lock().ok().and_then(|mut f| f.take()) {
         return Err(e);
     }
-    let (summary, cols, stopped) = ran.map_err(py_error)?.map_err(PyRuntimeError::new_err)?;
-    Ok((summary, to_python(py, cols)?, stopped))
+    let stopped = ran.map_err(py_error)?;
+    let summary = record
+        .summary
+        .take()
+        .ok_or_else(|| PyRuntimeError::new_err("the run wrote no summary"))?;
+    let summary = pythonize::pythonize(py, &summary)
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+        .unbind();
+    Ok((summary, to_python(py, record.table)?, stopped))
 }
 
 /// The natural modes of the vehicle in `urdf_path`: the dict of `modes --json`; with

@@ -26,12 +26,14 @@ pub mod rcf;
 mod sample;
 mod stats;
 pub mod subsurface_plot;
+mod table;
 mod wheels_csv;
 
 pub use crate::contact::geometry::RailKind;
 pub use elements::{AntiRollSummary, ElementRecorder, ElementSummary};
 pub use sample::{PatchSample, WearModel, WheelSample};
 pub use stats::{ResultFile, SignalStats, SlidingMean, Stats, Summary, WheelStats, WheelSummary};
+pub use table::{TableColumn, WheelTable};
 pub use wheels_csv::{CsvWriter, CSV_PATCHES};
 
 use std::fs::File;

@@ -6,7 +6,7 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
-use super::{io_err, side_name, temporary_path, OutputError, WheelSample};
+use super::{io_err, side_name, temporary_path, OutputError, WheelSample, WheelTable};
 use crate::contact::geometry::Side;
 
 /// Maximum number of patches per wheel written to `wheels.csv`.
@@ -35,6 +35,8 @@ pub struct CsvWriter {
     names: Vec<(String, String)>,
     tx: Option<mpsc::SyncSender<Message>>,
     thread: Option<std::thread::JoinHandle<Result<(), OutputError>>>,
+    /// The rows kept in memory too (see [`CsvWriter::keep_table`]).
+    table: Option<WheelTable>,
 }
 
 /// Rows a batch holds before it goes to the writer thread.
@@ -49,16 +51,16 @@ enum Message {
 }
 
 /// One wheel's row as numbers, formatted on the writer thread.
-struct Row {
-    time_s: f64,
-    distance_m: f64,
-    name: usize,
-    side: Side,
-    station_m: f64,
-    n_patches: usize,
+pub(super) struct Row {
+    pub(super) time_s: f64,
+    pub(super) distance_m: f64,
+    pub(super) name: usize,
+    pub(super) side: Side,
+    pub(super) station_m: f64,
+    pub(super) n_patches: usize,
     /// From `normal_force_n` to `track_shift_force_n` (`nadal_limit` NaN: an empty cell).
-    values: [f64; 11],
-    patches: [Option<(&'static str, [f64; 18])>; CSV_PATCHES],
+    pub(super) values: [f64; 11],
+    pub(super) patches: [Option<(&'static str, [f64; 18])>; CSV_PATCHES],
 }
 
 /// One row's fields going into a CSV writer.
@@ -94,7 +96,8 @@ impl Fields<'_> {
     }
 }
 
-const PATCH_COLUMNS: [&str; 19] = [
+/// The columns of one patch (`p1_rail`, …), without their `pN_` prefix.
+pub(super) const PATCH_COLUMNS: [&str; 19] = [
     "rail",
     "normal_force_n",
     "creep_force_x_n",
@@ -116,38 +119,44 @@ const PATCH_COLUMNS: [&str; 19] = [
     "x_track_m",
 ];
 
+/// `wheels.csv`'s header: its column names in order.
+pub(super) fn header() -> Vec<String> {
+    let mut header: Vec<String> = [
+        "time_s",
+        "distance_m",
+        "wheel",
+        "wheelset",
+        "side",
+        "station_m",
+        "n_patches",
+        "normal_force_n",
+        "vertical_force_n",
+        "lateral_force_n",
+        "y_q",
+        "nadal_limit",
+        "delta_q_q",
+        "rail_deflection_m",
+        "rail_lateral_deflection_m",
+        "wheel_lift_m",
+        "angle_of_attack_mrad",
+        "track_shift_force_n",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for i in 1..=CSV_PATCHES {
+        header.extend(PATCH_COLUMNS.iter().map(|c| format!("p{i}_{c}")));
+    }
+    header
+}
+
 impl CsvWriter {
     /// Opens the temporary file for `path` and writes the header.
     pub fn create(path: &Path) -> Result<Self, OutputError> {
         let tmp = temporary_path(path);
         let f = File::create(&tmp).map_err(io_err(&tmp))?;
         let mut writer = csv::Writer::from_writer(BufWriter::new(f));
-        let mut header: Vec<String> = [
-            "time_s",
-            "distance_m",
-            "wheel",
-            "wheelset",
-            "side",
-            "station_m",
-            "n_patches",
-            "normal_force_n",
-            "vertical_force_n",
-            "lateral_force_n",
-            "y_q",
-            "nadal_limit",
-            "delta_q_q",
-            "rail_deflection_m",
-            "rail_lateral_deflection_m",
-            "wheel_lift_m",
-            "angle_of_attack_mrad",
-            "track_shift_force_n",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        for i in 1..=CSV_PATCHES {
-            header.extend(PATCH_COLUMNS.iter().map(|c| format!("p{i}_{c}")));
-        }
+        let header = header();
         writer.write_record(&header).map_err(|e| csv_err(&tmp, e))?;
         let (tx, rx) = mpsc::sync_channel::<Message>(4);
         let (thread_tmp, thread_path) = (tmp.clone(), path.to_path_buf());
@@ -161,7 +170,18 @@ impl CsvWriter {
             names: Vec::new(),
             tx: Some(tx),
             thread: Some(thread),
+            table: None,
         })
+    }
+
+    /// Keeps every row from now on in memory too, as [`WheelTable`] columns.
+    pub fn keep_table(&mut self) {
+        self.table.get_or_insert_with(WheelTable::new);
+    }
+
+    /// The rows kept in memory (see [`CsvWriter::keep_table`]), taken.
+    pub fn take_table(&mut self) -> Option<WheelTable> {
+        self.table.take()
     }
 
     /// Queues one wheel's row (formatted and written on the writer thread).
@@ -192,7 +212,7 @@ impl CsvWriter {
         for (slot, p) in patches.iter_mut().zip(&s.patches) {
             *slot = Some((p.rail.name(), patch_values(p)));
         }
-        self.batch.push(Row {
+        let row = Row {
             time_s,
             distance_m,
             name,
@@ -213,7 +233,11 @@ impl CsvWriter {
                 s.track_shift_force_n,
             ],
             patches,
-        });
+        };
+        if let Some(t) = &mut self.table {
+            t.push(&row, id, wheelset);
+        }
+        self.batch.push(row);
         if self.batch.len() >= BATCH_ROWS {
             self.send_batch()?;
         }

@@ -58,12 +58,13 @@ pub(crate) mod fingerprint;
 mod parse;
 mod plots;
 pub(crate) use parse::check_speed;
+mod results;
 mod run;
 mod spec;
 pub mod step_study;
 pub mod study;
 
-pub use run::Started;
+pub use run::{RunRecord, Started};
 
 pub use spec::{LoadSpec, OutputSpec, RailsChoice, ScenarioSpec, Tangential};
 
@@ -280,6 +281,12 @@ impl Scenario {
         self.spec.speed_kmh = v;
         self.check_override("--speed-kmh")?;
         Ok(self)
+    }
+
+    /// Whether the run draws its PNG plots (the `[output] plots` key).
+    pub fn with_plots(mut self, on: bool) -> Self {
+        self.spec.output.plots = on;
+        self
     }
 
     /// The run's size checked again after an override (`what` names it in the message).

@@ -5,10 +5,11 @@
 use std::path::Path;
 use std::time::Instant;
 
+use super::results::{remove_earlier_results, written_files, OUTPUT_FILES};
 use super::{Progress, RailsChoice, Scenario, ScenarioError, Tangential};
 use crate::app::output::{
-    write_atomic, CsvWriter, ElementRecorder, OutputError, ResultFile, Summary, WearModel,
-    WheelSample, WheelStats, WheelSummary,
+    write_atomic, CsvWriter, ElementRecorder, OutputError, Summary, WearModel, WheelSample,
+    WheelStats, WheelSummary, WheelTable,
 };
 use crate::contact::geometry::Side;
 use crate::contact::{ConformalContact, ContactModel, PatchModel, TangentialModel};
@@ -20,18 +21,6 @@ use rapier3d_f64::math::Vector;
 
 use crate::contact::subsurface::Steel;
 
-/// The files a run writes into its output directory.
-pub const OUTPUT_FILES: [&str; 8] = [
-    "wheels.csv",
-    "summary.json",
-    "elements.csv",
-    "normal_force.png",
-    "contact_ellipse.png",
-    "peak_pressure.png",
-    "track_shift_force.png",
-    "shakedown_map.png",
-];
-
 /// Why a run ended before its end.
 enum Stop {
     /// Derailed or unstable.
@@ -40,43 +29,13 @@ enum Stop {
     Interrupted,
 }
 
-/// Removes an earlier run's result files from `dir`, `summary.json` first.
-fn remove_earlier_results(dir: &Path) -> Result<(), ScenarioError> {
-    let others = OUTPUT_FILES.iter().filter(|n| **n != "summary.json");
-    for name in std::iter::once(&"summary.json").chain(others) {
-        let path = dir.join(name);
-        // only files (a directory of that name is not a result of ours: left to fail the write)
-        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
-            continue;
-        }
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(OutputError::Io {
-                    file: path.display().to_string(),
-                    source: e,
-                }
-                .into())
-            }
-            _ => {}
-        }
-    }
-    Ok(())
-}
-
-/// The result files this run wrote (of [`OUTPUT_FILES`], but the summary) in `dir`, with
-/// their sizes.
-fn written_files(dir: &Path) -> Vec<ResultFile> {
-    OUTPUT_FILES
-        .iter()
-        .filter(|n| **n != "summary.json")
-        .filter_map(|n| {
-            let m = std::fs::symlink_metadata(dir.join(n)).ok()?;
-            m.file_type().is_file().then(|| ResultFile {
-                name: (*n).into(),
-                bytes: m.len(),
-            })
-        })
-        .collect()
+/// What a run wrote, kept in memory (see [`Scenario::run_keeping`]).
+#[derive(Clone, Debug, Default)]
+pub struct RunRecord {
+    /// `wheels.csv`'s rows.
+    pub table: WheelTable,
+    /// `summary.json` (None when the run failed before it was written).
+    pub summary: Option<Summary>,
 }
 
 /// A scenario's world at its start (see [`Scenario::start`]).
@@ -292,7 +251,30 @@ impl Scenario {
     pub fn run(
         &self,
         out_dir: &Path,
+        progress: impl FnMut(Progress),
+    ) -> Result<Summary, ScenarioError> {
+        self.run_recorded(out_dir, progress, None)
+    }
+
+    /// [`Scenario::run`], keeping what it writes in memory too: `record` is filled with
+    /// `wheels.csv`'s rows and the summary whatever the run's end — up to a derailment, an
+    /// instability or an interrupt, when the run returns its error; left empty when it failed
+    /// before its first step.
+    pub fn run_keeping(
+        &self,
+        out_dir: &Path,
+        progress: impl FnMut(Progress),
+        record: &mut RunRecord,
+    ) -> Result<Summary, ScenarioError> {
+        *record = RunRecord::default();
+        self.run_recorded(out_dir, progress, Some(record))
+    }
+
+    fn run_recorded(
+        &self,
+        out_dir: &Path,
         mut progress: impl FnMut(Progress),
+        keep: Option<&mut RunRecord>,
     ) -> Result<Summary, ScenarioError> {
         // (a study's case not begun when a signal came is left as it is: no results lost)
         if crate::app::interrupt::requested() {
@@ -332,6 +314,9 @@ impl Scenario {
         // summary)
         remove_earlier_results(out_dir)?;
         let mut rec = self.recorder(&world, h, out_dir, after)?;
+        if keep.is_some() {
+            rec.csv.keep_table();
+        }
         let wall = Instant::now();
         let (end, dt) = (self.duration_s(), world.dt_s());
         let mut interrupted = false;
@@ -359,7 +344,7 @@ impl Scenario {
         std::mem::replace(&mut rec.result, Ok(()))?;
         let wall_s = wall.elapsed().as_secs_f64();
         let (t, x) = (world.time_s(), rec.eval_distance_m);
-        let summary = self.write_results(out_dir, rec, t, wall_s, rails, &stop)?;
+        let summary = self.write_results(out_dir, rec, (t, wall_s), rails, &stop, keep)?;
         match stop {
             Some(Stop::Sim(e)) => Err(self.sim_error(e)),
             Some(Stop::Interrupted) => Err(ScenarioError::Interrupted {
@@ -377,10 +362,10 @@ impl Scenario {
         &self,
         out_dir: &Path,
         rec: Recorder,
-        simulated_s: f64,
-        wall_s: f64,
+        (simulated_s, wall_s): (f64, f64),
         rails: &str,
         stop: &Option<Stop>,
+        mut keep: Option<&mut RunRecord>,
     ) -> Result<Summary, ScenarioError> {
         let s = &self.spec;
         let wheels = rec.wheel_summaries();
@@ -399,6 +384,9 @@ impl Scenario {
         } = rec;
         // the CSV's writer thread finishes the file (its sync to disk) while the plots are drawn
         csv.close()?;
+        if let (Some(k), Some(table)) = (keep.as_deref_mut(), csv.take_table()) {
+            k.table = table;
+        }
         let (element_maxima, bar_maxima) = elements.finish()?;
         let mut summary = Summary {
             scenario: self.name.clone(),
@@ -450,6 +438,9 @@ impl Scenario {
             source: std::io::Error::other(e),
         })?;
         write_atomic(&out_dir.join("summary.json"), json.as_bytes())?;
+        if let Some(k) = keep {
+            k.summary = Some(summary.clone());
+        }
         plotted?;
         Ok(summary)
     }
