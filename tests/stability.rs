@@ -386,6 +386,55 @@ fn linear_critical_kmh(vehicle: &VehicleModel) -> f64 {
         * 3.6
 }
 
+/// The coach's linear critical speed scanned at given conicities, 0.05 … 0.4: every scan
+/// finishes (at 0.1 and 0.2 the QR iteration had stalled at one speed of the scan on the
+/// matrix and on all its similar forms at a deflation tolerance of ε, and `critical-speed
+/// --conicity 0.2` failed), and where the bogies hunt within the scan their critical speed
+/// falls as the conicity grows — by about 1/√λ (Wickens' kinematic limit), here 1.3–1.45 per
+/// doubling.
+#[test]
+fn the_coachs_critical_speed_scans_at_every_conicity_and_falls_as_it_grows() {
+    let vehicle = coach();
+    let pair = WheelsetOnRails::standard(0.43, ContactModel::new(ContactMaterial::default()))
+        .expect("pair");
+    let mut speeds = Vec::new();
+    for conicity in [0.05, 0.1, 0.15, 0.2, 0.3, 0.4] {
+        let options = rapier_rail::analytical::running::LinearisationOptions {
+            conicity: Some(conicity),
+            ..Default::default()
+        };
+        let lin = rapier_rail::analytical::running::linearise_vehicle(
+            &vehicle,
+            &pair.rails[0],
+            rapier_rail::STANDARD_GAUGE_M,
+            &pair.model,
+            &options,
+        )
+        .expect("linearises");
+        let c = stability::linear_critical_speed(
+            &vehicle,
+            &LinearModelOptions::default(),
+            &lin,
+            &SpeedScan::default(),
+        )
+        .unwrap_or_else(|e| panic!("conicity {conicity}: {e}"));
+        eprintln!("conicity {conicity}: {:?} m/s", c.critical_speed_m_s);
+        if let Some(v) = c.critical_speed_m_s {
+            speeds.push((conicity, v));
+        }
+    }
+    assert!(speeds.len() >= 4, "{speeds:?}");
+    for w in speeds.windows(2) {
+        assert!(w[1].1 < w[0].1, "{speeds:?}");
+    }
+    for (c, v) in &speeds {
+        if let Some((_, v2)) = speeds.iter().find(|(c2, _)| (c2 / c - 2.0).abs() < 1e-9) {
+            let r = v / v2;
+            assert!((1.25..1.5).contains(&r), "λ {c} → {}: ratio {r}", 2.0 * c);
+        }
+    }
+}
+
 #[cfg(feature = "cli")]
 #[test]
 fn the_benchmark_coachs_yaw_dampers_raise_its_critical_speed_and_it_hunts_below_it_nonlinearly() {

@@ -7,19 +7,26 @@
 //! [`ITERATIONS_PER_ROW`] × n sweeps; if it stalls, it runs again on an exactly similar
 //! matrix that takes the iteration another way — first the matrix balanced by powers of two
 //! (Parlett–Reinsch: exact in floating point), then each of those turned by a fixed Householder
-//! reflection (orthogonal, eigenvalues kept to rounding). Only if all of those stall is it an
-//! error.
+//! reflection (orthogonal, eigenvalues kept to rounding); and all of those again with a
+//! deflation tolerance of 4ε and 16ε. Only if all of those stall is it an error.
 
 use nalgebra::{Complex, DMatrix, DVector, Schur};
 
 /// Sweeps of the QR iteration allowed per row of the matrix (LAPACK's `dhseqr` allows 30).
 pub const ITERATIONS_PER_ROW: usize = 30;
 
+/// The deflation tolerances tried in turn (a subdiagonal entry is taken as zero below this
+/// times its two diagonal neighbours): machine precision first; nalgebra's test is stricter
+/// than LAPACK's (which also deflates by Ahues and Tisseur's criterion), and on the coach's
+/// 52 × 52 running model at one speed of a scan (conicity 0.2) no similar matrix converged at
+/// ε while all did at 2ε, to the same eigenvalues. 16ε perturbs them by a few parts in 10¹⁵.
+const TOLERANCES: [f64; 3] = [f64::EPSILON, 4.0 * f64::EPSILON, 16.0 * f64::EPSILON];
+
 /// The QR iteration did not converge on any of the similar matrices tried.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error(
     "the eigenvalues of the {n} × {n} state matrix did not converge within {} iterations per row \
-     (on the matrix, balanced and turned)",
+     (on the matrix, balanced and turned, deflating at up to 16 ε)",
     ITERATIONS_PER_ROW
 )]
 pub struct NoConvergence {
@@ -32,11 +39,14 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, NoConvergence>
     let n = a.nrows();
     let balanced = balance(a);
     let candidates = [a.clone(), balanced.clone(), turn(a), turn(&balanced)];
-    for m in candidates {
-        if let Some(schur) = Schur::try_new(m, f64::EPSILON, ITERATIONS_PER_ROW * n.max(10)) {
-            let eig: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
-            if eig.iter().all(|l| l.re.is_finite() && l.im.is_finite()) {
-                return Ok(eig);
+    for tol in TOLERANCES {
+        for m in &candidates {
+            let schur = Schur::try_new(m.clone(), tol, ITERATIONS_PER_ROW * n.max(10));
+            if let Some(schur) = schur {
+                let eig: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+                if eig.iter().all(|l| l.re.is_finite() && l.im.is_finite()) {
+                    return Ok(eig);
+                }
             }
         }
     }
