@@ -13,7 +13,6 @@ the results up to the stop in ``partial``.
 """
 
 
-import json as _json_module
 import os as _os
 from typing import Any as _Any, Callable as _Callable, Dict as _Dict, List as _List
 from typing import Optional as _Optional
@@ -29,49 +28,11 @@ SimulationError = _rapier_rail.SimulationError
 Derailed = _rapier_rail.Derailed
 
 __all__ = [
-    "contact", "pressure", "conicity", "climb", "profile", "modes", "statics", "simulate",
+    "contact", "pressure", "conicity", "climb", "profile", "modes", "statics",
+    "critical_speed", "simulate",
     "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
-
-
-def _num(x: float) -> str:
-    """A float as the command line reads it back exactly (Python's repr round-trips)."""
-    return repr(float(x))
-
-
-def _pair_args(
-    wheel: str,
-    rail: str,
-    rail_inclination: float,
-    gauge_m: float,
-    flange_back_m: float,
-    radius_m: float,
-) -> _List[str]:
-    return [
-        "--wheel", str(wheel), "--rail", str(rail),
-        "--rail-inclination", _num(rail_inclination), "--gauge", _num(gauge_m),
-        "--flange-back", _num(flange_back_m), "--radius", _num(radius_m),
-    ]
-
-
-def _contact_args(
-    load_n: float, shift_m: float, yaw_rad: float, wheel: str, rail: str,
-    rail_inclination: float, gauge_m: float, flange_back_m: float, radius_m: float,
-    youngs_pa: float, poisson: float, friction: float, speed_m_s: float, zones: bool,
-) -> _List[str]:
-    args = _pair_args(wheel, rail, rail_inclination, gauge_m, flange_back_m, radius_m) + [
-        "--load", _num(load_n), "--shift", _num(shift_m), "--yaw", _num(yaw_rad),
-        "--youngs", _num(youngs_pa), "--poisson", _num(poisson),
-        "--friction", _num(friction), "--speed", _num(speed_m_s),
-    ]
-    if zones:
-        args.append("--zones")
-    return args
-
-
-def _json(argv: _List[str]) -> _Any:
-    return _json_module.loads(_rapier_rail.cli_output(argv))
 
 
 def _lists(obj: _Any) -> _Any:
@@ -142,21 +103,23 @@ def profile(name: str, kind: _Optional[str] = None) -> _Dict[str, _Any]:
 
 
 def pressure(
-    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
-    rail: str = "60E1", rail_inclination: float = 40, gauge_m: float = 1.435,
-    flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
-    poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
-    grid_m: float = 2e-4,
+    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: _Optional[str] = None,
+    rail: _Optional[str] = None, rail_inclination: _Optional[float] = None,
+    gauge_m: _Optional[float] = None, flange_back_m: _Optional[float] = None,
+    radius_m: _Optional[float] = None, youngs_pa: _Optional[float] = None,
+    poisson: _Optional[float] = None, friction: _Optional[float] = None,
+    speed_m_s: _Optional[float] = None, zones: bool = False, grid_m: _Optional[float] = None,
 ) -> _Dict[str, _Any]:
     """The pressure of every patch on elastic half-spaces (boundary elements of ``grid_m``
-    [m]): the dict of ``rapier-rail pressure --json``, each patch with, in addition,
-    ``pressure_pa`` (a 2-D array, ``[ix, iy]``), ``x_m`` (rolling) and ``y_m`` (lateral) its
-    element centres in the patch's tangent plane [m]."""
-    argv = _contact_args(
-        load_n, shift_m, yaw_rad, wheel, rail, rail_inclination, gauge_m, flange_back_m,
-        radius_m, youngs_pa, poisson, friction, speed_m_s, zones) + ["--grid", _num(grid_m)]
-    out = _json(["pressure"] + argv + ["--json"])
-    grids = _rapier_rail.pressure_grids(argv)
+    [m], default 0.2 mm): the dict of ``rapier-rail pressure --json``, each patch with, in
+    addition, ``pressure_pa`` (a 2-D array, ``[ix, iy]``), ``x_m`` (rolling) and ``y_m``
+    (lateral) its element centres in the patch's tangent plane [m]. Parameters not given take
+    the command line's defaults (as :func:`contact`)."""
+    out, grids = _rapier_rail.pressure(float(load_n), float(shift_m), float(yaw_rad), **_given(
+        grid_m=grid_m, wheel=wheel, rail=rail, rail_inclination=rail_inclination,
+        gauge_m=gauge_m, flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
+        poisson=poisson, friction=friction, speed_m_s=speed_m_s), zones=bool(zones))
+    out = _lists(out)
     for wheel_out, wheel_grids in zip(out["wheels"], grids):
         for patch, (x, y, p) in zip(wheel_out["patches"], wheel_grids):
             patch["x_m"], patch["y_m"], patch["pressure_pa"] = x, y, p
@@ -211,6 +174,27 @@ def statics(
     ``elements``, ``bodies``, …)."""
     given = [(str(k), tuple(float(x) for x in v)) for k, v in (loads or {}).items()]
     return _lists(_rapier_rail.statics(_os.fspath(urdf_path), given))
+
+
+def critical_speed(
+    urdf_path: "_os.PathLike[str] | str", *, from_kmh: _Optional[float] = None,
+    to_kmh: _Optional[float] = None, linear_only: bool = False, rail: _Optional[str] = None,
+    rail_inclination: _Optional[float] = None, gauge_m: _Optional[float] = None,
+    conicity: _Optional[float] = None, conicity_amplitude_m: _Optional[float] = None,
+    out_dir: "_os.PathLike[str] | str | None" = None,
+) -> _Dict[str, _Any]:
+    """The vehicle's critical speed: the dict of ``rapier-rail critical-speed --json``
+    (``linear_critical_speed_kmh``, ``hunting_frequency_hz``, ``linear_mode_label``, the
+    wheel–rail ``linearisation`` of each wheelset and, unless ``linear_only``, the nonlinear
+    simulations' ``nonlinear_critical_speed_kmh`` and runs). The speeds are scanned from
+    ``from_kmh`` to ``to_kmh`` (default 10 to 600 km/h); ``conicity`` replaces the profiles'
+    equivalent conicity (EN 15302 at ``conicity_amplitude_m``, default 3 mm). The damping
+    curve and plots are written to ``out_dir`` only if given (``files`` lists them)."""
+    return _lists(_rapier_rail.critical_speed(
+        _os.fspath(urdf_path), linear_only=bool(linear_only), **_given(
+            from_kmh=from_kmh, to_kmh=to_kmh, rail=rail, rail_inclination=rail_inclination,
+            gauge_m=gauge_m, conicity=conicity, conicity_amplitude_m=conicity_amplitude_m,
+            out_dir=None if out_dir is None else _os.fspath(out_dir))))
 
 
 class Simulation:

@@ -23,11 +23,12 @@ def contact(
     friction: Optional[float] = None, speed_m_s: Optional[float] = None, zones: bool = False,
 ) -> Dict[str, Any]: ...
 def pressure(
-    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: str = "S1002",
-    rail: str = "60E1", rail_inclination: float = 40, gauge_m: float = 1.435,
-    flange_back_m: float = 1.360, radius_m: float = 0.46, youngs_pa: float = 2.1e11,
-    poisson: float = 0.28, friction: float = 0.3, speed_m_s: float = 30.0, zones: bool = False,
-    grid_m: float = 2e-4,
+    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: Optional[str] = None,
+    rail: Optional[str] = None, rail_inclination: Optional[float] = None,
+    gauge_m: Optional[float] = None, flange_back_m: Optional[float] = None,
+    radius_m: Optional[float] = None, youngs_pa: Optional[float] = None,
+    poisson: Optional[float] = None, friction: Optional[float] = None,
+    speed_m_s: Optional[float] = None, zones: bool = False, grid_m: Optional[float] = None,
 ) -> Dict[str, Any]: ...
 def conicity(
     *, wheel: Optional[str] = None, rail: Optional[str] = None,
@@ -43,6 +44,13 @@ def modes(
 def statics(
     urdf_path: os.PathLike[str] | str,
     loads: Optional[Dict[str, Tuple[float, float, float]]] = None,
+) -> Dict[str, Any]: ...
+def critical_speed(
+    urdf_path: os.PathLike[str] | str, *, from_kmh: Optional[float] = None,
+    to_kmh: Optional[float] = None, linear_only: bool = False, rail: Optional[str] = None,
+    rail_inclination: Optional[float] = None, gauge_m: Optional[float] = None,
+    conicity: Optional[float] = None, conicity_amplitude_m: Optional[float] = None,
+    out_dir: os.PathLike[str] | str | None = None,
 ) -> Dict[str, Any]: ...
 
 class Simulation:

@@ -1,9 +1,8 @@
 //! The Python module `rapier_rail._rapier_rail`: the library's results as Python objects
-//! (`contact`, `conicity` from the library's own argument structs: the command line's
-//! defaults and checks, no argv), the command line's JSON results for the commands not yet
-//! bound so, the half-space pressure grids and whole simulations (their results from the run's
-//! memory: `Scenario::run_keeping`), for the pure-Python API in
-//! `rapier_rail/__init__.py`.
+//! (`contact`, `pressure`, `conicity`, `climb`, `modes`, `statics` from the library's own
+//! argument structs: the command line's defaults and checks, no argv, no JSON text), profiles
+//! and whole simulations (their results from the run's memory: `Scenario::run_keeping`), for
+//! the pure-Python API in `rapier_rail/__init__.py`.
 
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -15,8 +14,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 
 use rapier_rail::app::cli::{
-    climb_output, conicity_output, contact_output, modes_output, output_of, pressure_grids_of,
-    statics_output, Cli, ClimbArgs, Command, ContactArgs, Coordinates, ModesRequest, PairArgs,
+    climb_output, conicity_output, contact_output, critical_speed_output, modes_output,
+    pressure_output, speed_scan, statics_output, Cli, ClimbArgs, Command, ContactArgs, Coordinates,
+    CriticalSpeedRequest, ModesRequest, PairArgs, PRESSURE_GRID_M,
 };
 use rapier_rail::contact::quasi_static::Roll;
 use rapier_rail::sim::{SimError, StaticLoad};
@@ -44,8 +44,13 @@ pyo3::create_exception!(
 
 /// The command line's option names in a message, as the Python parameters are named.
 fn python_names(message: &str) -> String {
-    const NAMES: [(&str, &str); 16] = [
+    const NAMES: [(&str, &str); 21] = [
         ("--max-force", "max_force_n"),
+        ("--speed-kmh", "speed_kmh"),
+        ("--from-kmh", "from_kmh"),
+        ("--to-kmh", "to_kmh"),
+        ("--conicity-amplitude", "conicity_amplitude_m"),
+        ("--conicity", "conicity"),
         ("--zones", "zones=True"),
         ("--load", "load_n"),
         ("--shift", "shift_m"),
@@ -101,6 +106,49 @@ fn pair_of(
     pair
 }
 
+/// The contact parameters the Python functions share (`None`: the command line's default).
+struct ContactParams {
+    wheel: Option<String>,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    flange_back_m: Option<f64>,
+    radius_m: Option<f64>,
+    youngs_pa: Option<f64>,
+    poisson: Option<f64>,
+    friction: Option<f64>,
+    speed_m_s: Option<f64>,
+    zones: bool,
+}
+
+impl ContactParams {
+    /// The command line's `contact` arguments for `load_n` [N] per wheel at `shift_m` [m] and
+    /// `yaw_rad` [rad].
+    fn args(self, load_n: f64, shift_m: f64, yaw_rad: f64) -> PyResult<ContactArgs> {
+        let d = contact_defaults()?;
+        Ok(ContactArgs {
+            pair: pair_of(
+                d.pair,
+                self.wheel,
+                self.rail,
+                self.rail_inclination,
+                self.gauge_m,
+                self.flange_back_m,
+                self.radius_m,
+            ),
+            load: load_n,
+            shift: shift_m,
+            yaw: yaw_rad,
+            speed: self.speed_m_s.unwrap_or(d.speed),
+            friction: self.friction.unwrap_or(d.friction),
+            youngs: self.youngs_pa.unwrap_or(d.youngs),
+            poisson: self.poisson.unwrap_or(d.poisson),
+            zones: self.zones,
+            ..d
+        })
+    }
+}
+
 /// One wheelset on two rails under `load_n` per wheel: the dict of `contact --json`, from
 /// the library's result (the GIL released while it solves).
 #[pyfunction]
@@ -125,31 +173,89 @@ fn contact(
     speed_m_s: Option<f64>,
     zones: bool,
 ) -> PyResult<PyObject> {
-    let d = contact_defaults()?;
-    let args = ContactArgs {
-        pair: pair_of(
-            d.pair,
-            wheel,
-            rail,
-            rail_inclination,
-            gauge_m,
-            flange_back_m,
-            radius_m,
-        ),
-        load: load_n,
-        shift: shift_m,
-        yaw: yaw_rad,
-        speed: speed_m_s.unwrap_or(d.speed),
-        friction: friction.unwrap_or(d.friction),
-        youngs: youngs_pa.unwrap_or(d.youngs),
-        poisson: poisson.unwrap_or(d.poisson),
+    let args = ContactParams {
+        wheel,
+        rail,
+        rail_inclination,
+        gauge_m,
+        flange_back_m,
+        radius_m,
+        youngs_pa,
+        poisson,
+        friction,
+        speed_m_s,
         zones,
-        ..d
-    };
+    }
+    .args(load_n, shift_m, yaw_rad)?;
     let out = py
         .allow_threads(|| contact_output(&args).map_err(|e| python_names(&e.to_string())))
         .map_err(InputError::new_err)?;
     Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
+/// What `pressure` returns: the dict of `pressure --json` and, per wheel (left first), each
+/// patch's `(x_m, y_m, pressure_pa)` with `pressure_pa[ix, iy]`.
+type PressureResult = (PyObject, Py<PyList>);
+
+/// Every patch of `contact` on elastic half-spaces (elements of `grid_m` [m], the command
+/// line's default 0.2 mm if None), from one solve by the library (the GIL released).
+#[pyfunction]
+#[pyo3(signature = (load_n, shift_m=0.0, yaw_rad=0.0, *, grid_m=None, wheel=None, rail=None,
+    rail_inclination=None, gauge_m=None, flange_back_m=None, radius_m=None, youngs_pa=None,
+    poisson=None, friction=None, speed_m_s=None, zones=false))]
+#[allow(clippy::too_many_arguments)]
+fn pressure(
+    py: Python<'_>,
+    load_n: f64,
+    shift_m: f64,
+    yaw_rad: f64,
+    grid_m: Option<f64>,
+    wheel: Option<String>,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    flange_back_m: Option<f64>,
+    radius_m: Option<f64>,
+    youngs_pa: Option<f64>,
+    poisson: Option<f64>,
+    friction: Option<f64>,
+    speed_m_s: Option<f64>,
+    zones: bool,
+) -> PyResult<PressureResult> {
+    let args = ContactParams {
+        wheel,
+        rail,
+        rail_inclination,
+        gauge_m,
+        flange_back_m,
+        radius_m,
+        youngs_pa,
+        poisson,
+        friction,
+        speed_m_s,
+        zones,
+    }
+    .args(load_n, shift_m, yaw_rad)?;
+    let grid = grid_m.unwrap_or(PRESSURE_GRID_M);
+    let (out, grids) = py
+        .allow_threads(|| {
+            pressure_output(&args, grid, None, None).map_err(|e| python_names(&e.to_string()))
+        })
+        .map_err(InputError::new_err)?;
+    let wheels = PyList::empty(py);
+    for wheel in grids {
+        let patches = PyList::empty(py);
+        for g in wheel {
+            let (nx, ny) = (g.x_m.len(), g.y_m.len());
+            let p = Array2::from_shape_vec((nx, ny), g.pressure_pa)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            let x = PyArray1::from_vec(py, g.x_m);
+            let y = PyArray1::from_vec(py, g.y_m);
+            patches.append((x, y, p.into_pyarray(py)))?;
+        }
+        wheels.append(patches)?;
+    }
+    Ok((pythonize::pythonize(py, &out)?.unbind(), wheels.unbind()))
 }
 
 /// Flange climb of one wheelset at an angle of attack under a growing lateral force: the dict
@@ -288,51 +394,6 @@ fn conicity(
 }
 use rapier_rail::app::output::{TableColumn, WheelTable};
 use rapier_rail::app::scenario::{Progress, RunRecord, Scenario, ScenarioError};
-
-/// What `rapier-rail ARGV…` prints (JSON with `--json`), computed without a process and
-/// without the GIL; a bad argument or input raises ValueError with the command line's message.
-#[pyfunction]
-fn cli_output(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
-    py.allow_threads(|| {
-        let mut full = vec!["rapier-rail".to_string()];
-        full.extend(argv);
-        output_of(full).map_err(|e| first_paragraph(&e.to_string()))
-    })
-    .map_err(InputError::new_err)
-}
-
-/// A message without the command line's usage text (what follows its first blank line).
-fn first_paragraph(message: &str) -> String {
-    let m = message.trim_start_matches("error: ");
-    m.split("\n\n").next().unwrap_or(m).trim().to_string()
-}
-
-/// The pressure grids of `rapier-rail pressure ARGV…`: per wheel (left, right) a list of
-/// patches, each `(x_m, y_m, pressure_pa)` with `pressure_pa[ix, iy]`.
-#[pyfunction]
-fn pressure_grids(py: Python<'_>, argv: Vec<String>) -> PyResult<Py<PyList>> {
-    let grids = py
-        .allow_threads(|| {
-            let mut full = vec!["rapier-rail".to_string(), "pressure".to_string()];
-            full.extend(argv);
-            pressure_grids_of(full).map_err(|e| first_paragraph(&e.to_string()))
-        })
-        .map_err(InputError::new_err)?;
-    let wheels = PyList::empty(py);
-    for wheel in grids {
-        let patches = PyList::empty(py);
-        for g in wheel {
-            let (nx, ny) = (g.x_m.len(), g.y_m.len());
-            let p = Array2::from_shape_vec((nx, ny), g.pressure_pa)
-                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-            let x = PyArray1::from_vec(py, g.x_m);
-            let y = PyArray1::from_vec(py, g.y_m);
-            patches.append((x, y, p.into_pyarray(py)))?;
-        }
-        wheels.append(patches)?;
-    }
-    Ok(wheels.unbind())
-}
 
 /// A unique scratch directory for a run without `out_dir`.
 fn scratch_dir() -> PathBuf {
@@ -481,14 +542,67 @@ fn modes(
         running: &running,
     };
     let out = py
-        .allow_threads(|| {
-            let names = |e: Box<dyn std::error::Error>| {
-                python_names(&e.to_string())
-                    .replace("--speed-kmh", "speed_kmh")
-                    .replace("--conicity", "conicity")
-            };
-            modes_output(&urdf_path, &req).map_err(names)
-        })
+        .allow_threads(|| modes_output(&urdf_path, &req).map_err(|e| python_names(&e.to_string())))
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
+/// The critical speed of the vehicle in `urdf_path`: the dict of `critical-speed --json`
+/// (the linear model's, and the nonlinear simulations' unless `linear_only`), the curve and
+/// plots written into `out_dir` if given (the GIL released while it computes).
+#[pyfunction]
+#[pyo3(signature = (urdf_path, *, from_kmh=None, to_kmh=None, linear_only=false, rail=None,
+    rail_inclination=None, gauge_m=None, conicity=None, conicity_amplitude_m=None,
+    out_dir=None))]
+#[allow(clippy::too_many_arguments)]
+fn critical_speed(
+    py: Python<'_>,
+    urdf_path: PathBuf,
+    from_kmh: Option<f64>,
+    to_kmh: Option<f64>,
+    linear_only: bool,
+    rail: Option<String>,
+    rail_inclination: Option<f64>,
+    gauge_m: Option<f64>,
+    conicity: Option<f64>,
+    conicity_amplitude_m: Option<f64>,
+    out_dir: Option<PathBuf>,
+) -> PyResult<PyObject> {
+    let argv = [
+        "rapier-rail".into(),
+        "critical-speed".into(),
+        urdf_path.clone(),
+    ];
+    let (mut running, d_from, d_to) = match Cli::try_parse_args(argv).map(|c| c.command) {
+        Ok(Some(Command::CriticalSpeed {
+            running,
+            from_kmh,
+            to_kmh,
+            ..
+        })) => (running, from_kmh, to_kmh),
+        _ => {
+            return Err(PyRuntimeError::new_err(
+                "the critical-speed defaults did not parse",
+            ))
+        }
+    };
+    running.rails.rail = rail.unwrap_or(running.rails.rail);
+    running.rails.rail_inclination = rail_inclination.unwrap_or(running.rails.rail_inclination);
+    running.rails.gauge = gauge_m.unwrap_or(running.rails.gauge);
+    running.conicity = conicity;
+    running.conicity_amplitude = conicity_amplitude_m.unwrap_or(running.conicity_amplitude);
+    let names = |m: String| python_names(&m);
+    let scan = speed_scan(from_kmh.unwrap_or(d_from), to_kmh.unwrap_or(d_to))
+        .map_err(|m| InputError::new_err(names(m)))?;
+    let req = CriticalSpeedRequest {
+        urdf: &urdf_path,
+        running: &running,
+        scan,
+        nonlinear: !linear_only,
+        out: out_dir,
+    };
+    let out = py
+        .allow_threads(|| critical_speed_output(&req).map_err(|e| names(e.to_string())))
         .map_err(InputError::new_err)?;
     Ok(pythonize::pythonize(py, &out)?.unbind())
 }
@@ -524,17 +638,17 @@ fn version() -> &'static str {
 /// The compiled part of `rapier_rail`.
 #[pymodule]
 fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(cli_output, m)?)?;
     m.add_function(wrap_pyfunction!(contact, m)?)?;
     m.add_function(wrap_pyfunction!(climb, m)?)?;
     m.add_function(wrap_pyfunction!(profile, m)?)?;
     m.add_function(wrap_pyfunction!(conicity, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(statics, m)?)?;
+    m.add_function(wrap_pyfunction!(critical_speed, m)?)?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("Derailed", m.py().get_type::<Derailed>())?;
-    m.add_function(wrap_pyfunction!(pressure_grids, m)?)?;
+    m.add_function(wrap_pyfunction!(pressure, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())

@@ -329,3 +329,26 @@ def test_modes_at_a_speed_and_statics_equal_the_command_line():
     with pytest.raises(rr.InputError) as e:
         rr.statics(coach, {"nobody": (0.0, 0.0, 1.0)})
     assert "nobody" in str(e.value)
+
+
+@needs_bin
+def test_critical_speed_equals_the_command_line_and_writes_only_when_asked(tmp_path):
+    coach = str(REPO / "urdf" / "coach.urdf")
+    py = rr.critical_speed(coach, linear_only=True, conicity=0.2)
+    sh = cli("critical-speed", coach, "--linear-only", "--conicity", "0.2",
+             "--out", str(tmp_path / "cli"), "--json")
+    assert py["files"] == [] and sh["files"]
+    py.pop("files")
+    sh.pop("files")
+    assert py == sh
+    assert 100.0 < py["linear_critical_speed_kmh"] < 600.0
+    out = tmp_path / "py"
+    kept = rr.critical_speed(coach, linear_only=True, conicity=0.2, out_dir=out)
+    assert kept["files"] and all((out / f).exists() or __import__("os").path.exists(f)
+                                 for f in kept["files"])
+    with pytest.raises(rr.InputError) as e:
+        rr.critical_speed(coach, linear_only=True, from_kmh=300.0, to_kmh=200.0)
+    assert "to_kmh 200" in str(e.value) and "--" not in str(e.value)
+    with pytest.raises(rr.InputError) as e:
+        rr.critical_speed(coach, linear_only=True, conicity=5.0)
+    assert "conicity 5" in str(e.value)

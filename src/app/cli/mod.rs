@@ -60,8 +60,13 @@ mod vehicle;
 pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
 pub use climb::{climb_output, ClimbArgs, ClimbOutput};
 pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
-pub use pressure::{PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput};
-pub use stability::{CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs};
+pub use pressure::{
+    pressure_output, PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput,
+    PRESSURE_GRID_M,
+};
+pub use stability::{
+    critical_speed_output, speed_scan, CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs,
+};
 pub use statics::{parse_load, statics_output, BodyOutput, ElementOutput, StaticsOutput};
 pub use step_study::StepStudyRequest;
 pub use track::conicity_output;
@@ -231,7 +236,7 @@ pub enum Command {
         #[command(flatten)]
         args: ContactArgs,
         /// Element size of the potential contact area \[m\].
-        #[arg(long, value_name = "H", default_value_t = 0.2e-3)]
+        #[arg(long, value_name = "H", default_value_t = pressure::PRESSURE_GRID_M)]
         grid: f64,
         /// Write a PNG map of each patch's pressure into this directory (and with
         /// `--subsurface` its von Mises section).
@@ -555,23 +560,12 @@ fn vehicle_command(command: Command) -> CliResult {
             out,
             json,
         } => {
-            let scan = crate::analytical::stability::SpeedScan {
-                from_m_s: stability::speed_m_s("--from-kmh", from_kmh)?,
-                to_m_s: stability::speed_m_s("--to-kmh", to_kmh)?,
-                ..Default::default()
-            };
-            if to_kmh < from_kmh {
-                return Err(format!(
-                    "--to-kmh {to_kmh} is below --from-kmh {from_kmh}: the scan runs upwards"
-                )
-                .into());
-            }
             let request = CriticalSpeedRequest {
                 urdf: &urdf,
                 running: &running,
-                scan,
+                scan: stability::speed_scan(from_kmh, to_kmh)?,
                 nonlinear: !linear_only,
-                out,
+                out: Some(out),
             };
             stability::critical_speed(&request, Format::from_flag(json))
         }

@@ -11,6 +11,9 @@ use crate::contact::subsurface::Steel;
 use crate::contact::tangential::fastsim;
 use crate::contact::{Patch, Side, WheelsetPose};
 
+/// The default element size of `pressure`'s potential contact area (`--grid`) \[m\].
+pub const PRESSURE_GRID_M: f64 = 0.2e-3;
+
 /// One patch of `rapier-rail pressure --json` (contract: `normal_force_n`, `area_m2`,
 /// `p_max_pa`, `hertz_p0_pa`, `hertz_area_m2`, `centre_y_track_m`, `solve_time_s`).
 #[derive(Debug, serde::Serialize)]
@@ -103,35 +106,17 @@ pub fn pressure_grids(
     args: &ContactArgs,
     grid: f64,
 ) -> Result<Vec<Vec<PressureGrid>>, Box<dyn std::error::Error>> {
-    check_grid(grid)?;
-    let (ws, c) = args.solve(Patches::Points)?;
-    let pose = WheelsetPose::from_shift(args.shift, c.z_m, c.roll_rad, args.yaw);
-    let mut wheels = Vec::new();
-    for (k, side) in Side::BOTH.into_iter().enumerate() {
-        let solved = solve_wheel(
-            &ws.wheel(side),
-            &ws.rail(side),
-            &pose,
-            &c.patches[k],
-            ws.model.e_star_pa(),
-            grid,
-            &PressureOptions::default(),
-        )?;
-        wheels.push(
-            solved
-                .iter()
-                .map(|s| {
-                    let g = &s.solution.grid;
-                    PressureGrid {
-                        x_m: (0..g.nx).map(|i| g.centre(i, 0).0).collect(),
-                        y_m: (0..g.ny).map(|i| g.centre(0, i).1).collect(),
-                        pressure_pa: s.solution.pressure_pa.clone(),
-                    }
-                })
-                .collect(),
-        );
+    Ok(pressure_output(args, grid, None, None)?.1)
+}
+
+/// The grid of one solved patch.
+fn grid_of(s: &PatchPressure) -> PressureGrid {
+    let g = &s.solution.grid;
+    PressureGrid {
+        x_m: (0..g.nx).map(|i| g.centre(i, 0).0).collect(),
+        y_m: (0..g.ny).map(|i| g.centre(0, i).1).collect(),
+        pressure_pa: s.solution.pressure_pa.clone(),
     }
-    Ok(wheels)
 }
 
 fn check_grid(grid: f64) -> Result<(), String> {
@@ -153,6 +138,22 @@ pub fn pressure(
     subsurface: Option<&Steel>,
     format: Format,
 ) -> CliResult {
+    let (o, _) = pressure_output(args, grid, out, subsurface)?;
+    if format == Format::Json {
+        return Ok(serde_json::to_string_pretty(&o)?);
+    }
+    Ok(table(&o))
+}
+
+/// What `rapier-rail pressure --json` prints and, per wheel (left first), each patch's
+/// pressure grid, from one solve; the PNG maps into `out` if given, with `subsurface` each
+/// patch's stresses below.
+pub fn pressure_output(
+    args: &ContactArgs,
+    grid: f64,
+    out: Option<&Path>,
+    subsurface: Option<&Steel>,
+) -> Result<(PressureOutput, Vec<Vec<PressureGrid>>), Box<dyn std::error::Error>> {
     check_grid(grid)?;
     // the Hertz patches the half-space solution is compared with are the classic ones: one
     // point per minimum of the gap, with the curvatures there
@@ -162,7 +163,7 @@ pub fn pressure(
     if let Some(d) = out {
         std::fs::create_dir_all(d).map_err(|e| format!("{}: cannot create: {e}", d.display()))?;
     }
-    let mut wheels = Vec::new();
+    let (mut wheels, mut grids) = (Vec::new(), Vec::new());
     for (k, side) in Side::BOTH.into_iter().enumerate() {
         let name = crate::app::output::side_name(side);
         let mut patches = Vec::new();
@@ -194,16 +195,13 @@ pub fn pressure(
             }
             patches.push(o);
         }
+        grids.push(solved.iter().map(grid_of).collect());
         wheels.push(PressureWheelOutput {
             side: name,
             patches,
         });
     }
-    let o = PressureOutput { wheels };
-    if format == Format::Json {
-        return Ok(serde_json::to_string_pretty(&o)?);
-    }
-    Ok(table(&o))
+    Ok((PressureOutput { wheels }, grids))
 }
 
 /// Writes the PNG map of patch `i` of the `name` wheel into `dir`; returns its path.

@@ -67,6 +67,21 @@ pub fn speed_m_s(name: &str, kmh: f64) -> Result<f64, String> {
     }
 }
 
+/// The speeds of `critical-speed`'s scans from `from_kmh` up to `to_kmh` [km/h], checked.
+pub fn speed_scan(from_kmh: f64, to_kmh: f64) -> Result<SpeedScan, String> {
+    let scan = SpeedScan {
+        from_m_s: speed_m_s("--from-kmh", from_kmh)?,
+        to_m_s: speed_m_s("--to-kmh", to_kmh)?,
+        ..Default::default()
+    };
+    if to_kmh < from_kmh {
+        return Err(format!(
+            "--to-kmh {to_kmh} is below --from-kmh {from_kmh}: the scan runs upwards"
+        ));
+    }
+    Ok(scan)
+}
+
 /// JSON output of `critical-speed` (contract).
 #[derive(Debug, serde::Serialize)]
 pub struct CriticalSpeedOutput {
@@ -100,51 +115,13 @@ pub struct CriticalSpeedRequest<'a> {
     pub scan: SpeedScan,
     /// Whether to run the nonlinear simulations too.
     pub nonlinear: bool,
-    /// Directory of the curve and plot.
-    pub out: PathBuf,
+    /// Directory of the curve and plot (none written if None).
+    pub out: Option<PathBuf>,
 }
 
 /// `rapier-rail critical-speed`.
 pub fn critical_speed(req: &CriticalSpeedRequest<'_>, format: Format) -> CliResult {
-    let vehicle = VehicleModel::from_urdf_file(req.urdf)?;
-    let lin = req.running.linearise(&vehicle)?;
-    let linear = stability::linear_critical_speed(
-        &vehicle,
-        &LinearModelOptions::default(),
-        &lin,
-        &req.scan,
-    )?;
-    create_dir(&req.out)?;
-    let files = write_curve(&req.out, &linear)?;
-    let nonlinear = if req.nonlinear {
-        let opts = NonlinearOptions {
-            rail: req.running.rails.rail.clone(),
-            rail_inclination: req.running.rails.rail_inclination,
-            gauge_m: req.running.rails.gauge,
-            max_speed_m_s: req.scan.to_m_s,
-            ..Default::default()
-        };
-        Some(nonlinear_critical_speed(req.urdf, &opts)?)
-    } else {
-        None
-    };
-    let mut files = files;
-    if let Some(n) = &nonlinear {
-        files.extend(write_nonlinear(&req.out, n)?);
-    }
-    let out = CriticalSpeedOutput {
-        linear_critical_speed_kmh: linear.critical_speed_m_s.map(|v| v * 3.6),
-        hunting_frequency_hz: linear.frequency_hz,
-        nonlinear_critical_speed_kmh: nonlinear
-            .as_ref()
-            .and_then(|n| n.critical_speed_m_s)
-            .map(|v| v * 3.6),
-        method: method_text(req.nonlinear),
-        linear_mode_label: linear.label.clone(),
-        linearisation: lin,
-        nonlinear,
-        files: files.iter().map(|p| p.display().to_string()).collect(),
-    };
+    let out = critical_speed_output(req)?;
     if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&out)?);
     }
@@ -162,6 +139,54 @@ pub fn critical_speed(req: &CriticalSpeedRequest<'_>, format: Format) -> CliResu
         out.method,
         out.files.join(", ")
     ))
+}
+
+/// What `rapier-rail critical-speed --json` prints; the curve and plots written into
+/// `req.out` if given.
+pub fn critical_speed_output(
+    req: &CriticalSpeedRequest<'_>,
+) -> Result<CriticalSpeedOutput, Box<dyn std::error::Error>> {
+    let vehicle = VehicleModel::from_urdf_file(req.urdf)?;
+    let lin = req.running.linearise(&vehicle)?;
+    let linear = stability::linear_critical_speed(
+        &vehicle,
+        &LinearModelOptions::default(),
+        &lin,
+        &req.scan,
+    )?;
+    let mut files = Vec::new();
+    if let Some(dir) = &req.out {
+        create_dir(dir)?;
+        files = write_curve(dir, &linear)?;
+    }
+    let nonlinear = if req.nonlinear {
+        let opts = NonlinearOptions {
+            rail: req.running.rails.rail.clone(),
+            rail_inclination: req.running.rails.rail_inclination,
+            gauge_m: req.running.rails.gauge,
+            max_speed_m_s: req.scan.to_m_s,
+            ..Default::default()
+        };
+        Some(nonlinear_critical_speed(req.urdf, &opts)?)
+    } else {
+        None
+    };
+    if let (Some(n), Some(dir)) = (&nonlinear, &req.out) {
+        files.extend(write_nonlinear(dir, n)?);
+    }
+    Ok(CriticalSpeedOutput {
+        linear_critical_speed_kmh: linear.critical_speed_m_s.map(|v| v * 3.6),
+        hunting_frequency_hz: linear.frequency_hz,
+        nonlinear_critical_speed_kmh: nonlinear
+            .as_ref()
+            .and_then(|n| n.critical_speed_m_s)
+            .map(|v| v * 3.6),
+        method: method_text(req.nonlinear),
+        linear_mode_label: linear.label.clone(),
+        linearisation: lin,
+        nonlinear,
+        files: files.iter().map(|p| p.display().to_string()).collect(),
+    })
 }
 
 fn method_text(nonlinear: bool) -> String {
