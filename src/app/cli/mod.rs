@@ -62,7 +62,7 @@ pub use climb::{climb_output, ClimbArgs, ClimbOutput};
 pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{
     pressure_output, PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput,
-    PRESSURE_GRID_M,
+    WheelGrids, PRESSURE_GRID_M,
 };
 pub use stability::{
     critical_speed_output, speed_scan, CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs,

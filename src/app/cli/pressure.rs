@@ -109,6 +109,9 @@ pub fn pressure_grids(
     Ok(pressure_output(args, grid, None, None)?.1)
 }
 
+/// Each patch's pressure grid, per wheel (left first).
+pub type WheelGrids = Vec<Vec<PressureGrid>>;
+
 /// The grid of one solved patch.
 fn grid_of(s: &PatchPressure) -> PressureGrid {
     let g = &s.solution.grid;
@@ -153,7 +156,7 @@ pub fn pressure_output(
     grid: f64,
     out: Option<&Path>,
     subsurface: Option<&Steel>,
-) -> Result<(PressureOutput, Vec<Vec<PressureGrid>>), Box<dyn std::error::Error>> {
+) -> Result<(PressureOutput, WheelGrids), Box<dyn std::error::Error>> {
     check_grid(grid)?;
     // the Hertz patches the half-space solution is compared with are the classic ones: one
     // point per minimum of the gap, with the curvatures there
