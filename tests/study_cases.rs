@@ -129,6 +129,32 @@ fn a_derailed_case_is_a_result_and_the_study_goes_on() {
     );
     assert!(climbs["stopped"].as_str().unwrap().contains("derailment"));
     assert!(cases[1]["summary"]["stopped"].is_null());
+    // study.csv: one row per case, its figures the worst wheel's of study.json
+    let mut csv = csv::Reader::from_path(out.join("study.csv")).expect("study.csv");
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 2);
+    let cell =
+        |r: usize, name: &str| rows[r][header.iter().position(|h| h == name).unwrap()].to_string();
+    assert_eq!(cell(0, "case"), "climbs");
+    assert_eq!(
+        (cell(0, "derailed").as_str(), cell(1, "derailed").as_str()),
+        ("true", "false")
+    );
+    for (r, case) in cases.iter().enumerate() {
+        let wheels = case["summary"]["wheels"].as_array().unwrap();
+        let worst =
+            |f: &dyn Fn(&serde_json::Value) -> f64| wheels.iter().map(f).fold(f64::NAN, f64::max);
+        let q_max = worst(&|w| w["vertical_force_n"]["max"].as_f64().unwrap());
+        assert_eq!(cell(r, "q_max_n").parse::<f64>().unwrap(), q_max);
+        let y_q = worst(&|w| w["y_q"]["max"].as_f64().unwrap());
+        assert_eq!(cell(r, "y_q_max").parse::<f64>().unwrap(), y_q);
+        let sim = case["summary"]["simulated_s"].as_f64().unwrap();
+        assert_eq!(cell(r, "simulated_s").parse::<f64>().unwrap(), sim);
+    }
+    // the climb reaches the flange: a Nadal ratio; the straight run's is empty
+    assert!(cell(0, "nadal_ratio_max").parse::<f64>().unwrap() > 0.5);
+    assert_eq!(cell(1, "nadal_ratio_max"), "");
     // resumed, the derailment is a result too: not run again
     let wall = climbs["wall_s"].clone();
     let (ok, _, err) = run_cli(&[

@@ -22,7 +22,8 @@
 //! `derailed`), and the study goes on; any other error ends it.
 //!
 //! Results: `DIR/<case>/` as `rapier-rail simulate` writes them, `DIR/contact_ellipse/`
-//! (`ellipse.csv`, `contact_ellipse.png`), and `DIR/study.json`
+//! (`ellipse.csv`, `contact_ellipse.png`), `DIR/study.csv` (one row per case: [`CaseRow`])
+//! and, last, `DIR/study.json`
 //! `{"study", "cases":[{"name", "scenario", "speed_kmh", "summary":{…summary.json…}}],
 //! "ellipse":[{"load_n", "shift_m", "side", "a_m", "b_m", "p0_pa", …}]}`.
 //!
@@ -40,12 +41,14 @@ mod figures;
 mod results;
 mod shard;
 mod spec;
+mod table;
 
 pub use figures::{ellipse_sweep, switch_pressure};
 pub use results::{CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
 pub use shard::{merge, merge_once, write_study, Shard};
 pub(crate) use spec::case_key_line;
 pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
+pub use table::{case_rows, study_csv, CaseRow};
 
 use super::{Scenario, ScenarioError};
 use crate::app::output::Summary;

@@ -211,8 +211,17 @@ fn claim(out_dir: &Path, fingerprint: u64) -> Result<bool, ScenarioError> {
     }
 }
 
-/// Writes a study's (or a shard's) result as `name` in `out_dir`, atomically.
+/// Writes a study's (or a shard's) result as `name` in `out_dir`, atomically; the whole
+/// study's (`study.json`) after its one-row-per-case table `study.csv`.
 pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
+    if name == "study.json" {
+        let path = out_dir.join("study.csv");
+        let csv = super::study_csv(&super::case_rows(r)).map_err(|e| OutputError::Io {
+            file: path.display().to_string(),
+            source: std::io::Error::other(e),
+        })?;
+        write_atomic(&path, csv.as_bytes())?;
+    }
     let path = out_dir.join(name);
     let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Io {
         file: path.display().to_string(),
