@@ -29,7 +29,7 @@ Derailed = _rapier_rail.Derailed
 
 __all__ = [
     "contact", "pressure", "conicity", "climb", "profile", "modes", "statics",
-    "critical_speed", "simulate",
+    "critical_speed", "simulate", "study", "sweep", "Table",
     "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
@@ -49,6 +49,88 @@ def _given(**kwargs: _Any) -> _Dict[str, _Any]:
     return {k: v for k, v in kwargs.items() if v is not None}
 
 
+class Table:
+    """A flat table of results: ``columns`` maps each column's name to a NumPy array (float64
+    for numbers, NaN where a row has no such value; bool; object arrays of str for names).
+    ``to_pandas()`` gives a DataFrame (pandas must be installed)."""
+
+    def __init__(self, columns: _Dict[str, "_np.ndarray"]):
+        self.columns = columns
+
+    def __getitem__(self, name: str) -> "_np.ndarray":
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+    def keys(self):
+        """The column names, in order."""
+        return self.columns.keys()
+
+    def to_pandas(self):
+        """The table as a pandas DataFrame."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns)
+
+    def __repr__(self) -> str:
+        return f"<Table: {len(self)} rows, {len(self.columns)} columns>"
+
+
+def _column(values: "list[_Any]") -> "_np.ndarray":
+    """A column as an array of its kind: bool, float64 (None as NaN) or str objects."""
+    present = [v for v in values if v is not None]
+    if present and all(isinstance(v, bool) for v in present):
+        return _np.array(values, dtype=bool)
+    if present and len(present) == len(values) and all(
+            isinstance(v, int) and not isinstance(v, bool) for v in present):
+        return _np.array(values, dtype=_np.int64)
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
+        return _np.array([_np.nan if v is None else v for v in values], dtype=_np.float64)
+    return _np.array(["" if v is None else str(v) for v in values], dtype=object)
+
+
+def _table(rows: "list[_Dict[str, _Any]]") -> Table:
+    """Rows (dicts with the same keys, in order) as a :class:`Table`."""
+    names: "list[str]" = []
+    for r in rows:
+        names.extend(k for k in r if k not in names)
+    return Table({n: _column([r.get(n) for r in rows]) for n in names})
+
+
+def _patch_rows(case: int, inputs: _Dict[str, float], out: _Dict[str, _Any]):
+    """One row per wheel and patch of a contact result: its scalar fields (a vector field as
+    one column per component, ``_x``, ``_y``, ``_z``)."""
+    for wheel in out["wheels"]:
+        for j, patch in enumerate(wheel["patches"]):
+            row: _Dict[str, _Any] = {"case": case, **inputs, "side": wheel["side"], "patch": j + 1}
+            for k, v in patch.items():
+                if isinstance(v, (int, float, bool, str)) or v is None:
+                    row[k] = v
+                elif isinstance(v, list) and len(v) == 3 and all(isinstance(x, float) for x in v):
+                    for axis, x in zip("xyz", v):
+                        row[f"{k}_{axis}"] = x
+            for k, v in out.items():
+                if isinstance(v, (int, float)) and k not in row:
+                    row[k] = v
+            yield row
+
+
+def _cases(one, load_n: _Any, shift_m: _Any, yaw_rad: _Any) -> _Any:
+    """``one(load, shift, yaw)`` for scalars; for arrays every broadcast case as a
+    :class:`Table` of its patches."""
+    if all(_np.ndim(x) == 0 for x in (load_n, shift_m, yaw_rad)):
+        return one(float(load_n), float(shift_m), float(yaw_rad))
+    loads, shifts, yaws = (a.ravel() for a in _np.broadcast_arrays(
+        _np.asarray(load_n, dtype=float), _np.asarray(shift_m, dtype=float),
+        _np.asarray(yaw_rad, dtype=float)))
+    rows: "list[_Dict[str, _Any]]" = []
+    for i, (l, s, y) in enumerate(zip(loads, shifts, yaws)):
+        inputs = {"load_n": float(l), "shift_m": float(s), "yaw_rad": float(y)}
+        rows.extend(_patch_rows(i, inputs, one(float(l), float(s), float(y))))
+    return _table(rows)
+
+
 def contact(
     load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *,
     wheel: _Optional[str] = None, rail: _Optional[str] = None,
@@ -63,12 +145,20 @@ def contact(
     (positive left), ``yaw_rad`` the yaw angle; profiles are built-in names (S1002, 60E1, UIC60,
     CONE1:20, …) or files. What is not given takes the command line's default (S1002 on 60E1
     at 1:40, gauge 1.435 m, flange-back 1.360 m, radius 0.46 m, E = 2.1e11 Pa, ν = 0.28,
-    μ = 0.3, 30 m/s)."""
-    return _lists(_rapier_rail.contact(
-        float(load_n), float(shift_m), float(yaw_rad), zones=bool(zones), **_given(
-            wheel=wheel, rail=rail, rail_inclination=rail_inclination, gauge_m=gauge_m,
-            flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
-            poisson=poisson, friction=friction, speed_m_s=speed_m_s)))
+    μ = 0.3, 30 m/s).
+
+    Given arrays for ``load_n``, ``shift_m`` or ``yaw_rad`` (broadcast together, NumPy's
+    rules), it solves every case and returns a :class:`Table` with one row per case, wheel and
+    patch (the case's inputs, ``case``, ``side``, ``patch``, and the patch's fields)."""
+    kwargs = _given(
+        wheel=wheel, rail=rail, rail_inclination=rail_inclination, gauge_m=gauge_m,
+        flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
+        poisson=poisson, friction=friction, speed_m_s=speed_m_s)
+
+    def one(l: float, s: float, y: float) -> _Dict[str, _Any]:
+        return _lists(_rapier_rail.contact(l, s, y, zones=bool(zones), **kwargs))
+
+    return _cases(one, load_n, shift_m, yaw_rad)
 
 
 def climb(
@@ -114,16 +204,23 @@ def pressure(
     [m], default 0.2 mm): the dict of ``rapier-rail pressure --json``, each patch with, in
     addition, ``pressure_pa`` (a 2-D array, ``[ix, iy]``), ``x_m`` (rolling) and ``y_m``
     (lateral) its element centres in the patch's tangent plane [m]. Parameters not given take
-    the command line's defaults (as :func:`contact`)."""
-    out, grids = _rapier_rail.pressure(float(load_n), float(shift_m), float(yaw_rad), **_given(
+    the command line's defaults (as :func:`contact`). Given arrays for ``load_n``,
+    ``shift_m`` or ``yaw_rad``, a :class:`Table` as :func:`contact`'s (the patches' scalar
+    fields, without the grids)."""
+    kwargs = _given(
         grid_m=grid_m, wheel=wheel, rail=rail, rail_inclination=rail_inclination,
         gauge_m=gauge_m, flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
-        poisson=poisson, friction=friction, speed_m_s=speed_m_s), zones=bool(zones))
-    out = _lists(out)
-    for wheel_out, wheel_grids in zip(out["wheels"], grids):
-        for patch, (x, y, p) in zip(wheel_out["patches"], wheel_grids):
-            patch["x_m"], patch["y_m"], patch["pressure_pa"] = x, y, p
-    return out
+        poisson=poisson, friction=friction, speed_m_s=speed_m_s)
+
+    def one(l: float, s: float, y: float) -> _Dict[str, _Any]:
+        out, grids = _rapier_rail.pressure(l, s, y, zones=bool(zones), **kwargs)
+        out = _lists(out)
+        for wheel_out, wheel_grids in zip(out["wheels"], grids):
+            for patch, (x, yy, p) in zip(wheel_out["patches"], wheel_grids):
+                patch["x_m"], patch["y_m"], patch["pressure_pa"] = x, yy, p
+        return out
+
+    return _cases(one, load_n, shift_m, yaw_rad)
 
 
 def conicity(
@@ -223,8 +320,10 @@ def simulate(
     speed_kmh: _Optional[float] = None,
     out_dir: "_os.PathLike[str] | str | None" = None,
     progress: _Optional[_Callable[[float, float], None]] = None,
+    friction: _Optional[float] = None,
 ) -> Simulation:
-    """Runs a scenario file (``speed_kmh`` overrides its speed). The GIL is released while it
+    """Runs a scenario file (``speed_kmh`` and ``friction`` override its speed and wheel–rail
+    friction coefficient, checked as the file's). The GIL is released while it
     runs, so threads (``concurrent.futures``) run cases in parallel. ``progress(distance_m,
     realtime_factor)`` is called every few hundred steps. The results come from the run's
     memory; the files (wheels.csv, summary.json, plots) are written to ``out_dir`` only if
@@ -239,6 +338,7 @@ def simulate(
         None if speed_kmh is None else float(speed_kmh),
         None if out_dir is None else _os.fspath(out_dir),
         progress,
+        None if friction is None else float(friction),
     )
     run = Simulation(_lists(summary), dict(columns))
     if stopped is None:
@@ -248,3 +348,69 @@ def simulate(
     error.partial = run
     error.derailment = derailment
     raise error
+
+
+def study(
+    study_path: "_os.PathLike[str] | str", out_dir: "_os.PathLike[str] | str",
+    resume: bool = False,
+) -> _Any:
+    """Runs a study file into ``out_dir`` as ``rapier-rail study`` does (its cases in
+    parallel, the GIL released; ``study.json``, ``study.csv`` and one directory per case
+    written there; ``resume`` keeps the cases already complete for the same inputs). Returns
+    the study table, one row per case (``study.csv``'s columns: the case, its speed, whether
+    it derailed or stopped, and the worst wheel's figures), as a pandas DataFrame if pandas
+    is installed, else a :class:`Table`; the whole ``study.json`` dict is its ``attrs["study"]``
+    (DataFrame) or ``.study`` (Table)."""
+    result, rows = _rapier_rail.study(_os.fspath(study_path), _os.fspath(out_dir), bool(resume))
+    return _with_study(_table(_lists(rows)), _lists(result))
+
+
+def _with_study(table: Table, result: _Any) -> _Any:
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        table.study = result
+        return table
+    df = table.to_pandas()
+    df.attrs["study"] = result
+    return df
+
+
+def sweep(
+    scenario_path: "_os.PathLike[str] | str", *, speed_kmh: "_Any" = None,
+    friction: "_Any" = None, threads: _Optional[int] = None,
+) -> _Any:
+    """Runs a scenario at every combination of the given ``speed_kmh`` and ``friction``
+    values (lists or arrays; one not given keeps the scenario's), ``threads`` at a time
+    (default: the machine's cores; the GIL is released while each runs), and returns the study
+    table: one row per case with its parameters and ``study.csv``'s columns, as a pandas
+    DataFrame if pandas is installed, else a :class:`Table`. A case that derails or goes
+    unstable is a row (``derailed``, ``stopped``), not an error."""
+    from concurrent.futures import ThreadPoolExecutor
+    from itertools import product
+
+    speeds = [None] if speed_kmh is None else [float(v) for v in _np.atleast_1d(speed_kmh)]
+    mus = [None] if friction is None else [float(v) for v in _np.atleast_1d(friction)]
+    cases = list(product(speeds, mus))
+    path = _os.fspath(scenario_path)
+
+    def run(i_case):
+        i, (v, mu) = i_case
+        try:
+            summary = simulate(path, speed_kmh=v, friction=mu).summary
+        except SimulationError as e:
+            summary = e.partial.summary
+        name = f"case_{i + 1}"
+        row = _lists(_rapier_rail.case_row(
+            name, i, path, float(summary["speed_kmh"]), summary))
+        params = {}
+        if speed_kmh is not None:
+            params["speed_kmh"] = v
+        if friction is not None:
+            params["friction"] = mu
+        return {"case": row.pop("case"), **params, **row}
+
+    workers = threads or (_os.cpu_count() or 1)
+    with ThreadPoolExecutor(max_workers=workers) as ex:
+        rows = list(ex.map(run, enumerate(cases)))
+    return _with_study(_table(rows), None)

@@ -14,22 +14,34 @@ class SimulationError(RuntimeError):
 
 class Derailed(SimulationError): ...
 
+ArrayLike = float | List[float] | np.ndarray
+
+class Table:
+    columns: Dict[str, np.ndarray]
+    study: Any
+    def __init__(self, columns: Dict[str, np.ndarray]) -> None: ...
+    def __getitem__(self, name: str) -> np.ndarray: ...
+    def __len__(self) -> int: ...
+    def keys(self) -> Any: ...
+    def to_pandas(self) -> Any: ...
+
 def contact(
-    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *,
+    load_n: ArrayLike, shift_m: ArrayLike = 0.0, yaw_rad: ArrayLike = 0.0, *,
     wheel: Optional[str] = None, rail: Optional[str] = None,
     rail_inclination: Optional[float] = None, gauge_m: Optional[float] = None,
     flange_back_m: Optional[float] = None, radius_m: Optional[float] = None,
     youngs_pa: Optional[float] = None, poisson: Optional[float] = None,
     friction: Optional[float] = None, speed_m_s: Optional[float] = None, zones: bool = False,
-) -> Dict[str, Any]: ...
+) -> Dict[str, Any] | Table: ...
 def pressure(
-    load_n: float, shift_m: float = 0.0, yaw_rad: float = 0.0, *, wheel: Optional[str] = None,
+    load_n: ArrayLike, shift_m: ArrayLike = 0.0, yaw_rad: ArrayLike = 0.0, *,
+    wheel: Optional[str] = None,
     rail: Optional[str] = None, rail_inclination: Optional[float] = None,
     gauge_m: Optional[float] = None, flange_back_m: Optional[float] = None,
     radius_m: Optional[float] = None, youngs_pa: Optional[float] = None,
     poisson: Optional[float] = None, friction: Optional[float] = None,
     speed_m_s: Optional[float] = None, zones: bool = False, grid_m: Optional[float] = None,
-) -> Dict[str, Any]: ...
+) -> Dict[str, Any] | Table: ...
 def conicity(
     *, wheel: Optional[str] = None, rail: Optional[str] = None,
     rail_inclination: Optional[float] = None, gauge_m: Optional[float] = None,
@@ -64,4 +76,12 @@ def simulate(
     speed_kmh: Optional[float] = None,
     out_dir: os.PathLike[str] | str | None = None,
     progress: Optional[Callable[[float, float], None]] = None,
+    friction: Optional[float] = None,
 ) -> Simulation: ...
+def study(
+    study_path: os.PathLike[str] | str, out_dir: os.PathLike[str] | str, resume: bool = False,
+) -> Any: ...
+def sweep(
+    scenario_path: os.PathLike[str] | str, *, speed_kmh: Optional[ArrayLike] = None,
+    friction: Optional[ArrayLike] = None, threads: Optional[int] = None,
+) -> Any: ...

@@ -392,7 +392,8 @@ fn conicity(
         .map_err(InputError::new_err)?;
     Ok(pythonize::pythonize(py, &out)?.unbind())
 }
-use rapier_rail::app::output::{TableColumn, WheelTable};
+use rapier_rail::app::output::{Summary, TableColumn, WheelTable};
+use rapier_rail::app::scenario::study::{case_rows, write_study, CaseRow, Study};
 use rapier_rail::app::scenario::{Progress, RunRecord, Scenario, ScenarioError};
 
 /// A unique scratch directory for a run without `out_dir`.
@@ -446,17 +447,21 @@ type RunResult = (PyObject, Vec<(String, PyObject)>, Option<String>);
 /// files are written to `out_dir` if given; without it into a scratch directory removed
 /// afterwards, without plots.
 #[pyfunction]
-#[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None))]
+#[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None, friction=None))]
 fn simulate(
     py: Python<'_>,
     scenario_path: PathBuf,
     speed_kmh: Option<f64>,
     out_dir: Option<PathBuf>,
     progress: Option<PyObject>,
+    friction: Option<f64>,
 ) -> PyResult<RunResult> {
     let mut sc = Scenario::from_file(&scenario_path).map_err(py_error)?;
     if let Some(v) = speed_kmh {
         sc = sc.with_speed_kmh(v).map_err(py_error)?;
+    }
+    if let Some(mu) = friction {
+        sc = sc.with_friction(mu).map_err(py_error)?;
     }
     let keep = out_dir.is_some();
     if !keep {
@@ -507,6 +512,53 @@ fn simulate(
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
         .unbind();
     Ok((summary, to_python(py, record.table)?, stopped))
+}
+
+/// What `study` returns: the study's result (the fields of `study.json`) and its table's rows
+/// (the fields of `study.csv`, one dict per case).
+type StudyReturn = (PyObject, PyObject);
+
+/// Runs a study file into `out_dir` (its cases in parallel, the GIL released), writing
+/// `study.json` and `study.csv` there as the command line does; with `resume`, cases whose
+/// complete results are in `out_dir` for the same inputs are not run again.
+#[pyfunction]
+#[pyo3(signature = (study_path, out_dir, resume=false))]
+fn study(
+    py: Python<'_>,
+    study_path: PathBuf,
+    out_dir: PathBuf,
+    resume: bool,
+) -> PyResult<StudyReturn> {
+    let st = Study::from_file(&study_path).map_err(py_error)?;
+    let result = py
+        .allow_threads(|| {
+            let r = st.run_resuming(&out_dir, None, resume, &|_, _| {})?;
+            write_study(&out_dir, &r, "study.json")?;
+            Ok::<_, ScenarioError>(r)
+        })
+        .map_err(py_error)?;
+    let rows = case_rows(&result);
+    Ok((
+        pythonize::pythonize(py, &result)?.unbind(),
+        pythonize::pythonize(py, &rows)?.unbind(),
+    ))
+}
+
+/// The row of `study.csv` a run's summary makes (`summary` the dict `simulate` returns), as
+/// case `index` named `case` of `scenario` at `speed_kmh`.
+#[pyfunction]
+fn case_row(
+    py: Python<'_>,
+    case: String,
+    index: usize,
+    scenario: String,
+    speed_kmh: f64,
+    summary: Bound<'_, PyAny>,
+) -> PyResult<PyObject> {
+    let summary: Summary = pythonize::depythonize(&summary)
+        .map_err(|e| InputError::new_err(format!("not a run's summary: {e}")))?;
+    let row = CaseRow::of_summary(&case, index, &scenario, speed_kmh, &summary);
+    Ok(pythonize::pythonize(py, &row)?.unbind())
 }
 
 /// The natural modes of the vehicle in `urdf_path`: the dict of `modes --json`; with
@@ -650,6 +702,8 @@ fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("Derailed", m.py().get_type::<Derailed>())?;
     m.add_function(wrap_pyfunction!(pressure, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(case_row, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())
 }

@@ -352,3 +352,64 @@ def test_critical_speed_equals_the_command_line_and_writes_only_when_asked(tmp_p
     with pytest.raises(rr.InputError) as e:
         rr.critical_speed(coach, linear_only=True, conicity=5.0)
     assert "conicity 5" in str(e.value)
+
+
+def test_an_array_sweep_of_contact_equals_the_loop_of_scalar_calls():
+    shifts = np.array([0.0, 0.004, 0.007])
+    t = rr.contact(60_000.0, shift_m=shifts, yaw_rad=0.002)
+    assert isinstance(t, rr.Table)
+    assert t["normal_force_n"].dtype == np.float64 and t["case"].dtype == np.int64
+    rows = 0
+    for i, s in enumerate(shifts):
+        one = rr.contact(60_000.0, shift_m=float(s), yaw_rad=0.002)
+        for w in one["wheels"]:
+            for j, p in enumerate(w["patches"]):
+                k = np.flatnonzero((t["case"] == i) & (t["side"] == w["side"]) & (t["patch"] == j + 1))
+                assert len(k) == 1
+                for name in ("normal_force_n", "a_m", "p0_pa", "creep_force_y_n"):
+                    assert t[name][k[0]] == p[name], name
+                assert t["shift_m"][k[0]] == s and t["load_n"][k[0]] == 60_000.0
+                rows += 1
+    assert len(t) == rows
+    # loads and shifts broadcast together (NumPy's rules)
+    grid = rr.contact(np.array([[4e4], [8e4]]), shift_m=np.array([0.0, 0.003]))
+    assert sorted(set(zip(grid["load_n"], grid["shift_m"]))) == [
+        (4e4, 0.0), (4e4, 0.003), (8e4, 0.0), (8e4, 0.003)]
+    pd = pytest.importorskip("pandas")
+    assert isinstance(t.to_pandas(), pd.DataFrame) and len(t.to_pandas()) == rows
+
+
+def test_a_sweep_over_speed_and_friction_is_the_study_table_of_its_runs(tmp_path):
+    pd = pytest.importorskip("pandas")
+    f = scenario(tmp_path, "speed_kmh = 120.0\ndistance_m = 8.0\n[output]\nplots = false\n")
+    table = rr.sweep(f, speed_kmh=[80.0, 160.0], friction=[0.1, 0.4], threads=2)
+    assert isinstance(table, pd.DataFrame) and len(table) == 4
+    assert sorted(zip(table["speed_kmh"], table["friction"])) == [
+        (80.0, 0.1), (80.0, 0.4), (160.0, 0.1), (160.0, 0.4)]
+    assert table["q_max_n"].dtype == np.float64 and not table["derailed"].any()
+    # each row is its run's: the same case run alone gives the same worst Q
+    one = rr.simulate(f, speed_kmh=160.0, friction=0.4)
+    q = max(w["vertical_force_n"]["max"] for w in one.summary["wheels"])
+    row = table[(table["speed_kmh"] == 160.0) & (table["friction"] == 0.4)]
+    assert row["q_max_n"].iloc[0] == q
+    # the friction override changes the run
+    low = rr.simulate(f, speed_kmh=160.0, friction=0.1)
+    assert low.summary["wheels"] != one.summary["wheels"]
+    with pytest.raises(rr.InputError) as e:
+        rr.simulate(f, friction=3.0)
+    assert "friction" in str(e.value)
+
+
+def test_study_runs_a_study_file_and_returns_its_table(tmp_path):
+    pd = pytest.importorskip("pandas")
+    f = scenario(tmp_path, "speed_kmh = 120.0\ndistance_m = 5.0\n[output]\nplots = false\n")
+    st = tmp_path / "study.toml"
+    st.write_text(f'name = "py"\n[[case]]\nname = "slow"\nscenario = "{f.name}"\nspeed_kmh = 60.0\n'
+                  f'[[case]]\nname = "fast"\nscenario = "{f.name}"\n')
+    out = tmp_path / "out"
+    df = rr.study(st, out)
+    assert list(df["case"]) == ["slow", "fast"] and list(df["speed_kmh"]) == [60.0, 120.0]
+    ref = pd.read_csv(out / "study.csv")
+    assert list(df.columns) == list(ref.columns)
+    assert np.array_equal(df["q_max_n"].to_numpy(), ref["q_max_n"].to_numpy())
+    assert df.attrs["study"]["study"] == "py" and len(df.attrs["study"]["cases"]) == 2

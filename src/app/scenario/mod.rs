@@ -283,6 +283,20 @@ impl Scenario {
         Ok(self)
     }
 
+    /// Sets the wheel–rail friction coefficient (the `friction` key; an override).
+    pub fn with_friction(mut self, mu: f64) -> Result<Self, ScenarioError> {
+        if let Err(problem) = parse::check_friction(mu) {
+            return Err(ScenarioError::Invalid {
+                file: format!("{} (friction override)", self.file.display()),
+                line: 0,
+                problem,
+                value: crate::limits::show(mu),
+            });
+        }
+        self.spec.friction = mu;
+        Ok(self)
+    }
+
     /// Whether the run draws its PNG plots (the `[output] plots` key).
     pub fn with_plots(mut self, on: bool) -> Self {
         self.spec.output.plots = on;

@@ -88,6 +88,15 @@ pub(crate) fn check_speed(v_kmh: f64) -> Result<(), String> {
     }
 }
 
+/// A wheel–rail friction coefficient a run may take: 0 ≤ μ < 2.
+pub(crate) fn check_friction(mu: f64) -> Result<(), String> {
+    if mu.is_finite() && (0.0..2.0).contains(&mu) {
+        Ok(())
+    } else {
+        Err("friction must be in [0, 2)".into())
+    }
+}
+
 /// A time step \[s\] a run may take: [`crate::limits::MIN_DT_S`] to 2 ms.
 pub(crate) fn check_dt(dt_s: f64) -> Result<(), String> {
     use crate::limits::MIN_DT_S;
@@ -202,12 +211,8 @@ fn check_spec(
     if let Err(problem) = check_dt(s.dt_s) {
         return Err(invalid("dt_s", &problem, crate::limits::show(s.dt_s)));
     }
-    if !(s.friction.is_finite() && s.friction >= 0.0 && s.friction < 2.0) {
-        return Err(invalid(
-            "friction",
-            "friction must be in [0, 2)",
-            s.friction.to_string(),
-        ));
+    if let Err(problem) = check_friction(s.friction) {
+        return Err(invalid("friction", &problem, s.friction.to_string()));
     }
     if !(2..=100).contains(&s.fastsim_points) {
         return Err(invalid(
