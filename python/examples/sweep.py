@@ -1,7 +1,9 @@
-"""The contact ellipse of S1002 on 60E1 1:40 against the wheelset's lateral shift, for the
-seed's four wheel loads (12, 15, 18 and 22 kN): semi-axes a (rolling) and b (lateral) and the
-peak pressure of the left wheel's most loaded patch. Prints a table; plots it with matplotlib
-when it is installed (``python examples/sweep.py [out.png]``).
+"""The contact ellipse of S1002 on 60E1 1:40 (wheel radius 0.43 m, the coach's) against the
+wheelset's lateral shift, for the four wheel loads of the seed study's ellipse sweep
+(``tracks/scenarios/seed_study.toml``: 12, 13, 17 and 22 kN): semi-axes a (rolling) and b
+(lateral) and the peak pressure of the left wheel's most loaded patch, from one array call
+of ``rr.contact``. Prints a table; plots it with matplotlib when it is installed
+(``python examples/sweep.py [out.png]``).
 """
 
 import sys
@@ -10,24 +12,23 @@ import numpy as np
 
 import rapier_rail as rr
 
-LOADS_N = [12_000.0, 15_000.0, 18_000.0, 22_000.0]
+LOADS_N = np.array([12_000.0, 13_000.0, 17_000.0, 22_000.0])
 SHIFTS_M = np.arange(0.0, 0.0081, 0.0005)
 
 
-def largest_patch(result):
-    patches = result["wheels"][0]["patches"]
-    return max(patches, key=lambda p: p["normal_force_n"])
-
-
 def sweep():
+    """One row per load, shift, wheel and patch; kept: the left wheel's most loaded patch."""
+    t = rr.contact(LOADS_N[:, None], shift_m=SHIFTS_M[None, :], radius_m=0.43)
+    left = t["side"] == "left"
     rows = {}
     for load in LOADS_N:
         a, b, p0 = [], [], []
         for y in SHIFTS_M:
-            p = largest_patch(rr.contact(load, shift_m=float(y), radius_m=0.43))
-            a.append(p["a_m"])
-            b.append(p["b_m"])
-            p0.append(p["p0_pa"])
+            k = np.flatnonzero(left & (t["load_n"] == load) & (t["shift_m"] == y))
+            top = k[np.argmax(t["normal_force_n"][k])]
+            a.append(t["a_m"][top])
+            b.append(t["b_m"][top])
+            p0.append(t["p0_pa"][top])
         rows[load] = (np.array(a), np.array(b), np.array(p0))
     return rows
 

@@ -413,3 +413,13 @@ def test_study_runs_a_study_file_and_returns_its_table(tmp_path):
     assert list(df.columns) == list(ref.columns)
     assert np.array_equal(df["q_max_n"].to_numpy(), ref["q_max_n"].to_numpy())
     assert df.attrs["study"]["study"] == "py" and len(df.attrs["study"]["cases"]) == 2
+
+
+@pytest.mark.parametrize("example,args", [("sweep.py", []), ("speed_sweep.py", ["--quick"])])
+def test_the_examples_run(tmp_path, example, args):
+    import sys
+    script = REPO / "python" / "examples" / example
+    out = subprocess.run([sys.executable, str(script), str(tmp_path / "plot.png"), *args],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert "p0" in out.stdout
