@@ -80,16 +80,26 @@ pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;
 /// Standard gauge \[m\].
 pub const STANDARD_GAUGE_M: f64 = 1.435;
 
+/// The Rust code of `docs/embedding.md`, compiled and run by `cargo test --doc`.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/embedding.md")]
+pub struct EmbeddingDoctests;
+
+/// The Rust code of the README, compiled and run by `cargo test --doc`.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 /// The most used types, for `use rapier_rail::prelude::*`.
 pub mod prelude {
     pub use crate::analytical::{LinearModel, LinearModelOptions, Mode};
     pub use crate::contact::{ContactMaterial, ContactModel, PatchModel, SearchOptions};
     pub use crate::sim::{
-        ColliderTag, Guidance, RailContactHooks, RailSystem, RailSystemBuilder, RailWorld,
-        SimError, VehicleHandle, VehiclePlacement,
+        BodyLoad, ColliderTag, Guidance, RailContactHooks, RailSystem, RailSystemBuilder,
+        RailWorld, SimError, VehicleHandle, VehiclePlacement,
     };
     pub use crate::suspension::{SpringDamper, SuspensionReading};
     pub use crate::track::flexible::FlexibleTrackConfig;
-    pub use crate::track::{CosineDip, Level, Track, VerticalGeometry};
+    pub use crate::track::{CosineDip, Level, Track, TrackFile, VerticalGeometry};
     pub use crate::vehicle::{BodyModel, BodyRole, VehicleError, VehicleModel, WheelsetModel};
 }
