@@ -270,3 +270,11 @@ mod tests {
         assert!(e.contains("not UTF-8") && e.contains("offset 2"), "{e}");
     }
 }
+
+/// `file:line` for a message, or `file` alone for line 0 (a value no key of the file set).
+pub(crate) fn at(file: &str, line: usize) -> String {
+    match line {
+        0 => file.to_string(),
+        l => format!("{file}:{l}"),
+    }
+}

@@ -52,7 +52,7 @@ pub enum ProfileError {
         source: std::io::Error,
     },
     /// A line could not be parsed.
-    #[error("{}: {problem} (text: `{text}`)", crate::track::file::at(file, *line))]
+    #[error("{}: {problem} (text: `{text}`)", crate::limits::at(file, *line))]
     Parse {
         /// File name.
         file: String,
@@ -72,7 +72,7 @@ pub enum ProfileError {
         source: CurveError,
     },
     /// The points are not a plausible wheel or rail section (see [`plausible`]).
-    #[error("{}: not a plausible profile: {problem}", crate::track::file::at(file, *line))]
+    #[error("{}: not a plausible profile: {problem}", crate::limits::at(file, *line))]
     Implausible {
         /// File name.
         file: String,

@@ -49,6 +49,7 @@ use std::path::{Path, PathBuf};
 use super::flexible::FlexibleTrackConfig;
 use super::turnout::{Route, Turnout, TurnoutSpec};
 use super::{Alignment, CosineDip, Level, Segment, Track, VerticalGeometry, STANDARD_GAUGE_M};
+use crate::limits::at;
 use crate::profile::RailProfile;
 
 /// Errors reading a track file.
@@ -177,13 +178,6 @@ pub(crate) fn toml_error_message(text: &str, e: &toml::de::Error) -> String {
     format!("{line}: {msg}")
 }
 
-/// `file:line`, or `file` alone for line 0 (a value no key of the file set).
-pub(crate) fn at(file: &str, line: usize) -> String {
-    match line {
-        0 => file.to_string(),
-        l => format!("{file}:{l}"),
-    }
-}
 
 /// 1-based line of the n-th occurrence of `needle` at a line start, for messages.
 pub(crate) fn line_of(text: &str, needle: &str, nth: usize) -> usize {

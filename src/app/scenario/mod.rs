@@ -99,7 +99,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value is out of range.
-    #[error("{}: {problem} (value: {value})", crate::track::file::at(file, *line))]
+    #[error("{}: {problem} (value: {value})", crate::limits::at(file, *line))]
     Invalid {
         /// File.
         file: String,

@@ -217,7 +217,7 @@ pub enum IrregularityError {
         source: std::io::Error,
     },
     /// A measured file has a bad line.
-    #[error("{}: {problem}", crate::track::file::at(file, *line))]
+    #[error("{}: {problem}", crate::limits::at(file, *line))]
     Format {
         /// File.
         file: String,
