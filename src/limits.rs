@@ -225,6 +225,14 @@ pub fn show_short(v: f64) -> String {
     }
 }
 
+/// `file:line` for a message, or `file` alone for line 0 (a value no key of the file set).
+pub(crate) fn at(file: &str, line: usize) -> String {
+    match line {
+        0 => file.to_string(),
+        l => format!("{file}:{l}"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -268,13 +276,5 @@ mod tests {
         let e = read_text(&p).unwrap_err().to_string();
         let _ = std::fs::remove_file(&p);
         assert!(e.contains("not UTF-8") && e.contains("offset 2"), "{e}");
-    }
-}
-
-/// `file:line` for a message, or `file` alone for line 0 (a value no key of the file set).
-pub(crate) fn at(file: &str, line: usize) -> String {
-    match line {
-        0 => file.to_string(),
-        l => format!("{file}:{l}"),
     }
 }

@@ -570,3 +570,55 @@ fn statics_under_a_payload_closes_the_bump_stops_as_the_closed_form_says() {
     assert!(!ok && err.contains("roof"), "{err}");
     let _ = std::fs::remove_file(&path);
 }
+
+/// `contact`/`pressure --vehicle FILE.urdf` take that vehicle's wheels and static load. The
+/// defaults are a 0.46 m wheel while the coach has 0.43 m: `pressure --load 12000 --shift
+/// 0.003 --blade-width 0.024` gave 1161 MPa against the study's 1201 MPa (its switch-point
+/// maps are the coach's wheel).
+#[test]
+fn contact_and_pressure_take_a_vehicles_wheels_and_static_load() {
+    let coach = common::repo("urdf/coach.urdf").display().to_string();
+    let json = |args: &[&str]| -> serde_json::Value {
+        let (ok, out, err) = run(args);
+        assert!(ok, "{args:?}: {err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let p_max = |v: &serde_json::Value| v["wheels"][0]["patches"][0]["p_max_pa"].as_f64().unwrap();
+    let blade = [
+        "--load",
+        "12000",
+        "--shift",
+        "0.003",
+        "--blade-width",
+        "0.024",
+        "--json",
+    ];
+    let default = json(&[&["pressure"][..], &blade].concat());
+    let with_vehicle = json(&[&["pressure", "--vehicle", &coach][..], &blade].concat());
+    let with_radius = json(&[&["pressure", "--radius", "0.43"][..], &blade].concat());
+    assert_eq!(p_max(&with_vehicle), p_max(&with_radius));
+    assert!((p_max(&default) / p_max(&with_vehicle) - 1.0).abs() > 0.02);
+    // without --load the vehicle's static wheel load: the coach's weight over its eight wheels
+    let c = json(&["contact", "--vehicle", &coach, "--shift", "0.003", "--json"]);
+    let weight_per_wheel = 56_000.0 * 9.81 / 8.0;
+    for w in c["wheels"].as_array().unwrap() {
+        let n: f64 = w["patches"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["force_track_n"][2].as_f64().unwrap())
+            .sum();
+        assert!((n / weight_per_wheel - 1.0).abs() < 1e-6, "{n} N");
+        for p in w["patches"].as_array().unwrap() {
+            let r = p["rolling_radius_m"].as_f64().unwrap();
+            assert!((r - 0.43).abs() < 0.005, "rolling radius {r}");
+        }
+    }
+    let (ok, _, err) = run(&["contact", "--vehicle", &coach, "--wheelset", "9"]);
+    assert!(
+        !ok && err.contains("--wheelset 9") && err.contains("4 wheelsets"),
+        "{err}"
+    );
+    let (ok, _, err) = run(&["contact"]);
+    assert!(!ok && err.contains("--load"), "{err}");
+}

@@ -136,7 +136,7 @@ impl ContactParams {
                 self.flange_back_m,
                 self.radius_m,
             ),
-            load: load_n,
+            load: Some(load_n),
             shift: shift_m,
             yaw: yaw_rad,
             speed: self.speed_m_s.unwrap_or(d.speed),

@@ -178,7 +178,6 @@ pub(crate) fn toml_error_message(text: &str, e: &toml::de::Error) -> String {
     format!("{line}: {msg}")
 }
 
-
 /// 1-based line of the n-th occurrence of `needle` at a line start, for messages.
 pub(crate) fn line_of(text: &str, needle: &str, nth: usize) -> usize {
     text.lines()

@@ -22,9 +22,10 @@ pub struct ContactArgs {
     #[command(flatten)]
     pub pair: PairArgs,
     /// Vertical load on each wheel \[N\] (the wheelset's height and roll are solved so that
-    /// both wheels carry it).
-    #[arg(long, value_name = "N")]
-    pub load: f64,
+    /// both wheels carry it); with `--vehicle` and without it, the vehicle's static wheel load
+    /// on that wheelset (the mean of its two wheels').
+    #[arg(long, value_name = "N", required_unless_present = "vehicle")]
+    pub load: Option<f64>,
     /// Lateral shift of the wheelset \[m\], positive to the left.
     #[arg(
         long,
@@ -74,7 +75,12 @@ impl ContactArgs {
         use crate::limits::{
             check_positive, check_range, MAX_FRICTION, MAX_WHEEL_LOAD_N, YOUNGS_MODULUS_PA,
         };
-        check_positive("--load", a.load, MAX_WHEEL_LOAD_N, "N")?;
+        let load = match (a.load, a.pair.vehicle_wheelset()?) {
+            (Some(l), _) => l,
+            (None, Some(v)) => v.static_wheel_load_n,
+            (None, None) => return Err("give --load N (or --vehicle FILE.urdf)".into()),
+        };
+        check_positive("--load", load, MAX_WHEEL_LOAD_N, "N")?;
         check_range("--friction", a.friction, (0.0, MAX_FRICTION), "")?;
         check_range("--youngs", a.youngs, YOUNGS_MODULUS_PA, "Pa")?;
         for (name, v, ok) in [
@@ -105,7 +111,7 @@ impl ContactArgs {
                 PatchModel::Points
             });
         let c =
-            ws.loaded_contact(a.shift, a.yaw, a.load, a.speed).map_err(
+            ws.loaded_contact(a.shift, a.yaw, load, a.speed).map_err(
                 |e| -> Box<dyn std::error::Error> {
                     match e {
                         // at the flange the points' minima jump: a zone's patch moves smoothly
@@ -145,16 +151,71 @@ pub struct PairArgs {
     /// to this top width beyond the gauge point, its edge rounded (\[m\], e.g. 0.024).
     #[arg(long, value_name = "M")]
     pub blade_width: Option<f64>,
+    /// Take the wheels of this vehicle file's wheelset `--wheelset`: its wheel profile,
+    /// nominal rolling radius and flange-back distance (instead of `--wheel`, `--radius` and
+    /// `--flange-back`) and, for `contact` and `pressure` without `--load`, its static wheel
+    /// load.
+    #[arg(long, value_name = "FILE.urdf")]
+    pub vehicle: Option<std::path::PathBuf>,
+    /// Which wheelset of `--vehicle`, 1-based in the file's order.
+    #[arg(long, value_name = "I", default_value_t = 1)]
+    pub wheelset: usize,
+}
+
+/// A vehicle's wheelset as `--vehicle` takes it.
+#[derive(Clone, Debug)]
+pub struct VehicleWheelset {
+    /// Wheel profile (a built-in name or a file path).
+    pub wheel_profile: String,
+    /// Nominal rolling radius \[m\].
+    pub radius_m: f64,
+    /// Flange-back distance \[m\].
+    pub flange_back_m: f64,
+    /// Static wheel load, the mean of the wheelset's two wheels' \[N\].
+    pub static_wheel_load_n: f64,
 }
 
 impl PairArgs {
+    /// The wheelset of `--vehicle` (None without it).
+    pub fn vehicle_wheelset(&self) -> Result<Option<VehicleWheelset>, Box<dyn std::error::Error>> {
+        let Some(file) = &self.vehicle else {
+            return Ok(None);
+        };
+        let vehicle = crate::vehicle::VehicleModel::from_urdf_file(file)?;
+        let n = vehicle.wheelsets.len();
+        let i = self.wheelset;
+        let Some(ws) = i.checked_sub(1).and_then(|k| vehicle.wheelsets.get(k)) else {
+            return Err(format!(
+                "invalid --wheelset {i}: {} has {n} wheelsets (1 … {n})",
+                file.display()
+            )
+            .into());
+        };
+        let model = crate::analytical::LinearModel::new(
+            &vehicle,
+            &crate::analytical::LinearModelOptions::default(),
+        )?;
+        let (l, r) = model.static_wheel_loads_n[i - 1];
+        Ok(Some(VehicleWheelset {
+            wheel_profile: ws.wheel_profile.clone(),
+            radius_m: ws.nominal_rolling_radius_m,
+            flange_back_m: ws.flange_back_distance_m,
+            static_wheel_load_n: 0.5 * (l + r),
+        }))
+    }
+
     /// Checks the values and builds the pair.
     pub fn build(
         &self,
         material: ContactMaterial,
     ) -> Result<WheelsetOnRails, Box<dyn std::error::Error>> {
-        crate::limits::check_range("--radius", self.radius, crate::limits::WHEEL_RADIUS_M, "m")?;
-        let wheel = WheelProfile::load(&self.wheel)?;
+        let from_vehicle = self.vehicle_wheelset()?;
+        let (wheel_name, radius, flange_back) = match &from_vehicle {
+            Some(v) => (v.wheel_profile.as_str(), v.radius_m, v.flange_back_m),
+            None => (self.wheel.as_str(), self.radius, self.flange_back),
+        };
+        crate::limits::check_range("--radius", radius, crate::limits::WHEEL_RADIUS_M, "m")?;
+        let wheel = WheelProfile::load(wheel_name)?;
         let rail = self.rails.laid()?;
         let left = match self.blade_width {
             None => rail.clone(),
@@ -168,8 +229,8 @@ impl PairArgs {
         };
         Ok(WheelsetOnRails::asymmetric(
             [wheel.clone(), wheel],
-            [self.radius, self.radius],
-            self.flange_back,
+            [radius, radius],
+            flange_back,
             [left, rail],
             self.rails.gauge,
             ContactModel::new(material),
