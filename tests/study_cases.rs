@@ -170,3 +170,39 @@ fn a_derailed_case_is_a_result_and_the_study_goes_on() {
         serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
     assert_eq!(again["cases"][0]["summary"]["wall_s"], wall);
 }
+
+/// An installed binary runs the default study from any folder: outside a checkout it writes its
+/// built-in copy of the study and the files it names into the user's data folder
+/// (`$XDG_DATA_HOME/rapier-rail/<version>`) and runs that (it had looked for it in the source
+/// tree it was compiled in, which breaks once the checkout moves).
+#[test]
+fn the_default_study_runs_outside_the_checkout() {
+    let dir = scratch("default-study");
+    let data = dir.join("data");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_rapier-rail"))
+        .args(["study", "--out", "out", "--shard", "9/9"]) // the contact sweeps' job alone
+        .current_dir(&dir)
+        .env("XDG_DATA_HOME", &data)
+        .output()
+        .expect("the binary runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let copy = data.join("rapier-rail").join(rapier_rail::VERSION);
+    for f in [
+        "tracks/scenarios/seed_study.toml",
+        "tracks/scenarios/straight_irregular.toml",
+        "tracks/scenarios/turnout_through.toml",
+        "tracks/scenarios/turnout_diverging.toml",
+        "tracks/straight.toml",
+        "tracks/turnout_r1200.toml",
+        "urdf/coach.urdf",
+    ] {
+        let ours = std::fs::read_to_string(copy.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(
+            ours,
+            std::fs::read_to_string(common::repo(f)).unwrap(),
+            "{f}"
+        );
+    }
+    assert!(dir.join("out/study_shard_9_of_9.json").exists());
+}

@@ -34,7 +34,10 @@ pub fn study(
             }
         });
     }
-    let file = file.map_or_else(default_study_file, Path::to_path_buf);
+    let file = match file {
+        Some(f) => f.to_path_buf(),
+        None => default_study_file()?,
+    };
     let study = Study::from_file(&file)?;
     let shard = shard.map(Shard::parse).transpose()?;
     create_dir(out_dir)?;

@@ -281,13 +281,74 @@ fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, Scenario
     Ok((summary.input_hash.as_deref() == Some(here.as_str())).then_some(summary))
 }
 
-/// The default study file: `tracks/scenarios/seed_study.toml` under the current directory, or
-/// in the source tree this binary was built from.
-pub fn default_study_file() -> PathBuf {
+/// The default study file: `tracks/scenarios/seed_study.toml` under the current directory (a
+/// checkout of the repository), else the copy built into the binary, written with the files it
+/// names (scenarios, vehicle, tracks) into [`default_study_dir`] if it is not there yet — so an
+/// installed binary runs it from any folder.
+pub fn default_study_file() -> Result<PathBuf, ScenarioError> {
     let local = PathBuf::from("tracks/scenarios/seed_study.toml");
     if local.exists() {
-        local
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join(local)
+        return Ok(local);
     }
+    let dir = default_study_dir();
+    for (name, text) in BUILT_IN_STUDY {
+        let path = dir.join(name);
+        let same = std::fs::read_to_string(&path).is_ok_and(|t| t == *text);
+        if same {
+            continue;
+        }
+        let io = |source| ScenarioError::Io {
+            file: path.display().to_string(),
+            source,
+        };
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(io)?;
+        }
+        crate::app::output::write_atomic(&path, text.as_bytes())?;
+    }
+    Ok(dir.join(BUILT_IN_STUDY[0].0))
 }
+
+/// Where the built-in default study's files are written: `$XDG_DATA_HOME/rapier-rail/<version>`
+/// (else `~/.local/share/rapier-rail/<version>`, else the temporary directory's).
+pub fn default_study_dir() -> PathBuf {
+    let base = std::env::var_os("XDG_DATA_HOME")
+        .map(PathBuf::from)
+        .filter(|p| p.is_absolute())
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")))
+        .unwrap_or_else(std::env::temp_dir);
+    base.join("rapier-rail").join(crate::VERSION)
+}
+
+/// The default study's files, built in: (path under [`default_study_dir`], text); the study
+/// first.
+const BUILT_IN_STUDY: [(&str, &str); 7] = [
+    (
+        "tracks/scenarios/seed_study.toml",
+        include_str!("../../../../tracks/scenarios/seed_study.toml"),
+    ),
+    (
+        "tracks/scenarios/straight_irregular.toml",
+        include_str!("../../../../tracks/scenarios/straight_irregular.toml"),
+    ),
+    (
+        "tracks/scenarios/turnout_through.toml",
+        include_str!("../../../../tracks/scenarios/turnout_through.toml"),
+    ),
+    (
+        "tracks/scenarios/turnout_diverging.toml",
+        include_str!("../../../../tracks/scenarios/turnout_diverging.toml"),
+    ),
+    (
+        "tracks/straight.toml",
+        include_str!("../../../../tracks/straight.toml"),
+    ),
+    (
+        "tracks/turnout_r1200.toml",
+        include_str!("../../../../tracks/turnout_r1200.toml"),
+    ),
+    (
+        "urdf/coach.urdf",
+        include_str!("../../../../urdf/coach.urdf"),
+    ),
+];
