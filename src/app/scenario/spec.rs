@@ -82,7 +82,7 @@ pub struct ScenarioSpec {
     /// Name (default: the file name without extension).
     #[serde(default)]
     pub name: Option<String>,
-    /// Vehicle URDF, relative to the scenario file (default: the seed's coach).
+    /// Vehicle URDF, relative to the scenario file (default: the paper's coach, `urdf/coach.urdf`).
     #[serde(default)]
     pub vehicle: Option<PathBuf>,
     /// Track file, relative to the scenario file (default: rigid straight 60E1 track).
