@@ -57,10 +57,10 @@ fn attributes(element: &str) -> BTreeSet<String> {
   <rail:{element} zzz_probe="1"/>
 </robot>"#
     );
-    let e = VehicleModel::from_urdf_str(&urdf, "probe.urdf")
-        .err()
-        .expect("an unknown attribute is an error")
-        .to_string();
+    let e = match VehicleModel::from_urdf_str(&urdf, "probe.urdf") {
+        Ok(_) => panic!("{element}: an unknown attribute was accepted"),
+        Err(e) => e.to_string(),
+    };
     let known = e
         .split_once("known: ")
         .map(|(_, k)| k)

@@ -206,3 +206,118 @@ fn the_default_study_runs_outside_the_checkout() {
     }
     assert!(dir.join("out/study_shard_9_of_9.json").exists());
 }
+
+/// A study varies more than the speed: a case may give its own friction, vehicle, track,
+/// irregularity spectrum and seed, each checked and blamed on the case's line.
+#[test]
+fn a_case_varies_friction_vehicle_track_and_irregularities() {
+    let dir = scratch("case-params");
+    let sc = dir.join("irr.toml");
+    std::fs::write(
+        &sc,
+        format!(
+            "vehicle = {:?}\ntrack = {:?}\nrails = \"rigid\"\nspeed_kmh = 160.0\nstart_m = 50.0\n\
+             distance_m = 30.0\ndt_s = 5e-4\n[irregularities]\nspectrum = \"ore_b176_low\"\n\
+             fade_in_m = 5.0\n[output]\nplots = false\n",
+            common::repo("urdf/coach.urdf"),
+            common::repo("tracks/straight.toml")
+        ),
+    )
+    .unwrap();
+    let mbench = common::repo("urdf/mbench_coach.urdf").display().to_string();
+    let curve = common::repo("tracks/curve_r400.toml").display().to_string();
+    let st = dir.join("study.toml");
+    std::fs::write(
+        &st,
+        format!(
+            "name = \"params\"\n\
+             [[case]]\nname = \"base\"\nscenario = \"irr.toml\"\n\
+             [[case]]\nname = \"slippery\"\nscenario = \"irr.toml\"\nfriction = 0.05\n\
+             [[case]]\nname = \"high\"\nscenario = \"irr.toml\"\nspectrum = \"ore_b176_high\"\n\
+             [[case]]\nname = \"seed2\"\nscenario = \"irr.toml\"\nirregularity_seed = 2\n\
+             [[case]]\nname = \"mbench\"\nscenario = \"irr.toml\"\nvehicle = {mbench:?}\n\
+             [[case]]\nname = \"curve\"\nscenario = \"irr.toml\"\ntrack = {curve:?}\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, _, err) = run_cli(&[
+        "study",
+        "--study",
+        &st.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(ok, "{err}");
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    let case = |name: &str| -> serde_json::Value {
+        study["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap()["summary"]
+            .clone()
+    };
+    let q_max = |s: &serde_json::Value| {
+        s["wheels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| w["vertical_force_n"]["max"].as_f64().unwrap())
+            .fold(0.0, f64::max)
+    };
+    let base = case("base");
+    // every override changes the run; the high-level spectrum's track is rougher
+    for name in ["slippery", "high", "seed2", "mbench", "curve"] {
+        assert_ne!(case(name)["wheels"], base["wheels"], "{name}");
+    }
+    assert!(
+        q_max(&case("high")) > q_max(&base),
+        "high {} ≤ low {}",
+        q_max(&case("high")),
+        q_max(&base)
+    );
+    // the other vehicle carries its own weight: 436 368 N on eight wheels
+    let mean = case("mbench")["wheels"][0]["normal_force_n"]["mean"]
+        .as_f64()
+        .unwrap();
+    assert!((mean / 54_546.0 - 1.0).abs() < 0.02, "{mean}");
+    // checked and blamed on the case's line
+    let bad = dir.join("bad.toml");
+    for (extra, says) in [
+        ("friction = 3.0", "friction"),
+        ("irregularity_seed = 3", "no [irregularities]"),
+    ] {
+        let plain = dir.join("plain.toml");
+        std::fs::write(
+            &plain,
+            format!(
+                "vehicle = {:?}\nrails = \"rigid\"\ndistance_m = 3.0\n[output]\nplots = false\n",
+                common::repo("urdf/coach.urdf")
+            ),
+        )
+        .unwrap();
+        std::fs::write(
+            &bad,
+            format!(
+                "name = \"bad\"\n[[case]]\nname = \"one\"\nscenario = \"plain.toml\"\n{extra}\n"
+            ),
+        )
+        .unwrap();
+        let (ok, _, err) = run_cli(&[
+            "study",
+            "--study",
+            &bad.display().to_string(),
+            "--out",
+            &dir.join("o").display().to_string(),
+        ]);
+        assert!(!ok, "{extra}: ran");
+        assert!(
+            err.contains("rapier-rail: error:") && err.contains("bad.toml:5") && err.contains(says),
+            "{extra}: {err}"
+        );
+        assert!(!dir.join("o/one").exists(), "{extra}: the case ran");
+    }
+}

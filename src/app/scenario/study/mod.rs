@@ -11,6 +11,11 @@
 //! speed_kmh = 100.0                    # optional: overrides the scenario's
 //! distance_m = 250.0                   # optional: overrides the scenario's
 //! dt_s = 5e-4                          # optional: overrides the scenario's
+//! friction = 0.2                       # optional: overrides the scenario's
+//! vehicle = "../../urdf/mbench_coach.urdf" # optional, relative to this file
+//! track = "../curve_r400.toml"         # optional, relative to this file
+//! spectrum = "ore_b176_high"           # optional: the irregularities' spectrum
+//! irregularity_seed = 2                # optional: their random phases' seed
 //!
 //! [ellipse]                            # optional: the contact ellipse against lateral shift
 //! loads_n = [12000.0, 13000.0, 17000.0, 22000.0]
@@ -137,8 +142,63 @@ impl Study {
             set("dt_s");
             s.spec.dt_s = dt;
         }
+        if let Some(mu) = c.friction {
+            set("friction");
+            s.spec.friction = mu;
+        }
+        if let Some(t) = &c.track {
+            set("track");
+            s.spec.track = Some(absolute(base, t));
+        }
+        if let Some(v) = &c.vehicle {
+            set("vehicle");
+            let file = absolute(base, v);
+            s.vehicle = crate::vehicle::VehicleModel::from_urdf_file(&file).map_err(|e| {
+                ScenarioError::Vehicle {
+                    scenario: format!("{}, case `{}`", self.file.display(), c.name),
+                    source: Box::new(e),
+                }
+            })?;
+            s.spec.vehicle = Some(file);
+        }
+        self.set_irregularities(&mut s, i)?;
         s.check_override(&format!("{}, case `{}`", self.file.display(), c.name))?;
         Ok(s)
+    }
+
+    /// Case `i`'s irregularity overrides (`irregularity_seed`, `spectrum`) applied to `s`.
+    fn set_irregularities(&self, s: &mut Scenario, i: usize) -> Result<(), ScenarioError> {
+        let c = &self.spec.cases[i];
+        if c.irregularity_seed.is_none() && c.spectrum.is_none() {
+            return Ok(());
+        }
+        let irr = match (&mut s.spec.irregularities, c.spectrum) {
+            (Some(irr), _) => irr,
+            (slot @ None, Some(_)) => {
+                slot.insert(crate::track::irregularity::IrregularitySpec::default())
+            }
+            (None, None) => {
+                return Err(ScenarioError::Invalid {
+                    file: self.file.display().to_string(),
+                    line: spec::case_key_line(&self.text, i, "irregularity_seed"),
+                    problem: format!(
+                        "case `{}`: its scenario has no [irregularities] to seed (give a \
+                         spectrum too)",
+                        c.name
+                    ),
+                    value: c
+                        .irregularity_seed
+                        .map_or_else(String::new, |v| v.to_string()),
+                })
+            }
+        };
+        if let Some(seed) = c.irregularity_seed {
+            irr.seed = seed;
+        }
+        if let Some(sp) = c.spectrum {
+            irr.spectrum = Some(sp);
+        }
+        Ok(())
     }
 
     /// Runs the jobs of `shard` (all without one) into `out_dir`; `progress(case, distance,
@@ -279,6 +339,13 @@ fn reusable(dir: &Path, scenario: &Scenario) -> Result<Option<Summary>, Scenario
     }
     let here = scenario.input_hash()?;
     Ok((summary.input_hash.as_deref() == Some(here.as_str())).then_some(summary))
+}
+
+/// `path` relative to `base` (the study file's folder), made absolute where it can be (a
+/// scenario resolves it against its own folder: an absolute path stays as it is).
+fn absolute(base: &Path, path: &Path) -> PathBuf {
+    let joined = base.join(path);
+    std::path::absolute(&joined).unwrap_or(joined)
 }
 
 /// The default study file: `tracks/scenarios/seed_study.toml` under the current directory (a

@@ -28,6 +28,23 @@ pub struct CaseSpec {
     /// one at the same accuracy: check it with `rapier-rail step-study`).
     #[serde(default)]
     pub dt_s: Option<f64>,
+    /// Wheel–rail friction coefficient instead of the scenario's.
+    #[serde(default)]
+    pub friction: Option<f64>,
+    /// Vehicle file instead of the scenario's, relative to the study file.
+    #[serde(default)]
+    pub vehicle: Option<PathBuf>,
+    /// Track file instead of the scenario's, relative to the study file.
+    #[serde(default)]
+    pub track: Option<PathBuf>,
+    /// Seed of the random irregularities instead of the scenario's (the scenario must have
+    /// `[irregularities]`, or the case a `spectrum`).
+    #[serde(default)]
+    pub irregularity_seed: Option<u64>,
+    /// Irregularity spectrum instead of the scenario's (`ore_b176_low`, `ore_b176_high`; on a
+    /// scenario without irregularities, random ones of that spectrum with the defaults).
+    #[serde(default)]
+    pub spectrum: Option<crate::track::irregularity::Spectrum>,
 }
 
 /// The `[ellipse]` table: the contact ellipse of S1002 on 60E1 1:40 (standard gauge,
@@ -175,6 +192,11 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
         if let Some(v) = c.dt_s {
             if let Err(problem) = crate::app::scenario::parse::check_dt(v) {
                 return Err(invalid("dt_s", problem, crate::limits::show(v)));
+            }
+        }
+        if let Some(v) = c.friction {
+            if let Err(problem) = crate::app::scenario::parse::check_friction(v) {
+                return Err(invalid("friction", problem, v.to_string()));
             }
         }
         if let Some(v) = c.distance_m.filter(|v| !(v.is_finite() && *v > 0.0)) {
