@@ -50,7 +50,7 @@ pub fn study(
             .entry(name.to_string())
             .or_insert_with(|| multi.add(progress_bar(name, p.total_m)));
         bar.set_position(p.distance_m.max(0.0) as u64);
-        bar.set_message(format!("{:.1}× real time", p.realtime_factor));
+        bar.set_message(format!("{:.1}× faster than real time", p.realtime_factor));
     };
     eprintln!(
         "rapier-rail: study `{}` ({}), {} jobs{} into {}",
@@ -136,7 +136,7 @@ fn case_lines(result: &StudyResult) -> String {
         }
         let front = c.summary.wheels.first();
         report.push_str(&format!(
-            "{:<28} {:>6.0} km/h  {:>7.1} m  {:>6.1}× real time  front-left normal force mean {:>7.2} kN, max {:>7.2} kN, mean of 5 largest {:>7.2} kN\n",
+            "{:<28} {:>6.0} km/h  {:>7.1} m  {:>6.1}× faster than real time  front-left normal force mean {:>7.2} kN, max {:>7.2} kN, mean of 5 largest {:>7.2} kN\n",
             c.name,
             c.speed_kmh,
             c.summary.distance_m,

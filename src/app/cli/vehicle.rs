@@ -96,11 +96,11 @@ pub fn simulate(file: &Path, speed_kmh: Option<f64>, out: Option<PathBuf>) -> Cl
     let bar = progress_bar(&scenario.name, scenario.distance_m());
     let summary = scenario.run(&out, |p| {
         bar.set_position(p.distance_m.max(0.0) as u64);
-        bar.set_message(format!("{:.1}× real time", p.realtime_factor));
+        bar.set_message(format!("{:.1}× faster than real time", p.realtime_factor));
     })?;
     bar.finish_and_clear();
     Ok(format!(
-        "{}: {:.1} m in {:.2} s simulated, {:.1}× real time; results in {}",
+        "{}: {:.1} m in {:.2} s simulated, {:.1}× faster than real time; results in {}",
         scenario.name,
         summary.distance_m,
         summary.simulated_s,
