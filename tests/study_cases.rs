@@ -129,8 +129,8 @@ fn a_derailed_case_is_a_result_and_the_study_goes_on() {
     );
     assert!(climbs["stopped"].as_str().unwrap().contains("derailment"));
     assert!(cases[1]["summary"]["stopped"].is_null());
-    // study.csv: one row per case, its figures the worst wheel's of study.json
-    let mut csv = csv::Reader::from_path(out.join("study.csv")).expect("study.csv");
+    // study_summary.csv: one row per case, its figures the worst wheel's of study.json
+    let mut csv = csv::Reader::from_path(out.join("study_summary.csv")).expect("study_summary.csv");
     let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
     let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), 2);
@@ -284,6 +284,27 @@ fn a_case_varies_friction_vehicle_track_and_irregularities() {
         .as_f64()
         .unwrap();
     assert!((mean / 54_546.0 - 1.0).abs() < 0.02, "{mean}");
+    // study_summary.csv carries each case's parameters as run
+    let mut csv = csv::Reader::from_path(out.join("study_summary.csv")).expect("summary table");
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+    let cell = |case: &str, col: &str| -> String {
+        let r = rows.iter().find(|r| &r[0] == case).expect("a row per case");
+        r[header.iter().position(|h| h == col).expect("a column")].to_string()
+    };
+    assert_eq!(cell("base", "friction"), "0.3");
+    assert_eq!(cell("slippery", "friction"), "0.05");
+    assert_eq!(cell("base", "spectrum"), "ore_b176_low");
+    assert_eq!(cell("high", "spectrum"), "ore_b176_high");
+    assert_eq!(
+        (
+            cell("base", "irregularity_seed").as_str(),
+            cell("seed2", "irregularity_seed").as_str()
+        ),
+        ("1", "2")
+    );
+    assert!(cell("mbench", "vehicle").ends_with("mbench_coach.urdf"));
+    assert!(cell("curve", "track").ends_with("curve_r400.toml"));
     // checked and blamed on the case's line
     let bad = dir.join("bad.toml");
     for (extra, says) in [

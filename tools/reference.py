@@ -232,7 +232,7 @@ def main():
     for title, text, name in (("`summary.json`: top level", stats, "Summary"),
                               ("`summary.json`: `wheels[]`", stats, "WheelSummary"),
                               ("`summary.json`: the statistics of a signal", stats, "Stats"),
-                              ("`study.csv`", row, "CaseRow")):
+                              ("`study_summary.csv`", row, "CaseRow")):
         rows = [f"### {title}", "", "| field | meaning |", "|---|---|"]
         for f in struct_fields(text, name):
             rows.append(f"| `{f[0]}` | {f[1]} |")

@@ -355,9 +355,9 @@ def study(
     resume: bool = False,
 ) -> _Any:
     """Runs a study file into ``out_dir`` as ``rapier-rail study`` does (its cases in
-    parallel, the GIL released; ``study.json``, ``study.csv`` and one directory per case
+    parallel, the GIL released; ``study.json``, ``study_summary.csv`` and one directory per case
     written there; ``resume`` keeps the cases already complete for the same inputs). Returns
-    the study table, one row per case (``study.csv``'s columns: the case, its speed, whether
+    the study table, one row per case (``study_summary.csv``'s columns: the case, its speed, whether
     it derailed or stopped, and the worst wheel's figures), as a pandas DataFrame if pandas
     is installed, else a :class:`Table`; the whole ``study.json`` dict is its ``attrs["study"]``
     (DataFrame) or ``.study`` (Table)."""
@@ -383,7 +383,7 @@ def sweep(
     """Runs a scenario at every combination of the given ``speed_kmh`` and ``friction``
     values (lists or arrays; one not given keeps the scenario's), ``threads`` at a time
     (default: the machine's cores; the GIL is released while each runs), and returns the study
-    table: one row per case with its parameters and ``study.csv``'s columns, as a pandas
+    table: one row per case with its parameters and ``study_summary.csv``'s columns, as a pandas
     DataFrame if pandas is installed, else a :class:`Table`. A case that derails or goes
     unstable is a row (``derailed``, ``stopped``), not an error."""
     from concurrent.futures import ThreadPoolExecutor
@@ -400,15 +400,9 @@ def sweep(
             summary = simulate(path, speed_kmh=v, friction=mu).summary
         except SimulationError as e:
             summary = e.partial.summary
-        name = f"case_{i + 1}"
         row = _lists(_rapier_rail.case_row(
-            name, i, path, float(summary["speed_kmh"]), summary))
-        params = {}
-        if speed_kmh is not None:
-            params["speed_kmh"] = v
-        if friction is not None:
-            params["friction"] = mu
-        return {"case": row.pop("case"), **params, **row}
+            f"case_{i + 1}", i, path, summary, speed_kmh=v, friction=mu))
+        return row
 
     workers = threads or (_os.cpu_count() or 1)
     with ThreadPoolExecutor(max_workers=workers) as ex:

@@ -393,7 +393,9 @@ fn conicity(
     Ok(pythonize::pythonize(py, &out)?.unbind())
 }
 use rapier_rail::app::output::{Summary, TableColumn, WheelTable};
-use rapier_rail::app::scenario::study::{case_rows, write_study, CaseRow, Study};
+use rapier_rail::app::scenario::study::{
+    case_rows, write_study, CaseParameters, CaseResult, CaseRow, Study,
+};
 use rapier_rail::app::scenario::{Progress, RunRecord, Scenario, ScenarioError};
 
 /// A unique scratch directory for a run without `out_dir`.
@@ -515,11 +517,11 @@ fn simulate(
 }
 
 /// What `study` returns: the study's result (the fields of `study.json`) and its table's rows
-/// (the fields of `study.csv`, one dict per case).
+/// (the fields of `study_summary.csv`, one dict per case).
 type StudyReturn = (PyObject, PyObject);
 
 /// Runs a study file into `out_dir` (its cases in parallel, the GIL released), writing
-/// `study.json` and `study.csv` there as the command line does; with `resume`, cases whose
+/// `study.json` and `study_summary.csv` there as the command line does; with `resume`, cases whose
 /// complete results are in `out_dir` for the same inputs are not run again.
 #[pyfunction]
 #[pyo3(signature = (study_path, out_dir, resume=false))]
@@ -544,21 +546,38 @@ fn study(
     ))
 }
 
-/// The row of `study.csv` a run's summary makes (`summary` the dict `simulate` returns), as
-/// case `index` named `case` of `scenario` at `speed_kmh`.
+/// The row of `study_summary.csv` a run's summary makes (`summary` the dict `simulate`
+/// returns), as case `index` named `case` of the scenario file at `scenario_path` with the
+/// overrides the run had (`speed_kmh`, `friction`).
 #[pyfunction]
+#[pyo3(signature = (case, index, scenario_path, summary, speed_kmh=None, friction=None))]
 fn case_row(
     py: Python<'_>,
     case: String,
     index: usize,
-    scenario: String,
-    speed_kmh: f64,
+    scenario_path: PathBuf,
     summary: Bound<'_, PyAny>,
+    speed_kmh: Option<f64>,
+    friction: Option<f64>,
 ) -> PyResult<PyObject> {
     let summary: Summary = pythonize::depythonize(&summary)
         .map_err(|e| InputError::new_err(format!("not a run's summary: {e}")))?;
-    let row = CaseRow::of_summary(&case, index, &scenario, speed_kmh, &summary);
-    Ok(pythonize::pythonize(py, &row)?.unbind())
+    let mut sc = Scenario::from_file(&scenario_path).map_err(py_error)?;
+    if let Some(v) = speed_kmh {
+        sc = sc.with_speed_kmh(v).map_err(py_error)?;
+    }
+    if let Some(mu) = friction {
+        sc = sc.with_friction(mu).map_err(py_error)?;
+    }
+    let result = CaseResult {
+        name: case,
+        index,
+        scenario: scenario_path.display().to_string(),
+        speed_kmh: sc.spec.speed_kmh,
+        parameters: CaseParameters::of(&sc),
+        summary,
+    };
+    Ok(pythonize::pythonize(py, &CaseRow::of(&result))?.unbind())
 }
 
 /// The natural modes of the vehicle in `urdf_path`: the dict of `modes --json`; with

@@ -409,7 +409,7 @@ def test_study_runs_a_study_file_and_returns_its_table(tmp_path):
     out = tmp_path / "out"
     df = rr.study(st, out)
     assert list(df["case"]) == ["slow", "fast"] and list(df["speed_kmh"]) == [60.0, 120.0]
-    ref = pd.read_csv(out / "study.csv")
+    ref = pd.read_csv(out / "study_summary.csv")
     assert list(df.columns) == list(ref.columns)
     assert np.array_equal(df["q_max_n"].to_numpy(), ref["q_max_n"].to_numpy())
     assert df.attrs["study"]["study"] == "py" and len(df.attrs["study"]["cases"]) == 2

@@ -90,7 +90,7 @@ pub fn study(
         None => {
             write_study(out_dir, &result, "study.json")?;
             report.push_str(&format!(
-                "study `{}`: {} jobs in {:.1} s; results in {} (study.json; study.csv, one row per case; one directory per case with wheels.csv, summary.json and plots; contact_ellipse/)",
+                "study `{}`: {} jobs in {:.1} s; results in {} (study.json; study_summary.csv, one row per case; one directory per case with wheels.csv, summary.json and plots; contact_ellipse/)",
                 result.study,
                 result.total_cases,
                 result.wall_s,

@@ -27,7 +27,7 @@
 //! `derailed`), and the study goes on; any other error ends it.
 //!
 //! Results: `DIR/<case>/` as `rapier-rail simulate` writes them, `DIR/contact_ellipse/`
-//! (`ellipse.csv`, `contact_ellipse.png`), `DIR/study.csv` (one row per case: [`CaseRow`])
+//! (`ellipse.csv`, `contact_ellipse.png`), `DIR/study_summary.csv` (one row per case: [`CaseRow`])
 //! and, last, `DIR/study.json`
 //! `{"study", "cases":[{"name", "scenario", "speed_kmh", "summary":{…summary.json…}}],
 //! "ellipse":[{"load_n", "shift_m", "side", "a_m", "b_m", "p0_pa", …}]}`.
@@ -49,7 +49,7 @@ mod spec;
 mod table;
 
 pub use figures::{ellipse_sweep, switch_pressure};
-pub use results::{CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
+pub use results::{CaseParameters, CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
 pub use shard::{merge, merge_once, write_study, Shard};
 pub(crate) use spec::case_key_line;
 pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
@@ -249,6 +249,7 @@ impl Study {
                             index: *i,
                             scenario: self.spec.cases[*i].scenario.display().to_string(),
                             speed_kmh: s.spec.speed_kmh,
+                            parameters: results::CaseParameters::of(s),
                             summary,
                         })
                     })

@@ -13,8 +13,55 @@ pub struct CaseResult {
     pub scenario: String,
     /// Speed [km/h].
     pub speed_kmh: f64,
+    /// The case's other parameters, as run (overrides applied).
+    #[serde(default)]
+    pub parameters: CaseParameters,
     /// The run's `summary.json`.
     pub summary: Summary,
+}
+
+/// The parameters a case may vary besides its speed, as the case ran them.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CaseParameters {
+    /// Wheel–rail friction coefficient.
+    pub friction: f64,
+    /// Time step \[s\].
+    pub dt_s: f64,
+    /// Distance run \[m\].
+    pub distance_m: f64,
+    /// Vehicle file (empty: the built-in coach).
+    pub vehicle: String,
+    /// Track file (empty: rigid straight track).
+    pub track: String,
+    /// Irregularity spectrum (empty: none, or measured files only).
+    pub spectrum: String,
+    /// Seed of the random irregularities (none without them).
+    pub irregularity_seed: Option<u64>,
+}
+
+impl CaseParameters {
+    /// A scenario's parameters.
+    pub fn of(s: &crate::app::scenario::Scenario) -> Self {
+        let irr = s.spec.irregularities.as_ref();
+        let name = |p: &Option<std::path::PathBuf>| {
+            p.as_ref()
+                .map_or_else(String::new, |p| p.display().to_string())
+        };
+        Self {
+            friction: s.spec.friction,
+            dt_s: s.spec.dt_s,
+            distance_m: s.distance_m(),
+            vehicle: name(&s.spec.vehicle),
+            track: name(&s.spec.track),
+            spectrum: irr.and_then(|i| i.spectrum).map_or_else(String::new, |sp| {
+                serde_json::to_value(sp)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default()
+            }),
+            irregularity_seed: irr.filter(|i| i.spectrum.is_some()).map(|i| i.seed),
+        }
+    }
 }
 
 /// One switch-blade contact of the study.

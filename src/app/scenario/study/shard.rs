@@ -212,10 +212,10 @@ fn claim(out_dir: &Path, fingerprint: u64) -> Result<bool, ScenarioError> {
 }
 
 /// Writes a study's (or a shard's) result as `name` in `out_dir`, atomically; the whole
-/// study's (`study.json`) after its one-row-per-case table `study.csv`.
+/// study's (`study.json`) after its one-row-per-case table `study_summary.csv`.
 pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
     if name == "study.json" {
-        let path = out_dir.join("study.csv");
+        let path = out_dir.join("study_summary.csv");
         let csv = super::study_csv(&super::case_rows(r)).map_err(|e| OutputError::Io {
             file: path.display().to_string(),
             source: std::io::Error::other(e),

@@ -1,11 +1,11 @@
-//! `study.csv`: one row per case — the case, its parameters and the figures of its run an
+//! `study_summary.csv`: one row per case — the case, its parameters and the figures of its run an
 //! engineer compares first, each the worst over the vehicle's wheels — for a table, or a plot
 //! against the swept parameter.
 
 use super::{CaseResult, StudyResult};
 use crate::app::output::{Stats, Summary};
 
-/// One case's row of `study.csv` (and of the Python bindings' study tables). Forces in N,
+/// One case's row of `study_summary.csv` (and of the Python bindings' study tables). Forces in N,
 /// pressures in Pa, lengths in m; "worst" is over the vehicle's wheels (or wheelsets for ΣY);
 /// `Y` positive towards the track centre, ΣY towards the outer rail.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -18,6 +18,20 @@ pub struct CaseRow {
     pub scenario: String,
     /// Speed [km/h].
     pub speed_kmh: f64,
+    /// Wheel–rail friction coefficient.
+    pub friction: f64,
+    /// Time step \[s\].
+    pub dt_s: f64,
+    /// Distance run \[m\].
+    pub distance_m: f64,
+    /// Vehicle file (empty: the built-in coach).
+    pub vehicle: String,
+    /// Track file (empty: rigid straight track).
+    pub track: String,
+    /// Irregularity spectrum (empty: none).
+    pub spectrum: String,
+    /// Seed of the random irregularities (empty: none).
+    pub irregularity_seed: Option<u64>,
     /// Simulated time \[s\] (to the stop, for a case that stopped).
     pub simulated_s: f64,
     /// Whether the run derailed.
@@ -57,11 +71,22 @@ pub struct CaseRow {
 impl CaseRow {
     /// The row of a study's case.
     pub fn of(c: &CaseResult) -> Self {
-        Self::of_summary(&c.name, c.index, &c.scenario, c.speed_kmh, &c.summary)
+        let p = &c.parameters;
+        Self {
+            friction: p.friction,
+            dt_s: p.dt_s,
+            distance_m: p.distance_m,
+            vehicle: p.vehicle.clone(),
+            track: p.track.clone(),
+            spectrum: p.spectrum.clone(),
+            irregularity_seed: p.irregularity_seed,
+            ..Self::of_summary(&c.name, c.index, &c.scenario, c.speed_kmh, &c.summary)
+        }
     }
 
     /// The row of a run's summary, as case `index` named `case` of `scenario` at
-    /// `speed_kmh`.
+    /// `speed_kmh` (the other parameters from the summary where it has them: the step; the
+    /// rest empty or NaN).
     pub fn of_summary(
         case: &str,
         index: usize,
@@ -79,6 +104,13 @@ impl CaseRow {
             index,
             scenario: scenario.into(),
             speed_kmh,
+            friction: f64::NAN,
+            dt_s: s.dt_s,
+            distance_m: s.distance_m,
+            vehicle: String::new(),
+            track: String::new(),
+            spectrum: String::new(),
+            irregularity_seed: None,
             simulated_s: s.simulated_s,
             derailed: s.derailed.is_some(),
             stopped: s.stopped.is_some(),
@@ -110,7 +142,7 @@ pub fn case_rows(r: &StudyResult) -> Vec<CaseRow> {
     r.cases.iter().map(CaseRow::of).collect()
 }
 
-/// `study.csv`'s text: a header of [`CaseRow`]'s field names, one row per case (numbers in
+/// `study_summary.csv`'s text: a header of [`CaseRow`]'s field names, one row per case (numbers in
 /// their shortest round-trip form; an empty cell for no Nadal ratio).
 pub fn study_csv(rows: &[CaseRow]) -> Result<String, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -143,6 +175,13 @@ impl CaseRow {
             index: 0,
             scenario: String::new(),
             speed_kmh: 0.0,
+            friction: 0.0,
+            dt_s: 0.0,
+            distance_m: 0.0,
+            vehicle: String::new(),
+            track: String::new(),
+            spectrum: String::new(),
+            irregularity_seed: None,
             simulated_s: 0.0,
             derailed: false,
             stopped: false,
