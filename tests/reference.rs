@@ -10,7 +10,9 @@ use std::collections::BTreeSet;
 
 use rapier_rail::app::output::rcf::SteelSpec;
 use rapier_rail::app::output::WearModel;
-use rapier_rail::app::scenario::study::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
+use rapier_rail::app::scenario::study::{
+    CaseSpec, EllipseSpec, StudySpec, SweepSpec, SwitchPressureSpec,
+};
 use rapier_rail::app::scenario::{LoadSpec, OutputSpec, ScenarioSpec};
 use rapier_rail::track::file::VerticalSpec;
 use rapier_rail::track::flexible::{FlexibleTrackConfig, SectionRow};
@@ -139,6 +141,7 @@ fn every_key_the_parsers_accept_is_documented_and_nothing_else() {
         ("Track file: `[[turnout.blade]]`", accepted::<BladeRow>("")),
         ("Study file: top level", accepted::<StudySpec>("")),
         ("Study file: `[[case]]`", accepted::<CaseSpec>("")),
+        ("Study file: `[[sweep]]`", accepted::<SweepSpec>("")),
         ("Study file: `[ellipse]`", accepted::<EllipseSpec>("")),
         (
             "Study file: `[switch_pressure]`",

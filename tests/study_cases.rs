@@ -342,3 +342,134 @@ fn a_case_varies_friction_vehicle_track_and_irregularities() {
         assert!(!dir.join("o/one").exists(), "{extra}: the case ran");
     }
 }
+
+/// `[[sweep]]`: friction × irregularity seed (2 × 2) expands into four named cases with the
+/// right values; `zip` takes the lists side by side; bad sweeps are errors naming their line.
+#[test]
+fn a_sweep_expands_into_named_cases() {
+    let dir = scratch("sweep");
+    let sc = dir.join("irr.toml");
+    std::fs::write(
+        &sc,
+        format!(
+            "vehicle = {:?}\nrails = \"rigid\"\nspeed_kmh = 120.0\nstart_m = 50.0\n\
+             distance_m = 4.0\ndt_s = 5e-4\n[irregularities]\nspectrum = \"ore_b176_low\"\n\
+             fade_in_m = 1.0\n[output]\nplots = false\n",
+            common::repo("urdf/coach.urdf")
+        ),
+    )
+    .unwrap();
+    let st = dir.join("study.toml");
+    std::fs::write(
+        &st,
+        "name = \"sw\"\n\
+         [[case]]\nname = \"plain\"\nscenario = \"irr.toml\"\n\
+         [[sweep]]\nname = \"mu_seed\"\nscenario = \"irr.toml\"\nfriction = [0.2, 0.4]\n\
+         irregularity_seed = [1, 2]\n\
+         [[sweep]]\nname = \"z\"\nscenario = \"irr.toml\"\ncombine = \"zip\"\n\
+         speed_kmh = [60.0, 90.0]\nfriction = [0.1, 0.5]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, _, err) = run_cli(&[
+        "study",
+        "--study",
+        &st.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(ok, "{err}");
+    let mut csv = csv::Reader::from_path(out.join("study_summary.csv")).expect("summary table");
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<(String, String, String, String)> = csv
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            (
+                r[0].to_string(),
+                r[col("friction")].to_string(),
+                r[col("irregularity_seed")].to_string(),
+                r[col("speed_kmh")].to_string(),
+            )
+        })
+        .collect();
+    let want = [
+        ("plain", "0.3", "1", "120.0"),
+        ("mu_seed_1", "0.2", "1", "120.0"),
+        ("mu_seed_2", "0.2", "2", "120.0"),
+        ("mu_seed_3", "0.4", "1", "120.0"),
+        ("mu_seed_4", "0.4", "2", "120.0"),
+        ("z_1", "0.1", "1", "60.0"),
+        ("z_2", "0.5", "1", "90.0"),
+    ];
+    let got: Vec<(&str, &str, &str, &str)> = rows
+        .iter()
+        .map(|(a, b, c, d)| (a.as_str(), b.as_str(), c.as_str(), d.as_str()))
+        .collect();
+    assert_eq!(got, want);
+    // each case's own directory and summary
+    for (name, ..) in want {
+        assert!(out.join(name).join("summary.json").exists(), "{name}");
+    }
+    // bad sweeps: named by their line
+    for (body, line, says) in [
+        (
+            "friction = [0.1]\nspeed_kmh = [50.0, 60.0]\ncombine = \"zip\"\n",
+            2,
+            "one length",
+        ),
+        ("", 2, "no list"),
+        ("friction = [5.0]\n", 5, "friction"),
+        ("frictoin = [0.1]\n", 5, "unknown field"),
+    ] {
+        let bad = dir.join("bad.toml");
+        std::fs::write(
+            &bad,
+            format!("name = \"bad\"\n[[sweep]]\nname = \"s\"\nscenario = \"irr.toml\"\n{body}"),
+        )
+        .unwrap();
+        let (ok, _, err) = run_cli(&[
+            "study",
+            "--study",
+            &bad.display().to_string(),
+            "--out",
+            &dir.join("o").display().to_string(),
+        ]);
+        assert!(!ok, "{body}: ran");
+        assert!(
+            err.contains(&format!("bad.toml:{line}")) && err.contains(says),
+            "{body}: {err}"
+        );
+    }
+}
+
+/// A derailed case is a result and the study's exit is clean, unless `--fail-on-derailment`.
+#[test]
+fn fail_on_derailment_fails_the_study_after_writing_it() {
+    let dir = scratch("fail-on-derail");
+    let st = dir.join("study.toml");
+    std::fs::write(
+        &st,
+        format!(
+            "name = \"d\"\n[[case]]\nname = \"climbs\"\nscenario = {:?}\n",
+            common::repo("tracks/scenarios/flange_climb.toml")
+                .display()
+                .to_string()
+        ),
+    )
+    .unwrap();
+    let o = dir.join("out").display().to_string();
+    let st = st.display().to_string();
+    let (ok, _, err) = run_cli(&["study", "--study", &st, "--out", &o]);
+    assert!(ok, "{err}");
+    let (ok, report, err) =
+        run_cli(&["study", "--study", &st, "--out", &o, "--fail-on-derailment"]);
+    assert!(!ok, "exit 0 with --fail-on-derailment");
+    assert!(
+        err.contains("1 of 1 cases derailed") && err.contains("climbs"),
+        "{err}"
+    );
+    assert!(report.contains("climbs"), "{report}");
+    assert!(dir.join("out/study.json").exists() && dir.join("out/study_summary.csv").exists());
+}

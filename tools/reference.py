@@ -56,7 +56,8 @@ def fields_of(body):
             a = " ".join(attrs)
             r = re.search(r'rename = "([^"]+)"', a)
             key = r.group(1) if r else name
-            out.append((key, clean(" ".join(doc)), a, typ.strip().rstrip(",")))
+            if "serde(skip)" not in a:
+                out.append((key, clean(" ".join(doc)), a, typ.strip().rstrip(",")))
             doc, attrs = [], []
     return out
 
@@ -218,6 +219,10 @@ def main():
     out += ["## Study file", ""]
     out.append(table("Study file: top level", study, struct_fields(study, "StudySpec")))
     out.append(table("Study file: `[[case]]`", study, struct_fields(study, "CaseSpec")))
+    sweep = source("src/app/scenario/study/sweep.rs")
+    out.append(table("Study file: `[[sweep]]`", sweep, struct_fields(sweep, "SweepSpec"),
+                     note="Each list expands into cases `<name>_1`, `<name>_2`, …; the lists are "
+                          "the `[[case]]` keys of the same name, relative paths to the study file."))
     out.append(table("Study file: `[ellipse]`", study, struct_fields(study, "EllipseSpec")))
     out.append(table("Study file: `[switch_pressure]`", study, struct_fields(study, "SwitchPressureSpec")))
 

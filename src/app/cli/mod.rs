@@ -342,6 +342,10 @@ pub enum Command {
         /// with `--resume`, ends as if it had not been killed.
         #[arg(long)]
         resume: bool,
+        /// Exit with an error (after writing every result) when a case derailed: a derailment
+        /// is otherwise a result like any other.
+        #[arg(long)]
+        fail_on_derailment: bool,
     },
     /// Flange climb: one wheelset at an angle of attack, pushed sideways by a slowly growing
     /// force at its axle until the flange climbs (Y/Q against Nadal's limit).
@@ -504,13 +508,22 @@ fn execute(cli: Cli) -> CliResult {
             shard,
             merge,
             resume,
+            fail_on_derailment,
         } => {
             let action = match (merge, resume) {
                 (true, _) => StudyAction::Merge,
                 (false, true) => StudyAction::Resume,
                 (false, false) => StudyAction::Run,
             };
-            study::study(study.as_deref(), &out, shard.as_deref(), action)
+            let report = study::study(study.as_deref(), &out, shard.as_deref(), action)?;
+            if fail_on_derailment {
+                if let Err(e) = study::fail_on_derailment(&out, shard.as_deref()) {
+                    // the study's report still goes to stdout, then the error
+                    println!("{report}");
+                    return Err(e);
+                }
+            }
+            Ok(report)
         }
         command @ (Command::Modes { .. }
         | Command::CriticalSpeed { .. }

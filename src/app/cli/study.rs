@@ -148,3 +148,36 @@ fn case_lines(result: &StudyResult) -> String {
     }
     report
 }
+
+/// `--fail-on-derailment`: an error naming the cases of the study (or shard) just written to
+/// `out_dir` that derailed.
+pub fn fail_on_derailment(
+    out_dir: &Path,
+    shard: Option<&str>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let name = match shard.map(Shard::parse).transpose()? {
+        Some(s) => s.file_name(),
+        None => "study.json".into(),
+    };
+    let path = out_dir.join(&name);
+    let text = crate::limits::read_text(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let r: StudyResult =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let derailed: Vec<&str> = r
+        .cases
+        .iter()
+        .filter(|c| c.summary.derailed.is_some())
+        .map(|c| c.name.as_str())
+        .collect();
+    if derailed.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{} of {} cases derailed (--fail-on-derailment): {}; every result is written to {}",
+        derailed.len(),
+        r.cases.len(),
+        derailed.join(", "),
+        out_dir.display()
+    )
+    .into())
+}

@@ -200,8 +200,8 @@ pub(crate) struct CaseOrigin {
     pub(crate) file: PathBuf,
     /// Its text.
     pub(crate) text: std::sync::Arc<str>,
-    /// The case's index (0-based) and name.
-    pub(crate) case: (usize, String),
+    /// The case's index (0-based), name and place in the file.
+    pub(crate) case: (usize, String, study::CaseSource),
 }
 
 impl KeyLines {
@@ -229,7 +229,7 @@ impl KeyLines {
     pub(crate) fn blame(&self, file: &Path, keys: &[&str]) -> (String, usize) {
         for k in keys {
             if let Some((key, o)) = self.overrides.iter().find(|o| o.0 == *k) {
-                let line = study::case_key_line(&o.text, o.case.0, key);
+                let line = study::case_key_line(&o.text, (o.case.0, o.case.2), key);
                 let file = format!("{}:{line} (case `{}`)", o.file.display(), o.case.1);
                 return (file, 0);
             }

@@ -46,13 +46,15 @@ mod figures;
 mod results;
 mod shard;
 mod spec;
+mod sweep;
 mod table;
 
 pub use figures::{ellipse_sweep, switch_pressure};
 pub use results::{CaseParameters, CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
 pub use shard::{merge, merge_once, write_study, Shard};
 pub(crate) use spec::case_key_line;
-pub use spec::{CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
+pub use spec::{CaseSource, CaseSpec, EllipseSpec, StudySpec, SwitchPressureSpec};
+pub use sweep::{Combine, SweepSpec};
 pub use table::{case_rows, study_csv, CaseRow};
 
 use super::{Scenario, ScenarioError};
@@ -82,10 +84,11 @@ impl Study {
             file: path.display().to_string(),
             source,
         })?;
-        let spec: StudySpec = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
+        let mut spec: StudySpec = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
             file: path.display().to_string(),
             message: toml_error_message(&text, &e),
         })?;
+        spec.expand_sweeps(path, &text)?;
         check(&spec, path, &text)?;
         let name = spec
             .name
@@ -126,7 +129,7 @@ impl Study {
         let origin = std::sync::Arc::new(super::CaseOrigin {
             file: self.file.clone(),
             text: self.text.clone(),
-            case: (i, c.name.clone()),
+            case: (i, c.name.clone(), c.source),
         });
         let mut set = |key: &'static str| s.key_lines.overridden(key, origin.clone());
         if let Some(v) = c.speed_kmh {
@@ -180,7 +183,7 @@ impl Study {
             (None, None) => {
                 return Err(ScenarioError::Invalid {
                     file: self.file.display().to_string(),
-                    line: spec::case_key_line(&self.text, i, "irregularity_seed"),
+                    line: spec::case_key_line(&self.text, (i, c.source), "irregularity_seed"),
                     problem: format!(
                         "case `{}`: its scenario has no [irregularities] to seed (give a \
                          spectrum too)",

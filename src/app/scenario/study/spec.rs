@@ -45,6 +45,39 @@ pub struct CaseSpec {
     /// scenario without irregularities, random ones of that spectrum with the defaults).
     #[serde(default)]
     pub spectrum: Option<crate::track::irregularity::Spectrum>,
+    /// Where in the study file the case is (set after reading it).
+    #[serde(skip)]
+    pub source: CaseSource,
+}
+
+/// Where a case is in its study file: its `[[case]]` table, or the `[[sweep]]` it came from
+/// (0-based, in file order).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CaseSource {
+    /// The n-th `[[case]]` table.
+    #[default]
+    Table,
+    /// Expanded from the n-th `[[sweep]]` table.
+    Sweep(usize),
+}
+
+impl CaseSpec {
+    /// A case of `scenario` named `name` with no override.
+    pub fn new(name: String, scenario: PathBuf) -> Self {
+        Self {
+            name,
+            scenario,
+            speed_kmh: None,
+            distance_m: None,
+            dt_s: None,
+            friction: None,
+            vehicle: None,
+            track: None,
+            irregularity_seed: None,
+            spectrum: None,
+            source: CaseSource::Table,
+        }
+    }
 }
 
 /// The `[ellipse]` table: the contact ellipse of S1002 on 60E1 1:40 (standard gauge,
@@ -114,6 +147,19 @@ pub struct StudySpec {
     /// The switch-blade pressure maps.
     #[serde(default)]
     pub switch_pressure: Option<SwitchPressureSpec>,
+    /// Parameter sweeps, expanded into cases after the `[[case]]` tables.
+    #[serde(default, rename = "sweep")]
+    pub sweeps: Vec<super::sweep::SweepSpec>,
+}
+
+impl StudySpec {
+    /// Appends the sweeps' cases (after the `[[case]]` tables', in file order).
+    pub(super) fn expand_sweeps(&mut self, path: &Path, text: &str) -> Result<(), ScenarioError> {
+        for (n, sweep) in self.sweeps.clone().iter().enumerate() {
+            super::sweep::expand(sweep, n, &mut self.cases, MAX_CASES, (path, text))?;
+        }
+        Ok(())
+    }
 }
 
 /// An error naming the file and the line of `key`.
@@ -157,7 +203,7 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
     }
     let mut seen = std::collections::HashSet::new();
     for (i, c) in cases.iter().enumerate() {
-        let key_line = |key: &str| case_key_line(text, i, key);
+        let key_line = |key: &str| case_key_line(text, (i, c.source), key);
         let invalid = |key: &str, problem: String, value: String| ScenarioError::Invalid {
             file: path.display().to_string(),
             line: key_line(key),
@@ -210,11 +256,15 @@ fn check_cases(cases: &[CaseSpec], path: &Path, text: &str) -> Result<(), Scenar
     Ok(())
 }
 
-/// The 1-based line of `key` in case `i` (0-based) of a study file's `text`, else of the
-/// case's `[[case]]` line.
-pub(crate) fn case_key_line(text: &str, i: usize, key: &str) -> usize {
-    let table = line_of(text, "[[case]]", i);
-    let next = line_of(text, "[[case]]", i + 1);
+/// The 1-based line of `key` in case `i` (0-based, of the study's cases) of a study file's
+/// `text`, else of the case's table line; a sweep's case: of its `[[sweep]]` table.
+pub(crate) fn case_key_line(text: &str, (i, source): (usize, CaseSource), key: &str) -> usize {
+    let (header, nth) = match source {
+        CaseSource::Table => ("[[case]]", i),
+        CaseSource::Sweep(n) => ("[[sweep]]", n),
+    };
+    let table = line_of(text, header, nth);
+    let next = line_of(text, header, nth + 1);
     text.lines()
         .enumerate()
         .skip(table)
