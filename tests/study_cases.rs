@@ -412,6 +412,15 @@ fn a_sweep_expands_into_named_cases() {
     for (name, ..) in want {
         assert!(out.join(name).join("summary.json").exists(), "{name}");
     }
+    // the headline results against every parameter the cases vary
+    for param in ["speed_kmh", "friction", "irregularity_seed"] {
+        for result in ["q_max_n", "y_q_max", "p0_max_pa"] {
+            let png = out.join(format!("study_{result}_vs_{param}.png"));
+            let img = image::open(&png).unwrap_or_else(|e| panic!("{}: {e}", png.display()));
+            assert!(img.width() >= 1000, "{}", png.display());
+        }
+    }
+    assert!(!out.join("study_q_max_n_vs_dt_s.png").exists());
     // bad sweeps: named by their line
     for (body, line, says) in [
         (

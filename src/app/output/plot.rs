@@ -145,6 +145,86 @@ pub fn line_chart(
     })
 }
 
+/// Draws `series` as lines through markers at their points into the PNG file `path`
+/// (1000 × 600 px; legend outside the data, below the chart): a result against a parameter.
+pub fn marked_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<'_>],
+) -> Result<(), OutputError> {
+    let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let all: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().filter(finite).copied())
+        .collect();
+    let span = |v: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        if !lo.is_finite() {
+            return (0.0, 1.0);
+        }
+        // at least 2 % of the value's size, so that noise does not look like a trend
+        let min_span = 0.02 * lo.abs().max(hi.abs()).max(1e-12);
+        let pad = 0.5 * (min_span - (hi - lo)).max(0.0) + 0.06 * (hi - lo).max(min_span);
+        (lo - pad, hi + pad)
+    };
+    let (x0, x1) = span(&mut all.iter().map(|p| p.0));
+    let (y0, y1) = span(&mut all.iter().map(|p| p.1));
+    render(
+        path,
+        (1000, 600 + 24 * series.len().min(8) as u32),
+        |root| {
+            let (plot, legend) = root.split_vertically(600);
+            let mut chart = ChartBuilder::on(&plot)
+                .caption(title, ("sans-serif", 22))
+                .margin(15)
+                .x_label_area_size(50)
+                .y_label_area_size(90)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .label_style(("sans-serif", 16))
+                .axis_desc_style(("sans-serif", 18))
+                .draw()
+                .map_err(|e| e.to_string())?;
+            for (i, s) in series.iter().enumerate() {
+                let c = COLOURS[i % COLOURS.len()];
+                let pts: Vec<(f64, f64)> = s.points.iter().filter(finite).copied().collect();
+                chart
+                    .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 5, c.filled())))
+                    .map_err(|e| e.to_string())?;
+            }
+            for (i, s) in series.iter().take(8).enumerate() {
+                let c = COLOURS[i % COLOURS.len()];
+                let y = 8 + 24 * i as i32;
+                legend
+                    .draw(&PathElement::new(
+                        vec![(100, y + 8), (130, y + 8)],
+                        c.stroke_width(3),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                legend
+                    .draw(&Text::new(
+                        s.label.to_string(),
+                        (140, y),
+                        ("sans-serif", 16),
+                    ))
+                    .map_err(|e| e.to_string())?;
+            }
+            Ok(())
+        },
+    )
+}
+
 /// Draws the positive points of `series` on log–log axes into the PNG file `path`
 /// (1000 × 700 px), with markers at the points.
 pub fn log_log_chart(

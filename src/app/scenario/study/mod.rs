@@ -43,6 +43,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 mod figures;
+mod plots;
 mod results;
 mod shard;
 mod spec;
@@ -50,6 +51,7 @@ mod sweep;
 mod table;
 
 pub use figures::{ellipse_sweep, switch_pressure};
+pub use plots::study_plots;
 pub use results::{CaseParameters, CaseResult, EllipsePoint, StudyResult, SwitchPressurePoint};
 pub use shard::{merge, merge_once, write_study, Shard};
 pub(crate) use spec::case_key_line;

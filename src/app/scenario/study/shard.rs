@@ -212,9 +212,12 @@ fn claim(out_dir: &Path, fingerprint: u64) -> Result<bool, ScenarioError> {
 }
 
 /// Writes a study's (or a shard's) result as `name` in `out_dir`, atomically; the whole
-/// study's (`study.json`) after its one-row-per-case table `study_summary.csv`.
+/// study's (`study.json`) after its one-row-per-case table `study_summary.csv`, and then the
+/// plots of its results against the parameters its cases vary (a plot that cannot be drawn
+/// is an error after every result is written).
 pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
-    if name == "study.json" {
+    let whole = name == "study.json";
+    if whole {
         let path = out_dir.join("study_summary.csv");
         let csv = super::study_csv(&super::case_rows(r)).map_err(|e| OutputError::Io {
             file: path.display().to_string(),
@@ -228,5 +231,8 @@ pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), Sc
         source: std::io::Error::other(e),
     })?;
     write_atomic(&path, json.as_bytes())?;
+    if whole {
+        super::study_plots(out_dir, &super::case_rows(r))?;
+    }
     Ok(())
 }
