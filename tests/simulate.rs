@@ -585,3 +585,35 @@ fn a_plot_that_cannot_be_written_keeps_the_runs_numbers() {
             > 10
     );
 }
+
+/// Without a terminal (a batch job's log) a run reports its progress as plain lines, with the
+/// time left (`RAPIER_RAIL_PROGRESS_S` seconds apart; nothing was printed at all).
+#[test]
+fn progress_goes_to_a_log_as_plain_lines_with_the_time_left() {
+    let dir = scratch("progress-log");
+    let file = scenario(
+        &dir,
+        "logged",
+        "rails = \"rigid\"\nspeed_kmh = 100.0\ndistance_m = 20.0\n[output]\nplots = false\n",
+    );
+    let o = bin()
+        .arg("simulate")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .env("RAPIER_RAIL_PROGRESS_S", "0")
+        .output()
+        .expect("run the binary");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("rapier-rail: logged:") && l.contains(" of 20 m"))
+        .collect();
+    assert!(lines.len() >= 2, "{err}");
+    assert!(
+        lines.iter().all(|l| l.contains("faster than real time")),
+        "{err}"
+    );
+    assert!(lines.iter().any(|l| l.contains("s left")), "{err}");
+}

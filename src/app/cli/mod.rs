@@ -49,6 +49,7 @@ mod args;
 mod climb;
 mod contact;
 mod pressure;
+mod progress;
 mod stability;
 mod statics;
 mod step_study;
@@ -584,17 +585,4 @@ fn vehicle_command(command: Command) -> CliResult {
         }
         _ => Err("not a vehicle command".into()),
     }
-}
-
-/// A progress bar over the distance \[m\] (hidden when stderr is not a terminal).
-pub fn progress_bar(name: &str, total_m: f64) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(total_m.max(1.0) as u64);
-    let style = indicatif::ProgressStyle::with_template(
-        "{prefix:>24} [{bar:40}] {pos:>5}/{len} m  {msg}  ({elapsed})",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-    .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_prefix(name.to_string());
-    bar
 }

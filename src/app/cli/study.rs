@@ -3,7 +3,8 @@
 
 use std::path::Path;
 
-use super::{progress_bar, CliResult, StudyAction};
+use super::progress::RunProgress;
+use super::{CliResult, StudyAction};
 use crate::app::output::create_dir;
 use crate::app::scenario::study::{
     default_study_file, merge, merge_once, write_study, Shard, Study, StudyResult,
@@ -42,15 +43,13 @@ pub fn study(
     let shard = shard.map(Shard::parse).transpose()?;
     create_dir(out_dir)?;
     let multi = indicatif::MultiProgress::new();
-    let bars: std::sync::Mutex<std::collections::HashMap<String, indicatif::ProgressBar>> =
-        Default::default();
+    let bars: std::sync::Mutex<std::collections::HashMap<String, RunProgress>> = Default::default();
     let progress = |name: &str, p: Progress| {
         let Ok(mut bars) = bars.lock() else { return };
         let bar = bars
             .entry(name.to_string())
-            .or_insert_with(|| multi.add(progress_bar(name, p.total_m)));
-        bar.set_position(p.distance_m.max(0.0) as u64);
-        bar.set_message(format!("{:.1}× faster than real time", p.realtime_factor));
+            .or_insert_with(|| RunProgress::new(name, p.total_m, Some(&multi)));
+        bar.update(&p);
     };
     eprintln!(
         "rapier-rail: study `{}` ({}), {} jobs{} into {}",
@@ -67,7 +66,7 @@ pub fn study(
     let result = study.run_resuming(out_dir, shard, resume, &progress)?;
     if let Ok(bars) = bars.lock() {
         for b in bars.values() {
-            b.finish_and_clear();
+            b.finish();
         }
     }
     let mut report = case_lines(&result);

@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{progress_bar, CliResult, Format};
+use super::progress::RunProgress;
+use super::{CliResult, Format};
 use crate::analytical::{Axis, LinearModel, LinearModelOptions, Mode, Running};
 use crate::vehicle::VehicleModel;
 
@@ -93,12 +94,10 @@ pub fn simulate(file: &Path, speed_kmh: Option<f64>, out: Option<PathBuf>) -> Cl
         scenario = scenario.with_speed_kmh(v)?;
     }
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let bar = progress_bar(&scenario.name, scenario.distance_m());
-    let summary = scenario.run(&out, |p| {
-        bar.set_position(p.distance_m.max(0.0) as u64);
-        bar.set_message(format!("{:.1}× faster than real time", p.realtime_factor));
-    })?;
-    bar.finish_and_clear();
+    let bar = RunProgress::new(&scenario.name, scenario.distance_m(), None);
+    let summary = scenario.run(&out, |p| bar.update(&p));
+    bar.finish();
+    let summary = summary?;
     Ok(format!(
         "{}: {:.1} m in {:.2} s simulated, {:.1}× faster than real time; results in {}",
         scenario.name,
