@@ -29,7 +29,7 @@ Derailed = _rapier_rail.Derailed
 
 __all__ = [
     "contact", "pressure", "conicity", "climb", "profile", "modes", "statics",
-    "critical_speed", "simulate", "study", "sweep", "Table",
+    "critical_speed", "simulate", "study", "sweep", "Table", "Scenario",
     "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
@@ -294,6 +294,76 @@ def critical_speed(
             out_dir=None if out_dir is None else _os.fspath(out_dir))))
 
 
+class Scenario:
+    """A scenario: the keys of a scenario file (``docs/reference.md``), built in Python or
+    read from a file, checked by the same parser as the file (an error names the key).
+    Tables are dicts (``output={"plots": False}``), ``[[loads]]`` a list of dicts; relative
+    paths are taken from the file's folder (a built scenario's: the working directory).
+
+    >>> s = Scenario.from_file("tracks/scenarios/straight_irregular.toml")  # doctest: +SKIP
+    >>> fast = s.replace(speed_kmh=220.0, friction=0.2, output={"plots": False})  # doctest: +SKIP
+    >>> rr.simulate(fast)  # doctest: +SKIP
+    """
+
+    def __init__(self, *, path: "_os.PathLike[str] | str | None" = None, **keys: _Any):
+        self._path = _os.path.abspath(_os.fspath(path) if path is not None
+                                      else _os.path.join(_os.getcwd(), "scenario.toml"))
+        self._keys = {k: v for k, v in keys.items() if v is not None}
+        self._text = _rapier_rail.toml_dump(self._keys)
+        self._name = _rapier_rail.scenario_check(self._text, self._path)
+
+    @classmethod
+    def from_file(cls, path: "_os.PathLike[str] | str") -> "Scenario":
+        """The scenario of a file (its keys; paths stay relative to its folder)."""
+        p = _os.fspath(path)
+        with open(p, encoding="utf-8") as f:
+            text = f.read()
+        return cls(path=p, **_rapier_rail.toml_load(text, p))
+
+    def replace(self, **changes: _Any) -> "Scenario":
+        """A copy with keys changed (a table given as a dict changes only the keys it names; a
+        key set to None goes back to its default)."""
+        keys = {k: (dict(v) if isinstance(v, dict) else v) for k, v in self._keys.items()}
+        for k, v in changes.items():
+            if isinstance(v, dict) and isinstance(keys.get(k), dict):
+                keys[k].update(v)
+                keys[k] = {kk: vv for kk, vv in keys[k].items() if vv is not None}
+            else:
+                keys[k] = v
+        return Scenario(path=self._path, **keys)
+
+    @property
+    def name(self) -> str:
+        """The run's name (the file's stem unless the scenario names itself)."""
+        return self._name
+
+    @property
+    def path(self) -> str:
+        """The file the scenario came from, or stands for (relative paths start in its folder)."""
+        return self._path
+
+    def keys(self) -> _Dict[str, _Any]:
+        """The keys given (the rest take their defaults)."""
+        return {k: (dict(v) if isinstance(v, dict) else v) for k, v in self._keys.items()}
+
+    def __getitem__(self, key: str) -> _Any:
+        return self._keys[key]
+
+    def to_toml(self) -> str:
+        """The scenario as a scenario file's text."""
+        return self._text
+
+    def __repr__(self) -> str:
+        return f"<Scenario {self._name!r}: {', '.join(self._keys)}>"
+
+
+def _scenario_args(scenario: _Any) -> "tuple[str, _Optional[str]]":
+    """A scenario file's path, or a Scenario's path and text."""
+    if isinstance(scenario, Scenario):
+        return scenario.path, scenario.to_toml()
+    return _os.fspath(scenario), None
+
+
 class Simulation:
     """A finished run: ``summary`` (the summary.json dict) and ``wheels`` (column name →
     column of ``wheels.csv``, taken from the run's memory, not read back from the file):
@@ -316,7 +386,7 @@ class Simulation:
 
 
 def simulate(
-    scenario_path: "_os.PathLike[str] | str",
+    scenario_path: "_os.PathLike[str] | str | Scenario",
     speed_kmh: _Optional[float] = None,
     out_dir: "_os.PathLike[str] | str | None" = None,
     progress: _Optional[_Callable[[float, float], None]] = None,
@@ -333,12 +403,14 @@ def simulate(
     :class:`SimulationError`; either carries the results up to the stop as ``partial`` (a
     :class:`Simulation`), a derailment also its fields as ``derailment`` (a dict: the wheel,
     the time, the station, the wheel lift, the largest Y/Q)."""
+    path, text = _scenario_args(scenario_path)
     summary, columns, stopped = _rapier_rail.simulate(
-        _os.fspath(scenario_path),
+        path,
         None if speed_kmh is None else float(speed_kmh),
         None if out_dir is None else _os.fspath(out_dir),
         progress,
         None if friction is None else float(friction),
+        text,
     )
     run = Simulation(_lists(summary), dict(columns))
     if stopped is None:
@@ -377,7 +449,7 @@ def _with_study(table: Table, result: _Any) -> _Any:
 
 
 def sweep(
-    scenario_path: "_os.PathLike[str] | str", *, speed_kmh: "_Any" = None,
+    scenario_path: "_os.PathLike[str] | str | Scenario", *, speed_kmh: "_Any" = None,
     friction: "_Any" = None, threads: _Optional[int] = None,
 ) -> _Any:
     """Runs a scenario at every combination of the given ``speed_kmh`` and ``friction``
@@ -392,16 +464,16 @@ def sweep(
     speeds = [None] if speed_kmh is None else [float(v) for v in _np.atleast_1d(speed_kmh)]
     mus = [None] if friction is None else [float(v) for v in _np.atleast_1d(friction)]
     cases = list(product(speeds, mus))
-    path = _os.fspath(scenario_path)
+    path, text = _scenario_args(scenario_path)
 
     def run(i_case):
         i, (v, mu) = i_case
         try:
-            summary = simulate(path, speed_kmh=v, friction=mu).summary
+            summary = simulate(scenario_path, speed_kmh=v, friction=mu).summary
         except SimulationError as e:
             summary = e.partial.summary
         row = _lists(_rapier_rail.case_row(
-            f"case_{i + 1}", i, path, summary, speed_kmh=v, friction=mu))
+            f"case_{i + 1}", i, path, summary, speed_kmh=v, friction=mu, scenario_text=text))
         return row
 
     workers = threads or (_os.cpu_count() or 1)

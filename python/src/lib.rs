@@ -449,7 +449,9 @@ type RunResult = (PyObject, Vec<(String, PyObject)>, Option<String>);
 /// files are written to `out_dir` if given; without it into a scratch directory removed
 /// afterwards, without plots.
 #[pyfunction]
-#[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None, friction=None))]
+#[pyo3(signature = (scenario_path, speed_kmh=None, out_dir=None, progress=None, friction=None,
+    scenario_text=None))]
+#[allow(clippy::too_many_arguments)]
 fn simulate(
     py: Python<'_>,
     scenario_path: PathBuf,
@@ -457,8 +459,14 @@ fn simulate(
     out_dir: Option<PathBuf>,
     progress: Option<PyObject>,
     friction: Option<f64>,
+    scenario_text: Option<String>,
 ) -> PyResult<RunResult> {
-    let mut sc = Scenario::from_file(&scenario_path).map_err(py_error)?;
+    let mut sc = match &scenario_text {
+        // a scenario built in Python: its text, paths relative to `scenario_path`'s folder
+        Some(text) => Scenario::parse(text, &scenario_path),
+        None => Scenario::from_file(&scenario_path),
+    }
+    .map_err(py_error)?;
     if let Some(v) = speed_kmh {
         sc = sc.with_speed_kmh(v).map_err(py_error)?;
     }
@@ -516,6 +524,30 @@ fn simulate(
     Ok((summary, to_python(py, record.table)?, stopped))
 }
 
+/// A scenario's text checked as the scenario parser checks a file (`path` names it in
+/// messages, and relative paths are taken from its folder); its name on success.
+#[pyfunction]
+fn scenario_check(py: Python<'_>, text: String, path: PathBuf) -> PyResult<String> {
+    py.allow_threads(|| Scenario::parse(&text, &path).map(|s| s.name))
+        .map_err(py_error)
+}
+
+/// TOML text as Python dicts, lists and numbers.
+#[pyfunction]
+fn toml_load(py: Python<'_>, text: String, file: String) -> PyResult<PyObject> {
+    let v: toml::Table =
+        toml::from_str(&text).map_err(|e| InputError::new_err(format!("{file}: {e}")))?;
+    Ok(pythonize::pythonize(py, &v)?.unbind())
+}
+
+/// Python dicts, lists, strings, numbers and booleans as TOML text.
+#[pyfunction]
+fn toml_dump(value: Bound<'_, PyAny>) -> PyResult<String> {
+    let v: toml::Table = pythonize::depythonize(&value)
+        .map_err(|e| InputError::new_err(format!("not a TOML table: {e}")))?;
+    toml::to_string(&v).map_err(|e| InputError::new_err(e.to_string()))
+}
+
 /// What `study` returns: the study's result (the fields of `study.json`) and its table's rows
 /// (the fields of `study_summary.csv`, one dict per case).
 type StudyReturn = (PyObject, PyObject);
@@ -550,7 +582,9 @@ fn study(
 /// returns), as case `index` named `case` of the scenario file at `scenario_path` with the
 /// overrides the run had (`speed_kmh`, `friction`).
 #[pyfunction]
-#[pyo3(signature = (case, index, scenario_path, summary, speed_kmh=None, friction=None))]
+#[pyo3(signature = (case, index, scenario_path, summary, speed_kmh=None, friction=None,
+    scenario_text=None))]
+#[allow(clippy::too_many_arguments)]
 fn case_row(
     py: Python<'_>,
     case: String,
@@ -559,10 +593,15 @@ fn case_row(
     summary: Bound<'_, PyAny>,
     speed_kmh: Option<f64>,
     friction: Option<f64>,
+    scenario_text: Option<String>,
 ) -> PyResult<PyObject> {
     let summary: Summary = pythonize::depythonize(&summary)
         .map_err(|e| InputError::new_err(format!("not a run's summary: {e}")))?;
-    let mut sc = Scenario::from_file(&scenario_path).map_err(py_error)?;
+    let mut sc = match &scenario_text {
+        Some(text) => Scenario::parse(text, &scenario_path),
+        None => Scenario::from_file(&scenario_path),
+    }
+    .map_err(py_error)?;
     if let Some(v) = speed_kmh {
         sc = sc.with_speed_kmh(v).map_err(py_error)?;
     }
@@ -722,6 +761,9 @@ fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pressure, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_check, m)?)?;
+    m.add_function(wrap_pyfunction!(toml_load, m)?)?;
+    m.add_function(wrap_pyfunction!(toml_dump, m)?)?;
     m.add_function(wrap_pyfunction!(case_row, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())

@@ -423,3 +423,31 @@ def test_the_examples_run(tmp_path, example, args):
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     assert "p0" in out.stdout
+
+
+def test_a_scenario_built_and_replaced_in_python_runs_as_its_file(tmp_path):
+    f = scenario(tmp_path, "speed_kmh = 120.0\ndistance_m = 6.0\n[output]\nplots = false\n")
+    s = rr.Scenario.from_file(f)
+    assert s["speed_kmh"] == 120.0 and s.name == f.stem
+    # the same run from the object as from the file
+    assert rr.simulate(s).summary["wheels"] == rr.simulate(f).summary["wheels"]
+    # replace changes the run; a table given as a dict changes only its keys
+    faster = s.replace(speed_kmh=160.0, friction=0.2, output={"sample_interval_s": 2e-3})
+    assert faster["output"] == {"plots": False, "sample_interval_s": 2e-3}
+    run = rr.simulate(faster)
+    assert run.summary["speed_kmh"] == 160.0
+    assert run.summary["wheels"] != rr.simulate(s.replace(speed_kmh=160.0)).summary["wheels"]
+    assert s["speed_kmh"] == 120.0  # the original is unchanged
+    # checked by the scenario parser: the error names the key
+    with pytest.raises(rr.InputError) as e:
+        s.replace(friction=3.0)
+    assert "friction" in str(e.value)
+    with pytest.raises(rr.InputError) as e:
+        s.replace(frictoin=0.2)
+    assert "frictoin" in str(e.value)
+    # built from keys alone (paths from the working directory), and swept
+    built = rr.Scenario(vehicle=str(REPO / "urdf" / "coach.urdf"), rails="rigid",
+                        speed_kmh=100.0, start_m=50.0, distance_m=4.0, output={"plots": False})
+    assert "speed_kmh = 100.0" in built.to_toml()
+    table = rr.sweep(built, friction=[0.2, 0.4])
+    assert list(table["friction"]) == [0.2, 0.4]
