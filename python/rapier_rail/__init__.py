@@ -29,7 +29,7 @@ Derailed = _rapier_rail.Derailed
 
 __all__ = [
     "contact", "pressure", "conicity", "climb", "profile", "modes", "statics",
-    "critical_speed", "simulate", "study", "sweep", "Table", "Scenario",
+    "critical_speed", "simulate", "study", "sweep", "Table", "Scenario", "Vehicle",
     "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
@@ -294,6 +294,84 @@ def critical_speed(
             out_dir=None if out_dir is None else _os.fspath(out_dir))))
 
 
+class Vehicle:
+    """A vehicle file, read as the simulation reads it: ``name``, ``total_mass_kg``,
+    ``bodies`` (name, mass_kg, role) and ``elements`` (each rail element's tag, name and
+    attributes — stiffness in N/m, damping in N·s/m, as in the file). ``with_element(name,
+    kz=…)`` gives a copy with one element's attributes changed (checked by reading it again);
+    a Scenario takes a Vehicle as its ``vehicle``.
+
+    >>> v = Vehicle.from_urdf("urdf/coach.urdf")  # doctest: +SKIP
+    >>> soft = v.with_element("primary_1_left", kx=5e6, ky=5e6)  # doctest: +SKIP
+    """
+
+    def __init__(self, text: str, path: str):
+        self._text = text
+        self._path = _os.path.abspath(path)
+        info = _rapier_rail.vehicle_info(text, self._path)
+        self.name: str = info["name"]
+        self.total_mass_kg: float = info["total_mass_kg"]
+        self.bodies: _List[_Dict[str, _Any]] = info["bodies"]
+        self.elements: _List[_Dict[str, _Any]] = info["elements"]
+
+    @classmethod
+    def from_urdf(cls, path: "_os.PathLike[str] | str") -> "Vehicle":
+        """The vehicle of a URDF file."""
+        p = _os.fspath(path)
+        with open(p, encoding="utf-8") as f:
+            return cls(f.read(), p)
+
+    def element(self, name: str) -> _Dict[str, _Any]:
+        """The rail element of that name (a wheelset's by its link)."""
+        for e in self.elements:
+            if e["name"] == name:
+                return e
+        raise InputError(f"{self._path}: no rail element named {name!r}")
+
+    def with_element(self, name: str, **attributes: _Any) -> "Vehicle":
+        """A copy with the attributes of the rail element ``name`` set (``kz=1.2e5``,
+        ``stop_z=0.04``, …: replaced, or added where the element has none)."""
+        changes = [(k, repr(float(v)) if isinstance(v, (int, float)) and not isinstance(v, bool)
+                    else str(v)) for k, v in attributes.items()]
+        return Vehicle(_rapier_rail.vehicle_edit(self._text, self._path, name, changes), self._path)
+
+    def to_urdf(self) -> str:
+        """The vehicle file's text."""
+        return self._text
+
+    def save(self, path: "_os.PathLike[str] | str") -> str:
+        """Writes the vehicle file (wheel profile files made absolute, so it reads from any
+        folder); returns its path."""
+        text = self._text
+        base = _os.path.dirname(self._path)
+        for e in self.elements:
+            prof = e["attributes"].get("wheel_profile") if e["tag"] == "wheelset" else None
+            if isinstance(prof, str) and _os.path.exists(_os.path.join(base, prof)):
+                text = _rapier_rail.vehicle_edit(
+                    text, self._path, e["name"],
+                    [("wheel_profile", _os.path.abspath(_os.path.join(base, prof)))])
+        out = _os.fspath(path)
+        with open(out, "w", encoding="utf-8") as f:
+            f.write(text)
+        return out
+
+    def __repr__(self) -> str:
+        return f"<Vehicle {self.name!r}: {len(self.bodies)} bodies, {len(self.elements)} rail elements, {self.total_mass_kg:.0f} kg>"
+
+
+_VEHICLE_FILES: _List[str] = []
+
+
+def _vehicle_file(v: Vehicle) -> str:
+    """A Vehicle written to a file of its own for a run (kept while the process lives)."""
+    import tempfile
+
+    d = tempfile.mkdtemp(prefix="rapier-rail-vehicle-")
+    path = v.save(_os.path.join(d, f"{v.name or 'vehicle'}.urdf"))
+    _VEHICLE_FILES.append(path)
+    return path
+
+
 class Scenario:
     """A scenario: the keys of a scenario file (``docs/reference.md``), built in Python or
     read from a file, checked by the same parser as the file (an error names the key).
@@ -309,6 +387,10 @@ class Scenario:
         self._path = _os.path.abspath(_os.fspath(path) if path is not None
                                       else _os.path.join(_os.getcwd(), "scenario.toml"))
         self._keys = {k: v for k, v in keys.items() if v is not None}
+        self._vehicle = None
+        if isinstance(self._keys.get("vehicle"), Vehicle):
+            self._vehicle = self._keys["vehicle"]
+            self._keys["vehicle"] = _vehicle_file(self._vehicle)
         self._text = _rapier_rail.toml_dump(self._keys)
         self._name = _rapier_rail.scenario_check(self._text, self._path)
 

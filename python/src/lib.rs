@@ -11,7 +11,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyList;
+use pyo3::types::{PyDict, PyList};
 
 use rapier_rail::app::cli::{
     climb_output, conicity_output, contact_output, critical_speed_output, modes_output,
@@ -20,6 +20,8 @@ use rapier_rail::app::cli::{
 };
 use rapier_rail::contact::quasi_static::Roll;
 use rapier_rail::sim::{SimError, StaticLoad};
+use rapier_rail::vehicle::urdf::{rail_elements, with_element_attributes};
+use rapier_rail::vehicle::VehicleModel;
 
 pyo3::create_exception!(
     _rapier_rail,
@@ -548,6 +550,57 @@ fn toml_dump(value: Bound<'_, PyAny>) -> PyResult<String> {
     toml::to_string(&v).map_err(|e| InputError::new_err(e.to_string()))
 }
 
+/// A vehicle file's text read as the simulation reads it: its name, total mass, bodies (name,
+/// mass, role) and rail elements (tag, name, attributes as written).
+#[pyfunction]
+fn vehicle_info(py: Python<'_>, text: String, file: String) -> PyResult<PyObject> {
+    let model = VehicleModel::from_urdf_str(&text, &file)
+        .map_err(|e| InputError::new_err(e.to_string()))?;
+    let elements = rail_elements(&text, &file).map_err(|e| InputError::new_err(e.to_string()))?;
+    let info = PyDict::new(py);
+    info.set_item("name", &model.name)?;
+    info.set_item("total_mass_kg", model.total_mass_kg())?;
+    let bodies = PyList::empty(py);
+    for b in &model.bodies {
+        let d = PyDict::new(py);
+        d.set_item("name", &b.name)?;
+        d.set_item("mass_kg", b.mass_kg)?;
+        d.set_item("role", format!("{:?}", b.role).to_lowercase())?;
+        bodies.append(d)?;
+    }
+    info.set_item("bodies", bodies)?;
+    let els = PyList::empty(py);
+    for e in elements {
+        let d = PyDict::new(py);
+        d.set_item("tag", e.tag)?;
+        d.set_item("name", e.name)?;
+        let attrs = PyDict::new(py);
+        for (k, v) in e.attributes {
+            match v.trim().parse::<f64>() {
+                Ok(x) => attrs.set_item(k, x)?,
+                Err(_) => attrs.set_item(k, v)?,
+            }
+        }
+        d.set_item("attributes", attrs)?;
+        els.append(d)?;
+    }
+    info.set_item("elements", els)?;
+    Ok(info.into_any().unbind())
+}
+
+/// The vehicle file's text with the rail element `name`'s attributes `changes` set (checked
+/// by reading the result as a vehicle).
+#[pyfunction]
+fn vehicle_edit(
+    text: String,
+    file: String,
+    name: String,
+    changes: Vec<(String, String)>,
+) -> PyResult<String> {
+    with_element_attributes(&text, &file, &name, &changes)
+        .map_err(|e| InputError::new_err(e.to_string()))
+}
+
 /// What `study` returns: the study's result (the fields of `study.json`) and its table's rows
 /// (the fields of `study_summary.csv`, one dict per case).
 type StudyReturn = (PyObject, PyObject);
@@ -761,6 +814,8 @@ fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pressure, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle_info, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle_edit, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_check, m)?)?;
     m.add_function(wrap_pyfunction!(toml_load, m)?)?;
     m.add_function(wrap_pyfunction!(toml_dump, m)?)?;

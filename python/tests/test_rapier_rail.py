@@ -451,3 +451,30 @@ def test_a_scenario_built_and_replaced_in_python_runs_as_its_file(tmp_path):
     assert "speed_kmh = 100.0" in built.to_toml()
     table = rr.sweep(built, friction=[0.2, 0.4])
     assert list(table["friction"]) == [0.2, 0.4]
+
+
+def test_a_vehicle_is_read_varied_and_run_from_python(tmp_path):
+    coach = rr.Vehicle.from_urdf(REPO / "urdf" / "coach.urdf")
+    assert coach.total_mass_kg == pytest.approx(56_000.0)
+    assert {b["role"] for b in coach.bodies} == {"carbody", "bogie", "wheelset"}
+    assert coach.element("secondary_front_left")["attributes"]["kz"] == 1.48e5
+    soft = coach.with_element("secondary_front_left", kz=7.4e4).with_element(
+        "secondary_front_right", kz=7.4e4)
+    assert soft.element("secondary_front_left")["attributes"]["kz"] == 7.4e4
+    assert coach.element("secondary_front_left")["attributes"]["kz"] == 1.48e5  # unchanged
+    # the static deflection of the softened springs doubles: statics of the saved file
+    path = soft.save(tmp_path / "soft.urdf")
+    s0 = rr.statics(str(REPO / "urdf" / "coach.urdf"))
+    s1 = rr.statics(path)
+    dz = lambda s: next(e for e in s["elements"] if e["name"] == "secondary_front_left")["deflection_m"][2]
+    assert dz(s1) == pytest.approx(2.0 * dz(s0), rel=1e-6)
+    # a Scenario takes the Vehicle; the run carries the same weight
+    f = scenario(tmp_path, "speed_kmh = 100.0\ndistance_m = 4.0\n[output]\nplots = false\n")
+    run = rr.simulate(rr.Scenario.from_file(f).replace(vehicle=soft))
+    total = sum(w["normal_force_n"]["mean"] for w in run.summary["wheels"])
+    assert total == pytest.approx(56_000.0 * 9.81, rel=2e-3)
+    with pytest.raises(rr.InputError) as e:
+        coach.with_element("secondary_front_left", kz=-1.0)
+    assert "kz" in str(e.value)
+    with pytest.raises(rr.InputError):
+        coach.with_element("no_such_element", kz=1.0)

@@ -43,8 +43,11 @@
 //! and drops unknown elements.
 
 mod build;
+mod edit;
 mod elements;
 mod scan;
+
+pub use edit::{rail_elements, with_element_attributes, RailElement};
 
 use std::collections::HashMap;
 use std::path::Path;
