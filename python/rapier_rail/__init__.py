@@ -29,7 +29,7 @@ Derailed = _rapier_rail.Derailed
 
 __all__ = [
     "contact", "pressure", "conicity", "climb", "profile", "modes", "statics",
-    "critical_speed", "simulate", "study", "sweep", "Table", "Scenario", "Vehicle",
+    "critical_speed", "track", "simulate", "study", "sweep", "Table", "Scenario", "Vehicle",
     "Simulation",
     "InputError", "SimulationError", "Derailed", "__version__",
 ]
@@ -47,6 +47,19 @@ def _lists(obj: _Any) -> _Any:
 def _given(**kwargs: _Any) -> _Dict[str, _Any]:
     """The keyword arguments the caller gave (the rest take the command line's defaults)."""
     return {k: v for k, v in kwargs.items() if v is not None}
+
+
+def track(
+    track_path: "_os.PathLike[str] | str", load_n: float, speed_kmh: float, *,
+    foundation: _Optional[str] = None,
+) -> _Dict[str, _Any]:
+    """A constant load ``load_n`` [N] moving at ``speed_kmh`` along one rail of the track
+    file's flexible rails (``foundation``: ``"discrete"`` supports or a ``"continuous"``
+    Winkler foundation; default the file's): the dict of ``rapier-rail track --json``
+    (``deflection_under_load_m``, ``critical_speed_m_s``, ``ei_n_m2``, ``mass_per_m_kg``,
+    ``foundation_modulus_n_m2``, the closed form's deflection, …)."""
+    return _lists(_rapier_rail.track(_os.fspath(track_path), float(load_n), float(speed_kmh),
+                                     **_given(foundation=foundation)))
 
 
 class Table:

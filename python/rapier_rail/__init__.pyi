@@ -91,6 +91,11 @@ class Scenario:
     def __getitem__(self, key: str) -> Any: ...
     def to_toml(self) -> str: ...
 
+def track(
+    track_path: os.PathLike[str] | str, load_n: float, speed_kmh: float, *,
+    foundation: Optional[str] = None,
+) -> Dict[str, Any]: ...
+
 class Simulation:
     summary: Dict[str, Any]
     wheels: Dict[str, Any]

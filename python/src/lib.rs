@@ -15,8 +15,8 @@ use pyo3::types::{PyDict, PyList};
 
 use rapier_rail::app::cli::{
     climb_output, conicity_output, contact_output, critical_speed_output, modes_output,
-    pressure_output, speed_scan, statics_output, Cli, ClimbArgs, Command, ContactArgs, Coordinates,
-    CriticalSpeedRequest, ModesRequest, PairArgs, PRESSURE_GRID_M,
+    pressure_output, speed_scan, statics_output, track_output, Cli, ClimbArgs, Command,
+    ContactArgs, Coordinates, CriticalSpeedRequest, ModesRequest, PairArgs, PRESSURE_GRID_M,
 };
 use rapier_rail::contact::quasi_static::Roll;
 use rapier_rail::sim::{SimError, StaticLoad};
@@ -601,6 +601,27 @@ fn vehicle_edit(
         .map_err(|e| InputError::new_err(e.to_string()))
 }
 
+/// A constant load moving along one rail of a track file's flexible rails: the dict of
+/// `track --json` (the deflection under the load, the critical speed, the section and
+/// foundation), from the library (the GIL released).
+#[pyfunction]
+#[pyo3(signature = (track_path, load_n, speed_kmh, *, foundation=None))]
+fn track(
+    py: Python<'_>,
+    track_path: PathBuf,
+    load_n: f64,
+    speed_kmh: f64,
+    foundation: Option<String>,
+) -> PyResult<PyObject> {
+    let out = py
+        .allow_threads(|| {
+            track_output(&track_path, load_n, speed_kmh, foundation.as_deref())
+                .map_err(|e| python_names(&e.to_string()).replace("--foundation", "foundation"))
+        })
+        .map_err(InputError::new_err)?;
+    Ok(pythonize::pythonize(py, &out)?.unbind())
+}
+
 /// What `study` returns: the study's result (the fields of `study.json`) and its table's rows
 /// (the fields of `study_summary.csv`, one dict per case).
 type StudyReturn = (PyObject, PyObject);
@@ -814,6 +835,7 @@ fn _rapier_rail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pressure, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(track, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle_info, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle_edit, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_check, m)?)?;

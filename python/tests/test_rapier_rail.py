@@ -478,3 +478,15 @@ def test_a_vehicle_is_read_varied_and_run_from_python(tmp_path):
     assert "kz" in str(e.value)
     with pytest.raises(rr.InputError):
         coach.with_element("no_such_element", kz=1.0)
+
+
+@needs_bin
+def test_track_equals_the_command_line():
+    t = str(REPO / "tracks" / "straight.toml")
+    py = rr.track(t, 80_000.0, 200.0, foundation="continuous")
+    sh = cli("track", "--track", t, "--load", "80000", "--speed-kmh", "200",
+             "--foundation", "continuous", "--json")
+    assert py == sh
+    with pytest.raises(rr.InputError) as e:
+        rr.track(t, 80_000.0, 200.0, foundation="springy")
+    assert "foundation springy" in str(e.value) and "--" not in str(e.value)

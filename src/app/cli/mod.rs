@@ -70,7 +70,7 @@ pub use stability::{
 };
 pub use statics::{parse_load, statics_output, BodyOutput, ElementOutput, StaticsOutput};
 pub use step_study::StepStudyRequest;
-pub use track::conicity_output;
+pub use track::{conicity_output, track_output};
 pub use vehicle::{modes_output, Coordinates, ModesOutput, ModesRequest};
 
 use std::path::PathBuf;

@@ -19,21 +19,7 @@ pub fn track(
     foundation: Option<&str>,
     format: Format,
 ) -> CliResult {
-    let t = crate::track::TrackFile::read(track)?;
-    let mut config = t.flexible.unwrap_or_default();
-    match foundation {
-        None => {}
-        Some("continuous") => config.foundation = FoundationKind::Continuous,
-        Some("discrete") => config.foundation = FoundationKind::Discrete,
-        Some(other) => {
-            return Err(format!("--foundation {other}: expected `continuous` or `discrete`").into())
-        }
-    }
-    if !speed_kmh.is_finite() {
-        return Err(format!("--speed-kmh {speed_kmh}: not a number").into());
-    }
-    let r = moving_load(&config, load, speed_kmh / 3.6)
-        .map_err(|e| format!("{}: {e}", track.display()))?;
+    let r = track_output(track, load, speed_kmh, foundation)?;
     if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&r)?);
     }
@@ -53,6 +39,32 @@ pub fn track(
         r.deflection_range_m[1] * 1e3,
         r.closed_form_deflection_m * 1e3
     ))
+}
+
+/// What `rapier-rail track --json` prints: a load `load` \[N\] at `speed_kmh` moving along the
+/// flexible rails of the track file (its `[flexible]` table, else the defaults), on a
+/// `continuous` or `discrete` foundation if given.
+pub fn track_output(
+    track: &Path,
+    load: f64,
+    speed_kmh: f64,
+    foundation: Option<&str>,
+) -> Result<crate::track::moving_load::MovingLoadResult, Box<dyn std::error::Error>> {
+    let t = crate::track::TrackFile::read(track)?;
+    let mut config = t.flexible.unwrap_or_default();
+    match foundation {
+        None => {}
+        Some("continuous") => config.foundation = FoundationKind::Continuous,
+        Some("discrete") => config.foundation = FoundationKind::Discrete,
+        Some(other) => {
+            return Err(format!("--foundation {other}: expected `continuous` or `discrete`").into())
+        }
+    }
+    if !speed_kmh.is_finite() {
+        return Err(format!("--speed-kmh {speed_kmh}: not a number").into());
+    }
+    Ok(moving_load(&config, load, speed_kmh / 3.6)
+        .map_err(|e| format!("{}: {e}", track.display()))?)
 }
 
 /// `rapier-rail conicity`: equivalent conicity against amplitude.
