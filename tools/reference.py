@@ -184,6 +184,7 @@ def main():
     study = source("src/app/scenario/study/spec.rs")
     stats = source("src/app/output/stats.rs")
     row = source("src/app/scenario/study/table.rs")
+    res = source("src/app/scenario/study/results.rs")
     csv = source("src/app/output/wheels_csv.rs")
 
     out = ["# Reference: every key, attribute, column and field", "",
@@ -237,7 +238,12 @@ def main():
     for title, text, name in (("`summary.json`: top level", stats, "Summary"),
                               ("`summary.json`: `wheels[]`", stats, "WheelSummary"),
                               ("`summary.json`: the statistics of a signal", stats, "Stats"),
-                              ("`study_summary.csv`", row, "CaseRow")):
+                              ("`study_summary.csv`", row, "CaseRow"),
+                              ("`study.json`: top level", res, "StudyResult"),
+                              ("`study.json`: `cases[]`", res, "CaseResult"),
+                              ("`study.json`: `cases[].parameters`", res, "CaseParameters"),
+                              ("`study.json`: `ellipse[]`", res, "EllipsePoint"),
+                              ("`study.json`: `switch_pressure[]`", res, "SwitchPressurePoint")):
         rows = [f"### {title}", "", "| field | meaning |", "|---|---|"]
         for f in struct_fields(text, name):
             rows.append(f"| `{f[0]}` | {f[1]} |")
