@@ -375,10 +375,20 @@ class Vehicle:
 _VEHICLE_FILES: _List[str] = []
 
 
+def _remove_vehicle_files() -> None:
+    import shutil
+
+    for path in _VEHICLE_FILES:
+        shutil.rmtree(_os.path.dirname(path), ignore_errors=True)
+
+
 def _vehicle_file(v: Vehicle) -> str:
-    """A Vehicle written to a file of its own for a run (kept while the process lives)."""
+    """A Vehicle written to a file of its own for a run (removed when the process ends)."""
+    import atexit
     import tempfile
 
+    if not _VEHICLE_FILES:
+        atexit.register(_remove_vehicle_files)
     d = tempfile.mkdtemp(prefix="rapier-rail-vehicle-")
     path = v.save(_os.path.join(d, f"{v.name or 'vehicle'}.urdf"))
     _VEHICLE_FILES.append(path)

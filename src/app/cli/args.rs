@@ -75,7 +75,8 @@ impl ContactArgs {
         use crate::limits::{
             check_positive, check_range, MAX_FRICTION, MAX_WHEEL_LOAD_N, YOUNGS_MODULUS_PA,
         };
-        let load = match (a.load, a.pair.vehicle_wheelset()?) {
+        let from_vehicle = a.pair.vehicle_wheelset()?;
+        let load = match (a.load, &from_vehicle) {
             (Some(l), _) => l,
             (None, Some(v)) => v.static_wheel_load_n,
             (None, None) => return Err("give --load N (or --vehicle FILE.urdf)".into()),
@@ -99,7 +100,7 @@ impl ContactArgs {
             friction: a.friction,
             ..Default::default()
         };
-        let mut ws = a.pair.build(material)?;
+        let mut ws = a.pair.build_with(material, from_vehicle.as_ref())?;
         let zones = a.zones && patches == Patches::AsAsked;
         ws.model = ws
             .model
@@ -209,8 +210,16 @@ impl PairArgs {
         &self,
         material: ContactMaterial,
     ) -> Result<WheelsetOnRails, Box<dyn std::error::Error>> {
-        let from_vehicle = self.vehicle_wheelset()?;
-        let (wheel_name, radius, flange_back) = match &from_vehicle {
+        self.build_with(material, self.vehicle_wheelset()?.as_ref())
+    }
+
+    /// [`PairArgs::build`] with `--vehicle`'s wheelset already read.
+    fn build_with(
+        &self,
+        material: ContactMaterial,
+        from_vehicle: Option<&VehicleWheelset>,
+    ) -> Result<WheelsetOnRails, Box<dyn std::error::Error>> {
+        let (wheel_name, radius, flange_back) = match from_vehicle {
             Some(v) => (v.wheel_profile.as_str(), v.radius_m, v.flange_back_m),
             None => (self.wheel.as_str(), self.radius, self.flange_back),
         };
