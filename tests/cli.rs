@@ -622,3 +622,81 @@ fn contact_and_pressure_take_a_vehicles_wheels_and_static_load() {
     let (ok, _, err) = run(&["contact"]);
     assert!(!ok && err.contains("--load"), "{err}");
 }
+
+/// `compare` of two runs writes its plots and table, and the table's differences are the
+/// differences of the runs' summaries.
+#[test]
+fn compare_two_runs_tables_the_differences_of_their_summaries() {
+    let dir = std::env::temp_dir().join(format!("rapier-rail-compare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = |name: &str, speed: f64| {
+        let p = dir.join(format!("{name}.toml"));
+        std::fs::write(
+            &p,
+            format!(
+                "vehicle = {:?}\nrails = \"rigid\"\nspeed_kmh = {speed}\nstart_m = 50.0\n\
+                 distance_m = 8.0\n[irregularities]\nspectrum = \"ore_b176_low\"\nfade_in_m = 2.0\n\
+                 [output]\nplots = false\n",
+                common::repo("urdf/coach.urdf")
+            ),
+        )
+        .unwrap();
+        let out = dir.join(name);
+        let (ok, _, err) = run(&[
+            "simulate",
+            &p.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ]);
+        assert!(ok, "{err}");
+        out
+    };
+    let (a, b) = (scenario("slow", 80.0), scenario("fast", 200.0));
+    let out = dir.join("cmp");
+    let (ok, json, err) = run(&[
+        "compare",
+        &a.display().to_string(),
+        &b.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let read = |d: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap()
+    };
+    let (sa, sb) = (read(&a), read(&b));
+    let rows = json["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 8 * 6 * 4);
+    for r in rows {
+        let wheel = r["wheel"].as_str().unwrap();
+        let (q, stat) = r["quantity"].as_str().unwrap().split_once('.').unwrap();
+        let of = |s: &serde_json::Value| {
+            s["wheels"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|w| w["id"] == wheel)
+                .unwrap()[q][stat]
+                .as_f64()
+                .unwrap()
+        };
+        let d = r["differences"][1].as_f64().unwrap();
+        assert_eq!(d, of(&sb) - of(&sa), "{wheel} {q}.{stat}");
+        assert_eq!(r["differences"][0].as_f64().unwrap(), 0.0);
+    }
+    let csv = std::fs::read_to_string(out.join("compare.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + rows.len());
+    assert!(csv.starts_with("wheel,quantity,run1,run2,run2_minus_run1"));
+    for q in ["normal_force_n", "lateral_force_n", "y_q"] {
+        assert!(
+            image::open(out.join(format!("compare_{q}.png"))).is_ok(),
+            "{q}"
+        );
+    }
+    // one run is not a comparison
+    let (ok, _, err) = run(&["compare", &a.display().to_string()]);
+    assert!(!ok, "{err}");
+}

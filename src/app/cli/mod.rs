@@ -47,6 +47,7 @@
 
 mod args;
 mod climb;
+mod compare;
 mod contact;
 mod pressure;
 mod progress;
@@ -258,6 +259,20 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Several runs side by side: every wheel's statistics in each run with the differences to
+    /// the first (`compare.csv`), and the front wheelset's forces of every run overlaid
+    /// (`compare_<quantity>.png`).
+    Compare {
+        /// Run directories (each with `summary.json` and `wheels.csv`), the first the reference.
+        #[arg(required = true, num_args = 2..)]
+        runs: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out/compare")]
+        out: PathBuf,
+        /// Print JSON instead of a summary line.
+        #[arg(long)]
+        json: bool,
+    },
     /// Writes a built-in profile (S1002, 60E1, UIC60, CONE1:20, CONE1:40) as a plain y–z file.
     Profile {
         /// Profile name.
@@ -456,6 +471,9 @@ fn execute(cli: Cli) -> CliResult {
             )
         }
         Command::Profile { name, out } => contact::profile(&name, &out),
+        Command::Compare { runs, out, json } => {
+            compare::compare(&runs, &out, Format::from_flag(json))
+        }
         Command::Track {
             track,
             load,
