@@ -617,3 +617,52 @@ fn progress_goes_to_a_log_as_plain_lines_with_the_time_left() {
     );
     assert!(lines.iter().any(|l| l.contains("s left")), "{err}");
 }
+
+/// `[output] plot_wheelset` takes the wheelset's link name as well as its position from the
+/// front (a position had been the only way, and read as a link's number): the plots of
+/// `"wheelset_3"` are those of position 3 on the coach (wheelsets numbered front to rear),
+/// and an unknown link is an error listing the vehicle's.
+#[test]
+fn plot_wheelset_takes_a_link_name() {
+    let dir = scratch("plot-wheelset");
+    // the same scenario name in each (the plot's title carries it): the plots compare by bytes
+    let png = |sub: &str, choice: &str| {
+        let d = dir.join(sub);
+        std::fs::create_dir_all(&d).unwrap();
+        let f = scenario(
+            &d,
+            "run",
+            &format!("rails = \"rigid\"\ndistance_m = 3.0\n[output]\nplot_wheelset = {choice}\n"),
+        );
+        let out = d.join("out");
+        let (ok, err) = simulate(&f, &out, &[]);
+        assert!(ok, "{choice}: {err}");
+        let bytes = std::fs::read(out.join("normal_force.png")).expect("the plot");
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        bytes.hash(&mut h);
+        h.finish()
+    };
+    let by_name = png("by_name", "\"wheelset_3\"");
+    assert_eq!(
+        by_name,
+        png("by_position", "3"),
+        "wheelset_3 is not position 3"
+    );
+    assert_ne!(
+        by_name,
+        png("front", "1"),
+        "wheelset_3 plotted as the front one"
+    );
+    let f = scenario(
+        &dir,
+        "unknown",
+        "[output]\nplot_wheelset = \"wheelset_9\"\n",
+    );
+    let (ok, err) = simulate(&f, &dir.join("o"), &[]);
+    assert!(!ok, "an unknown link was accepted");
+    assert!(
+        err.contains("wheelset_9") && err.contains("wheelset_1, wheelset_2"),
+        "{err}"
+    );
+}

@@ -30,7 +30,7 @@
 //! [output]
 //! sample_interval_s = 1e-3           # wheels.csv and plots; statistics use every step
 //! plots = true
-//! plot_wheelset = 1                  # which wheelset the plots show (1: the front one)
+//! plot_wheelset = 1                  # the wheelset the plots show: 1 the front one, or a link name
 //! record_from_m = 0.0                # distance run before the statistics start
 //!
 //! [wear]
@@ -66,7 +66,7 @@ pub mod study;
 
 pub use run::{RunRecord, Started};
 
-pub use spec::{LoadSpec, OutputSpec, RailsChoice, ScenarioSpec, Tangential};
+pub use spec::{LoadSpec, OutputSpec, RailsChoice, ScenarioSpec, Tangential, WheelsetChoice};
 
 use std::path::{Path, PathBuf};
 

@@ -33,10 +33,22 @@ impl Scenario {
             source: Box::new(e),
         })?;
         let n_ws = vehicle.wheelsets.len();
-        if o.plot_wheelset == 0 || o.plot_wheelset > n_ws {
+        let links: Vec<&str> = vehicle
+            .wheelsets
+            .iter()
+            .map(|w| vehicle.bodies[w.body].name.as_str())
+            .collect();
+        let fits = match &o.plot_wheelset {
+            super::WheelsetChoice::Position(i) => (1..=n_ws).contains(i),
+            super::WheelsetChoice::Link(n) => links.contains(&n.as_str()),
+        };
+        if !fits {
             return Err(invalid(
                 "plot_wheelset",
-                &format!("plot_wheelset must be 1…{n_ws}"),
+                &format!(
+                    "plot_wheelset must be a wheelset's link ({}) or its position from the front, 1…{n_ws}",
+                    links.join(", ")
+                ),
                 o.plot_wheelset.to_string(),
             ));
         }

@@ -579,6 +579,11 @@ impl Scenario {
             .iter()
             .map(|&(_, b)| self.vehicle.bodies[b].name.clone())
             .collect();
+        // (checked with the scenario: a position in range, a link of the vehicle)
+        let plot_wheelset = match &s.output.plot_wheelset {
+            super::WheelsetChoice::Position(i) => i.saturating_sub(1),
+            super::WheelsetChoice::Link(n) => names.iter().position(|x| x == n).unwrap_or(0),
+        };
         Ok(Recorder {
             order: front_first.iter().map(|&(i, _)| i).collect(),
             stats: {
@@ -603,7 +608,7 @@ impl Scenario {
                     .as_deref(),
             )?,
             every: ((s.output.sample_interval_s / s.dt_s).round() as u64).max(1),
-            plot_wheelset: s.output.plot_wheelset - 1,
+            plot_wheelset,
             plot: [Vec::new(), Vec::new()],
             shift: vec![Vec::new(); front_first.len()],
             rcf_points: Vec::new(),

@@ -41,9 +41,10 @@ pub struct OutputSpec {
     /// Write the PNG plots (default true).
     #[serde(default = "yes")]
     pub plots: bool,
-    /// 1-based index of the wheelset shown in the plots, front first (default 1).
-    #[serde(default = "one")]
-    pub plot_wheelset: usize,
+    /// The wheelset shown in the plots: its link name (`"wheelset_3"`), or its 1-based
+    /// position counted from the front (default 1: the front one).
+    #[serde(default)]
+    pub plot_wheelset: WheelsetChoice,
     /// Distance run before the statistics and the records start \[m\] (default 0).
     #[serde(default)]
     pub record_from_m: f64,
@@ -53,14 +54,36 @@ pub struct OutputSpec {
     pub elements: bool,
 }
 
+/// A wheelset of the vehicle, named or counted (`[output] plot_wheelset`).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(untagged)]
+pub enum WheelsetChoice {
+    /// 1-based position from the front.
+    Position(usize),
+    /// The wheelset's link name.
+    Link(String),
+}
+
+impl Default for WheelsetChoice {
+    fn default() -> Self {
+        WheelsetChoice::Position(1)
+    }
+}
+
+impl std::fmt::Display for WheelsetChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            WheelsetChoice::Position(i) => write!(f, "{i}"),
+            WheelsetChoice::Link(n) => write!(f, "{n:?}"),
+        }
+    }
+}
+
 fn default_sample() -> f64 {
     1e-3
 }
 fn yes() -> bool {
     true
-}
-fn one() -> usize {
-    1
 }
 
 impl Default for OutputSpec {
@@ -68,7 +91,7 @@ impl Default for OutputSpec {
         Self {
             sample_interval_s: default_sample(),
             plots: true,
-            plot_wheelset: 1,
+            plot_wheelset: WheelsetChoice::default(),
             record_from_m: 0.0,
             elements: false,
         }
