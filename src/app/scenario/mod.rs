@@ -270,14 +270,7 @@ impl Scenario {
 
     /// Sets the speed [km/h] (the `--speed-kmh` override).
     pub fn with_speed_kmh(mut self, v: f64) -> Result<Self, ScenarioError> {
-        if let Err(problem) = parse::check_speed(v) {
-            return Err(ScenarioError::Invalid {
-                file: format!("{} (--speed-kmh)", self.file.display()),
-                line: 0,
-                problem,
-                value: crate::limits::show(v),
-            });
-        }
+        parse::check_speed(v).map_err(|p| self.override_error("--speed-kmh", p, v))?;
         self.spec.speed_kmh = v;
         self.check_override("--speed-kmh")?;
         Ok(self)
@@ -285,16 +278,19 @@ impl Scenario {
 
     /// Sets the wheel–rail friction coefficient (the `friction` key; an override).
     pub fn with_friction(mut self, mu: f64) -> Result<Self, ScenarioError> {
-        if let Err(problem) = parse::check_friction(mu) {
-            return Err(ScenarioError::Invalid {
-                file: format!("{} (friction override)", self.file.display()),
-                line: 0,
-                problem,
-                value: crate::limits::show(mu),
-            });
-        }
+        parse::check_friction(mu).map_err(|p| self.override_error("friction override", p, mu))?;
         self.spec.friction = mu;
         Ok(self)
+    }
+
+    /// An override's value refused: the file, what set it, the problem and the value.
+    fn override_error(&self, what: &str, problem: String, value: f64) -> ScenarioError {
+        ScenarioError::Invalid {
+            file: format!("{} ({what})", self.file.display()),
+            line: 0,
+            problem,
+            value: crate::limits::show(value),
+        }
     }
 
     /// Whether the run draws its PNG plots (the `[output] plots` key).

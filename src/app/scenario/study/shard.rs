@@ -217,9 +217,14 @@ fn claim(out_dir: &Path, fingerprint: u64) -> Result<bool, ScenarioError> {
 /// is an error after every result is written).
 pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), ScenarioError> {
     let whole = name == "study.json";
+    let rows = if whole {
+        super::case_rows(r)
+    } else {
+        Vec::new()
+    };
     if whole {
         let path = out_dir.join("study_summary.csv");
-        let csv = super::study_csv(&super::case_rows(r)).map_err(|e| OutputError::Io {
+        let csv = super::study_csv(&rows).map_err(|e| OutputError::Io {
             file: path.display().to_string(),
             source: std::io::Error::other(e),
         })?;
@@ -232,7 +237,7 @@ pub fn write_study(out_dir: &Path, r: &StudyResult, name: &str) -> Result<(), Sc
     })?;
     write_atomic(&path, json.as_bytes())?;
     if whole {
-        super::study_plots(out_dir, &super::case_rows(r))?;
+        super::study_plots(out_dir, &rows)?;
     }
     Ok(())
 }
