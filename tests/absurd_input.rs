@@ -138,6 +138,29 @@ fn a_wheel_profile_file_is_taken_from_the_urdf_folder_and_checked_when_read() {
         .wheelsets
         .iter()
         .all(|w| w.wheel_profile == d.join("own.csv").display().to_string()));
+    // read once, with the vehicle, from the bytes its fingerprint holds: the model no longer
+    // needs the file (removed here), and it is the built-in S1002's linearisation
+    assert_eq!(v.wheel_profiles.len(), 1, "one file, parsed once");
+    std::fs::remove_file(d.join("own.csv")).unwrap();
+    let rail = rapier_rail::profile::RailProfile::e60e1().inclined_by((1.0f64 / 40.0).atan());
+    let lin = |v: &VehicleModel| {
+        rapier_rail::analytical::running::linearise_vehicle(
+            v,
+            &rail,
+            1.435,
+            &Default::default(),
+            &Default::default(),
+        )
+        .expect("linearised without the file")
+    };
+    let (own, built_in) = (lin(&v), lin(&common::coach()));
+    let rel = (own[0].conicity / built_in[0].conicity - 1.0).abs();
+    assert!(
+        rel < 0.02,
+        "{} against {}",
+        own[0].conicity,
+        built_in[0].conicity
+    );
     // a missing one is an error of the vehicle file when it is read, with its line
     std::fs::write(
         &urdf,

@@ -301,15 +301,20 @@ pub fn linearise_vehicle(
             wheelset: name.clone(),
             source,
         };
-        let wheel = crate::profile::WheelProfile::load(&ws.wheel_profile).map_err(|source| {
-            LineariseError::Profile {
-                vehicle: vehicle.name.clone(),
-                wheelset: name.clone(),
-                source: Box::new(source),
-            }
-        })?;
+        let loaded = match vehicle.wheel_profiles.get(&ws.wheel_profile) {
+            Some(p) => p.clone(),
+            None => std::sync::Arc::new(
+                crate::profile::WheelProfile::load(&ws.wheel_profile).map_err(|source| {
+                    LineariseError::Profile {
+                        vehicle: vehicle.name.clone(),
+                        wheelset: name.clone(),
+                        source: Box::new(source),
+                    }
+                })?,
+            ),
+        };
         let pair = WheelsetOnRails::new(
-            &wheel,
+            &loaded,
             ws.nominal_rolling_radius_m,
             ws.flange_back_distance_m,
             rail,

@@ -23,15 +23,27 @@ pub fn read_points(path: &Path, kind: FileKind) -> Result<Vec<(f64, f64)>, Profi
         file: file.clone(),
         source,
     })?;
+    parse_points(&text, path, kind)
+}
+
+/// Parses and checks the text of the profile file `path` (the format by its extension, as
+/// [`read_points`]): the points \[m\] in our coordinates. A caller that must know the bytes
+/// parsed (to fingerprint them) reads the file once and passes its text here.
+pub fn parse_points(
+    text: &str,
+    path: &Path,
+    kind: FileKind,
+) -> Result<Vec<(f64, f64)>, ProfileError> {
+    let file = path.display().to_string();
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
     let (pts, lines) = if ext == "prw" || ext == "prr" {
-        (parse_simpack(&text, &file, kind)?, None)
+        (parse_simpack(text, &file, kind)?, None)
     } else {
-        let (pts, lines) = parse_plain_lines(&text, &file)?;
+        let (pts, lines) = parse_plain_lines(text, &file)?;
         (pts, Some(lines))
     };
     super::plausible::check_points(&pts, kind, &file, lines.as_deref())?;

@@ -63,6 +63,11 @@ impl RailSystem {
         if let Some(p) = self.wheel_profiles.get(name) {
             return Ok(p.clone());
         }
+        // read with the vehicle file (once, from the bytes its fingerprint holds)
+        if let Some(p) = model.wheel_profiles.get(name) {
+            self.wheel_profiles.insert(name.to_string(), p.clone());
+            return Ok(p.clone());
+        }
         let p = Arc::new(
             WheelProfile::load(name).map_err(|source| SimError::WheelProfile {
                 vehicle: model.name.clone(),

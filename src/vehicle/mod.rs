@@ -160,6 +160,12 @@ pub struct VehicleModel {
     pub anti_roll_bars: Vec<crate::suspension::AntiRollBar>,
     /// Wheelsets, each naming one body.
     pub wheelsets: Vec<WheelsetModel>,
+    /// The wheel profile files read with the vehicle, by the resolved path their wheelsets'
+    /// [`WheelsetModel::wheel_profile`] names: parsed once, from the bytes fingerprinted in
+    /// [`VehicleModel::input_hash`]. A wheelset's profile not found here (a built-in name, a
+    /// model built or edited in code) is loaded by name when the vehicle is used.
+    pub wheel_profiles:
+        std::collections::BTreeMap<String, std::sync::Arc<crate::profile::WheelProfile>>,
 }
 
 impl VehicleModel {

@@ -174,6 +174,8 @@ pub struct VehicleWheelset {
     pub flange_back_m: f64,
     /// Static wheel load, the mean of the wheelset's two wheels' \[N\].
     pub static_wheel_load_n: f64,
+    /// The profile as read with the vehicle file (None for a built-in name).
+    pub profile: Option<std::sync::Arc<WheelProfile>>,
 }
 
 impl PairArgs {
@@ -202,6 +204,7 @@ impl PairArgs {
             radius_m: ws.nominal_rolling_radius_m,
             flange_back_m: ws.flange_back_distance_m,
             static_wheel_load_n: 0.5 * (l + r),
+            profile: vehicle.wheel_profiles.get(&ws.wheel_profile).cloned(),
         }))
     }
 
@@ -224,7 +227,10 @@ impl PairArgs {
             None => (self.wheel.as_str(), self.radius, self.flange_back),
         };
         crate::limits::check_range("--radius", radius, crate::limits::WHEEL_RADIUS_M, "m")?;
-        let wheel = WheelProfile::load(wheel_name)?;
+        let wheel = match from_vehicle.and_then(|v| v.profile.clone()) {
+            Some(p) => p,
+            None => std::sync::Arc::new(WheelProfile::load(wheel_name)?),
+        };
         let rail = self.rails.laid()?;
         let left = match self.blade_width {
             None => rail.clone(),
@@ -237,7 +243,7 @@ impl PairArgs {
             }
         };
         Ok(WheelsetOnRails::asymmetric(
-            [wheel.clone(), wheel],
+            [(*wheel).clone(), (*wheel).clone()],
             [radius, radius],
             flange_back,
             [left, rail],

@@ -39,6 +39,26 @@ impl Scenario {
         Ok(format!("{:016x}", h.0))
     }
 
+    /// This run's fingerprint now, or an error if it is not `before`, taken before the world
+    /// was built: a track or irregularity file changed while the run read it would pass for
+    /// the one parsed.
+    pub(crate) fn inputs_unchanged_since(&self, before: &str) -> Result<String, ScenarioError> {
+        #[cfg(test)]
+        tests::WHILE_READ.with(|hook| hook.take().map(|f| f()));
+        let after = self.input_hash()?;
+        if after == before {
+            return Ok(after);
+        }
+        Err(ScenarioError::Invalid {
+            file: self.file.display().to_string(),
+            line: 0,
+            problem: "an input file (track, irregularities) changed while the run read it: \
+                      run it again"
+                .into(),
+            value: format!("fingerprint {before} before, {after} after"),
+        })
+    }
+
     /// The files the run reads besides the scenario and the vehicle: the track file and the
     /// measured irregularity files, resolved.
     fn data_files(&self) -> Vec<PathBuf> {
@@ -111,6 +131,48 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    thread_local! {
+        /// Called once where a run has read its inputs and checks that they did not change:
+        /// what a file changed at that moment does, deterministically.
+        pub(super) static WHILE_READ: std::cell::Cell<Option<Box<dyn FnOnce()>>> =
+            const { std::cell::Cell::new(None) };
+    }
+
+    #[test]
+    fn a_track_file_changed_while_the_run_reads_it_stops_the_run() {
+        let dir = std::env::temp_dir().join(format!("rr-race-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let track = dir.join("t.toml");
+        let original = std::fs::read_to_string(root.join("tracks/straight.toml")).unwrap();
+        std::fs::write(&track, &original).unwrap();
+        let text = "name = \"race\"\ntrack = \"t.toml\"\nrails = \"rigid\"\nstart_m = 50.0\n\
+                    distance_m = 0.5\n";
+        let sc = Scenario::parse(text, &dir.join("s.toml")).unwrap();
+        let out = dir.join("out");
+        // unchanged: the run goes through and stores the fingerprint taken before it
+        let before = sc.input_hash().unwrap();
+        let summary = sc.run(&out, |_| {}).unwrap();
+        assert_eq!(summary.input_hash.as_deref(), Some(before.as_str()));
+        // changed after the world was built from it, before the run's first step
+        let edited = track.clone();
+        let changed = original.clone() + "\n# edited while read\n";
+        WHILE_READ.with(|h| {
+            h.set(Some(Box::new(move || {
+                std::fs::write(edited, changed).unwrap()
+            })))
+        });
+        std::fs::remove_dir_all(&out).unwrap();
+        let err = sc.run(&out, |_| {}).unwrap_err().to_string();
+        assert!(err.contains("changed while the run read it"), "{err}");
+        assert!(
+            !out.join("summary.json").exists(),
+            "no result of the other bytes"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn the_fingerprint_follows_every_input() {

@@ -298,17 +298,7 @@ impl Scenario {
             vehicle: h,
             rails,
         } = self.start()?;
-        let after = self.input_hash()?;
-        if after != before {
-            return Err(ScenarioError::Invalid {
-                file: self.file.display().to_string(),
-                line: 0,
-                problem: "an input file (track, irregularities) changed while the run read it: \
-                          run it again"
-                    .into(),
-                value: format!("fingerprint {before} before, {after} after"),
-            });
-        }
+        let after = self.inputs_unchanged_since(&before)?;
         // the summary marks a complete result set: an earlier run's goes first, then its other
         // files, so this run's never sit beside another's (one killed half-way leaves no
         // summary)

@@ -87,6 +87,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
             suspensions,
             anti_roll_bars,
             wheelsets,
+            wheel_profiles: Default::default(),
         })
     }
 

@@ -78,8 +78,9 @@ pub fn read_file(path: &Path) -> Result<VehicleModel, VehicleError> {
 
 /// Each wheelset's `wheel_profile` that is not a built-in name, resolved against the URDF's
 /// own folder (a relative path was taken from the working directory: a same-named file there
-/// gave another vehicle), and loaded once to check it: an unknown or broken profile is an
-/// error of the vehicle file, with its line. Each profile file's bytes are fed to `hash`.
+/// gave another vehicle), read once and parsed from the bytes fed to `hash` (so the model is
+/// of the bytes fingerprinted) into [`VehicleModel::wheel_profiles`]: an unknown or broken
+/// profile is an error of the vehicle file, with its line.
 fn resolve_wheel_profiles(
     model: &mut VehicleModel,
     path: &Path,
@@ -98,24 +99,45 @@ fn resolve_wheel_profiles(
             folder.join(given)
         };
         let shown = resolved.display().to_string();
-        if let Err(e) = crate::profile::WheelProfile::load(&shown) {
-            return Err(VehicleError::Invalid {
-                file: file.to_string(),
-                line: ws.line,
-                element: "rail:wheelset".into(),
-                context: format!(" of link \"{}\"", model.bodies[ws.body].name),
-                value: ws.wheel_profile.clone(),
-                problem: format!(
-                    "wheel_profile is neither a built-in profile (S1002, CONE1:20, CONE1:40) \
+        if !model.wheel_profiles.contains_key(&shown) {
+            let profile =
+                read_wheel_profile(&resolved, hash).map_err(|e| VehicleError::Invalid {
+                    file: file.to_string(),
+                    line: ws.line,
+                    element: "rail:wheelset".into(),
+                    context: format!(" of link \"{}\"", model.bodies[ws.body].name),
+                    value: ws.wheel_profile.clone(),
+                    problem: format!(
+                        "wheel_profile is neither a built-in profile (S1002, CONE1:20, CONE1:40) \
                      nor a readable profile file (looked for {shown}, beside the URDF): {e}"
-                ),
-            });
+                    ),
+                })?;
+            model
+                .wheel_profiles
+                .insert(shown.clone(), std::sync::Arc::new(profile));
         }
-        // what was parsed (a file changed in between is caught by the next read)
-        hash.feed(&std::fs::read(&resolved).unwrap_or_default());
         ws.wheel_profile = shown;
     }
     Ok(())
+}
+
+/// A wheel profile file read once: its bytes fed to `hash`, then parsed.
+fn read_wheel_profile(
+    path: &Path,
+    hash: &mut crate::fingerprint::Fnv,
+) -> Result<crate::profile::WheelProfile, crate::profile::ProfileError> {
+    use crate::profile::{files, ProfileError, WheelProfile};
+    let shown = path.display().to_string();
+    if !path.is_file() {
+        return Err(ProfileError::Unknown(shown));
+    }
+    let text = crate::limits::read_text(path).map_err(|source| ProfileError::Io {
+        file: shown.clone(),
+        source,
+    })?;
+    hash.feed(text.as_bytes());
+    let points = files::parse_points(&text, path, files::FileKind::Wheel)?;
+    WheelProfile::from_points(&shown, &points)
 }
 
 /// Reads a vehicle from URDF text; `file` names it in error messages.
