@@ -3,9 +3,12 @@
 //! * [`Creepages`]: the one creepage type (longitudinal, lateral, spin), used by every model.
 //! * [`kalker`]: Kalker's linear coefficients, saturated by Shen–Hedrick–Elkins.
 //! * [`fastsim`]: Kalker's simplified theory (traction, stick and slip).
+//! * [`exact`]: Kalker's exact theory on half-spaces (traction, stick and slip of steady
+//!   rolling or a shift, on the normal solve's grid).
 //! * [`transient`]: transient creep, the creepages relaxed over the patch's relaxation length
 //!   (the time loop's, at any speed down to standstill).
 
+pub mod exact;
 pub mod fastsim;
 pub mod kalker;
 pub mod transient;
