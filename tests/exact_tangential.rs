@@ -215,3 +215,61 @@ fn a_long_strip_rolls_as_carters_cylinder() {
         );
     }
 }
+
+mod common;
+
+#[test]
+fn pressure_tangential_adds_each_patchs_exact_solution_and_its_map() {
+    let dir = std::env::temp_dir().join(format!("rr-tangential-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let base = [
+        "pressure", "--load", "10000", "--rail", "UIC60", "--yaw", "0.002",
+    ];
+    let (ok, out, err) = common::run_cli(
+        &[
+            &base[..],
+            &["--tangential", "--json", "--out", dir.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(ok, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for w in json["wheels"].as_array().unwrap() {
+        for p in w["patches"].as_array().unwrap() {
+            let t = &p["tangential"];
+            for key in [
+                "creep_force_x_n",
+                "creep_force_y_n",
+                "spin_moment_nm",
+                "stick_area_m2",
+                "slip_area_m2",
+                "max_traction_pa",
+                "tangential_solve_time_s",
+            ] {
+                assert!(t[key].is_f64(), "{key} missing in {t}");
+            }
+            let f = |k: &str| t[k].as_f64().unwrap();
+            // the loaded elements are the normal solve's contact area, and the traction is
+            // bounded by Coulomb
+            let area = f("stick_area_m2") + f("slip_area_m2");
+            assert!((area / p["area_m2"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+            let n = p["normal_force_n"].as_f64().unwrap();
+            assert!(f("creep_force_x_n").hypot(f("creep_force_y_n")) <= 0.3 * n * (1.0 + 1e-9));
+            // yawed: a lateral creepage, a lateral force of FASTSIM's sign and size
+            let (exact, fastsim) = (
+                f("creep_force_y_n"),
+                p["fastsim_creep_force_y_n"].as_f64().unwrap(),
+            );
+            assert!(
+                exact * fastsim > 0.0 && (exact / fastsim - 1.0).abs() < 0.4,
+                "{exact} {fastsim}"
+            );
+            let map = t["map"].as_str().expect("a map with --out");
+            assert!(image::open(map).is_ok(), "{map}");
+        }
+    }
+    // without the flag, nothing of it
+    let (ok, out, _) = common::run_cli(&[&base[..], &["--json"]].concat());
+    assert!(ok && !out.contains("\"tangential\""));
+    let _ = std::fs::remove_dir_all(&dir);
+}

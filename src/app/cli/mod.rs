@@ -63,8 +63,8 @@ pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
 pub use climb::{climb_output, ClimbArgs, ClimbOutput};
 pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{
-    pressure_output, PressureGrid, PressureOutput, PressurePatchOutput, PressureWheelOutput,
-    WheelGrids, PRESSURE_GRID_M,
+    pressure_output, pressure_output_with, PressureGrid, PressureOutput, PressurePatchOutput,
+    PressureWheelOutput, TangentialPatchOutput, WheelGrids, PRESSURE_GRID_M,
 };
 pub use stability::{
     critical_speed_output, speed_scan, CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs,
@@ -255,6 +255,11 @@ pub enum Command {
         /// Shear yield stress k for `--subsurface` \[Pa\] (default yield stress / √3).
         #[arg(long, value_name = "PA")]
         shear_yield: Option<f64>,
+        /// Also the exact tangential solution of each patch (Kalker's steady rolling with
+        /// Coulomb friction on the half-space pressure): creep forces, spin moment, stick and
+        /// slip areas, the largest traction; with `--out` a traction / stick–slip map.
+        #[arg(long)]
+        tangential: bool,
         /// Print JSON (otherwise a table).
         #[arg(long)]
         json: bool,
@@ -457,6 +462,7 @@ fn execute(cli: Cli) -> CliResult {
             subsurface,
             yield_stress,
             shear_yield,
+            tangential,
             json,
         } => {
             let steel = subsurface
@@ -467,6 +473,7 @@ fn execute(cli: Cli) -> CliResult {
                 grid,
                 out.as_deref(),
                 steel.as_ref(),
+                tangential,
                 Format::from_flag(json),
             )
         }

@@ -68,9 +68,37 @@ pub struct PressurePatchOutput {
     /// The PNG map written (with `--out`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub map: Option<String>,
+    /// With `--tangential`: the exact tangential solution on the half-space pressure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tangential: Option<TangentialPatchOutput>,
     /// With `--subsurface`: the stresses below, plasticity and fatigue.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub subsurface: Option<SubsurfacePatchOutput>,
+}
+
+/// A patch's exact tangential solution in `rapier-rail pressure --tangential --json`
+/// (contract: every field): Kalker's steady rolling with the patch's creepages on its
+/// half-space pressure ([`crate::contact::tangential::exact`]); forces on the wheel in the
+/// contact frame, the moment about the grid's origin.
+#[derive(Debug, serde::Serialize)]
+pub struct TangentialPatchOutput {
+    /// Longitudinal creep force \[N\].
+    pub creep_force_x_n: f64,
+    /// Lateral creep force \[N\].
+    pub creep_force_y_n: f64,
+    /// Spin moment about the contact normal \[N·m\].
+    pub spin_moment_nm: f64,
+    /// Area that sticks (adhesion) \[m²\].
+    pub stick_area_m2: f64,
+    /// Area that slips \[m²\].
+    pub slip_area_m2: f64,
+    /// Largest traction magnitude \[Pa\].
+    pub max_traction_pa: f64,
+    /// Wall time of the tangential solve \[s\].
+    pub tangential_solve_time_s: f64,
+    /// The traction / stick–slip map written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub map: Option<String>,
 }
 
 /// One wheel of `rapier-rail pressure --json`.
@@ -139,9 +167,10 @@ pub fn pressure(
     grid: f64,
     out: Option<&Path>,
     subsurface: Option<&Steel>,
+    tangential: bool,
     format: Format,
 ) -> CliResult {
-    let (o, _) = pressure_output(args, grid, out, subsurface)?;
+    let (o, _) = pressure_output_with(args, grid, out, subsurface, tangential)?;
     if format == Format::Json {
         return Ok(serde_json::to_string_pretty(&o)?);
     }
@@ -156,6 +185,18 @@ pub fn pressure_output(
     grid: f64,
     out: Option<&Path>,
     subsurface: Option<&Steel>,
+) -> Result<(PressureOutput, WheelGrids), Box<dyn std::error::Error>> {
+    pressure_output_with(args, grid, out, subsurface, false)
+}
+
+/// [`pressure_output`], with `tangential` each patch's exact tangential solution too (and
+/// its map into `out`).
+pub fn pressure_output_with(
+    args: &ContactArgs,
+    grid: f64,
+    out: Option<&Path>,
+    subsurface: Option<&Steel>,
+    tangential: bool,
 ) -> Result<(PressureOutput, WheelGrids), Box<dyn std::error::Error>> {
     check_grid(grid)?;
     // the Hertz patches the half-space solution is compared with are the classic ones: one
@@ -185,6 +226,10 @@ pub fn pressure_output(
                 None => None,
             };
             let (mut o, traction) = patch_output(args, &ws, &c.patches[k], s, grid, map);
+            if tangential {
+                let png = out.map(|d| d.join(format!("traction_{name}_{}.png", i + 1)));
+                o.tangential = Some(tangential_output(args, &ws, &c.patches[k], s, png)?);
+            }
             if let Some(steel) = subsurface {
                 let png = out.map(|d| d.join(format!("von_mises_{name}_{}.png", i + 1)));
                 o.subsurface = Some(subsurface_output(
@@ -272,9 +317,63 @@ fn patch_output(
         creep_force_x_n: s.patches.iter().map(|&j| hertz[j].creep.fx_n).sum(),
         creep_force_y_n: s.patches.iter().map(|&j| hertz[j].creep.fy_n).sum(),
         map,
+        tangential: None,
         subsurface: None,
     };
     (o, traction)
+}
+
+/// The exact tangential solution of patch `s` (with the creepages of its first Hertz patch,
+/// as FASTSIM's), its map into `png` if given.
+fn tangential_output(
+    args: &ContactArgs,
+    ws: &WheelsetOnRails,
+    hertz: &[Patch],
+    s: &PatchPressure,
+    png: Option<std::path::PathBuf>,
+) -> Result<TangentialPatchOutput, Box<dyn std::error::Error>> {
+    use crate::contact::tangential::exact::{
+        solve_tangential, Motion, TangentialMaterial, TangentialOptions,
+    };
+    let material = TangentialMaterial {
+        shear_pa: ws.model.shear_pa(),
+        poisson: args.poisson,
+        friction: args.friction,
+    };
+    let creepages = hertz[s.patches[0]].creepage;
+    let start = std::time::Instant::now();
+    let t = solve_tangential(
+        &s.solution.grid,
+        &s.solution.pressure_pa,
+        &material,
+        Motion::Rolling(creepages),
+        &TangentialOptions::default(),
+    )?;
+    let time = start.elapsed().as_secs_f64();
+    let map = match png {
+        Some(f) => {
+            let title = format!(
+                "traction: Fx {:.0} N, Fy {:.0} N, stick {:.0} % of {:.1} mm²",
+                t.forces.fx_n,
+                t.forces.fy_n,
+                100.0 * t.stick_area_m2 / (t.stick_area_m2 + t.slip_area_m2).max(1e-300),
+                (t.stick_area_m2 + t.slip_area_m2) * 1e6
+            );
+            crate::app::output::traction_plot::traction_map(&f, &title, &s.solution.grid, &t)?;
+            Some(f.display().to_string())
+        }
+        None => None,
+    };
+    Ok(TangentialPatchOutput {
+        creep_force_x_n: t.forces.fx_n,
+        creep_force_y_n: t.forces.fy_n,
+        spin_moment_nm: t.forces.mz_nm,
+        stick_area_m2: t.stick_area_m2,
+        slip_area_m2: t.slip_area_m2,
+        max_traction_pa: t.max_traction_pa,
+        tangential_solve_time_s: time,
+        map,
+    })
 }
 
 /// The text table of `pressure`.

@@ -27,6 +27,7 @@ mod sample;
 mod stats;
 pub mod subsurface_plot;
 mod table;
+pub mod traction_plot;
 mod wheels_csv;
 
 pub use crate::contact::geometry::RailKind;
