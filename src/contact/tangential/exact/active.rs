@@ -32,6 +32,9 @@ pub(super) struct Found {
 /// Outer iterations at most.
 const MAX_OUTER: usize = 80;
 
+/// Outer iterations Anderson's mixing remembers.
+const OUTER_MIXING: usize = 5;
+
 impl Active<'_> {
     /// `S = rigid + B p` at the loaded elements for the tractions `p` of the loaded elements.
     fn slip_of(&mut self, p: &[(f64, f64)], with_rigid: bool, out: &mut [(f64, f64)]) {
@@ -80,26 +83,39 @@ impl Active<'_> {
                 }
             })
             .collect();
+        // the outer iteration p ↦ (stick solve, Coulomb's law) converges linearly in the slip
+        // directions; Anderson's mixing of its last steps accelerates it
+        let mut mixing = super::solver::Anderson::new(OUTER_MIXING, 2 * n);
+        // the stick solve as accurate as the outer iteration is far (an inexact Newton's
+        // forcing term): a tenth of the last change, down to a hundredth of the tolerance
+        let mut accuracy = 1e-2f64;
+        // a slip residual r changes the tractions by about r / k0: the stick solve's target
+        // in tractions, of the largest one (of the largest bound before there are any)
+        let mut traction_scale = self.bound.iter().fold(0.0f64, |m, g| m.max(*g));
+        let k_min = self.k0.0.min(self.k0.1);
         for outer in 1..=MAX_OUTER {
-            self.stick_solve(&slip, &upstream, &mut p, tolerance);
+            let x = p.clone();
+            self.stick_solve(&slip, &upstream, &mut p, accuracy * k_min * traction_scale);
             self.slip_of(&p, true, &mut s);
             // Coulomb's law at each element from its slip with the others held
-            let mut changed = false;
-            let mut worst = 0.0f64;
             for e in 0..n {
                 let (rx, ry) = (s[e].0 - self.k0.0 * p[e].0, s[e].1 - self.k0.1 * p[e].1);
                 let (q, slips) = local(rx, ry, self.k0.0, self.k0.1, self.bound[e]);
-                worst = worst.max((q.0 - p[e].0).hypot(q.1 - p[e].1));
-                changed |= slips != slip[e];
                 slip[e] = slips;
-                if slips {
-                    p[e] = q;
-                }
+                p[e] = q;
             }
             let scale = p
                 .iter()
                 .fold(f64::MIN_POSITIVE, |m, q| m.max(q.0.hypot(q.1)));
-            if !changed && worst <= tolerance * scale {
+            // (an element on the edge of the bound may swap stick and slip with no change of
+            // its traction to speak of: the tractions decide)
+            let worst = p
+                .iter()
+                .zip(&x)
+                .fold(0.0f64, |m, (a, b)| m.max((a.0 - b.0).hypot(a.1 - b.1)));
+            accuracy = (0.1 * worst / scale).clamp(1e-2 * tolerance, 1e-2);
+            traction_scale = scale;
+            if worst <= tolerance * scale {
                 return Some(Found {
                     traction: p,
                     slip,
@@ -107,18 +123,27 @@ impl Active<'_> {
                     residual: worst / scale,
                 });
             }
+            // the next: mixed, the slipping tractions back on their bound
+            mixing.next(&x, &mut p);
+            for e in 0..n {
+                let t = p[e].0.hypot(p[e].1);
+                let g = self.bound[e];
+                if (slip[e] || t > g) && t > 0.0 {
+                    p[e] = (p[e].0 * g / t, p[e].1 * g / t);
+                }
+            }
         }
         None
     }
 
     /// The stick elements' tractions for the slip elements' held (`p` on entry): restarted
-    /// GMRES on `S = 0` there.
+    /// GMRES on `S = 0` there, to a residual `target` \[m\].
     fn stick_solve(
         &mut self,
         slip: &[bool],
         upstream: &[usize],
         p: &mut [(f64, f64)],
-        tolerance: f64,
+        target: f64,
     ) {
         let n = self.at.len();
         let stick: Vec<usize> = (0..n).filter(|&e| !slip[e]).collect();
@@ -130,14 +155,10 @@ impl Active<'_> {
             pos[e] = k;
         }
         let m = 2 * stick.len();
-        // right-hand side: −S of the slip tractions alone (stick ones zero) and the rigid slip
-        let mut fixed = p.to_vec();
-        for &e in &stick {
-            fixed[e] = (0.0, 0.0);
-        }
+        // the residual to correct: −S at the stick elements of the current tractions
         let mut s = vec![(0.0, 0.0); n];
-        self.slip_of(&fixed, true, &mut s);
-        let rhs: Vec<f64> = stick.iter().flat_map(|&e| [-s[e].0, -s[e].1]).collect();
+        self.slip_of(p, true, &mut s);
+        let b: Vec<f64> = stick.iter().flat_map(|&e| [-s[e].0, -s[e].1]).collect();
         let k0 = self.k0;
         // the preconditioner: y ↦ the strip sums of y / k0 from the leading edge
         let precondition = |y: &[f64], out: &mut Vec<(f64, f64)>| {
@@ -163,56 +184,33 @@ impl Active<'_> {
                 out[2 * k + 1] = s[e].1;
             }
         };
-        // the current stick tractions as the start: y = P⁻¹ p is not needed — start at zero
-        // for the correction of the current ones
-        let mut current = vec![(0.0, 0.0); n];
-        for &e in &stick {
-            current[e] = p[e];
-        }
-        let mut r0 = vec![0.0; m];
-        apply_plain(self, &current, &stick, &mut r0);
-        let b: Vec<f64> = rhs.iter().zip(&r0).map(|(a, c)| a - c).collect();
-        let y = gmres(m, &b, tolerance * 1e-2, 400, |y, out| apply(y, out, self));
+        let y = gmres(m, &b, target, 400, |y, out| apply(y, out, self));
         let mut delta = Vec::new();
         precondition(&y, &mut delta);
         for &e in &stick {
-            p[e] = (current[e].0 + delta[e].0, current[e].1 + delta[e].1);
+            p[e] = (p[e].0 + delta[e].0, p[e].1 + delta[e].1);
         }
     }
 }
 
-/// `out` = B p at the stick elements (no rigid slip), `p` on the loaded elements.
-fn apply_plain(a: &mut Active<'_>, p: &[(f64, f64)], stick: &[usize], out: &mut [f64]) {
-    let mut s = vec![(0.0, 0.0); a.at.len()];
-    a.slip_of(p, false, &mut s);
-    for (k, &e) in stick.iter().enumerate() {
-        out[2 * k] = s[e].0;
-        out[2 * k + 1] = s[e].1;
-    }
-}
-
-/// Restarted GMRES(30) for `M y = b` from zero, to a residual `tolerance · |b|` or
-/// `max_products` products.
+/// Restarted GMRES(30) for `M y = b` from zero, to a residual `target` or `max_products`
+/// products.
 fn gmres(
     m: usize,
     b: &[f64],
-    tolerance: f64,
+    target: f64,
     max_products: usize,
     mut apply: impl FnMut(&[f64], &mut [f64]),
 ) -> Vec<f64> {
     const RESTART: usize = 30;
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let bn = norm(b);
     let mut y = vec![0.0; m];
-    if bn == 0.0 {
-        return y;
-    }
     let mut products = 0;
     let mut r = b.to_vec();
     let mut w = vec![0.0; m];
     while products < max_products {
         let beta = norm(&r);
-        if beta <= tolerance * bn {
+        if beta <= target {
             break;
         }
         let mut v: Vec<Vec<f64>> = vec![r.iter().map(|x| x / beta).collect()];
@@ -248,7 +246,7 @@ fn gmres(
             g[k + 1] = -sn[k] * g[k];
             g[k] *= cs[k];
             k += 1;
-            if g[k].abs() <= tolerance * bn || wn == 0.0 {
+            if g[k].abs() <= target || wn == 0.0 {
                 break;
             }
             v.push(w.iter().map(|x| x / wn).collect());
@@ -264,6 +262,9 @@ fn gmres(
         }
         for (ci, vi) in c.iter().zip(&v) {
             y.iter_mut().zip(vi).for_each(|(a, b)| *a += ci * b);
+        }
+        if g[k].abs() <= target {
+            break;
         }
         // the true residual for the restart
         apply(&y, &mut w);

@@ -165,7 +165,7 @@ const ANDERSON_DEPTH: usize = 6;
 /// Anderson's acceleration of a fixed-point iteration x ↦ G(x) (type II, Walker & Ni 2011):
 /// the next iterate is the combination of the last steps' G that makes their residual
 /// G(x) − x least.
-struct Anderson {
+pub(super) struct Anderson {
     depth: usize,
     /// The last iterates' G and residuals, flattened (x, y, x, y, …).
     g: std::collections::VecDeque<Vec<f64>>,
@@ -174,7 +174,7 @@ struct Anderson {
 }
 
 impl Anderson {
-    fn new(depth: usize, len: usize) -> Self {
+    pub(super) fn new(depth: usize, len: usize) -> Self {
         Self {
             depth,
             g: Default::default(),
@@ -184,7 +184,7 @@ impl Anderson {
     }
 
     /// Takes the step from `x` to `gx = G(x)` and replaces `gx` by the mixed next iterate.
-    fn next(&mut self, x: &[(f64, f64)], gx: &mut [(f64, f64)]) {
+    pub(super) fn next(&mut self, x: &[(f64, f64)], gx: &mut [(f64, f64)]) {
         let flat = |v: &[(f64, f64)]| v.iter().flat_map(|p| [p.0, p.1]).collect::<Vec<f64>>();
         let (g, xf) = (flat(gx), flat(x));
         let f: Vec<f64> = g.iter().zip(&xf).map(|(a, b)| a - b).collect();
