@@ -45,7 +45,11 @@ fn bench(c: &mut Criterion) {
         )
         .expect("solves")
         .into_iter()
-        .max_by(|a, b| a.solution.normal_force_n.total_cmp(&b.solution.normal_force_n))
+        .max_by(|a, b| {
+            a.solution
+                .normal_force_n
+                .total_cmp(&b.solution.normal_force_n)
+        })
         .expect("a patch")
     };
     let patch = contact.patches[0][normal().patches[0]];

@@ -42,9 +42,14 @@ pub struct ContactArgs {
         allow_negative_numbers = true
     )]
     pub yaw: f64,
-    /// Forward speed [m/s]; the wheelset rolls at speed / radius.
+    /// Forward speed [m/s]; the wheelset rolls at speed / radius unless `--pitch-velocity`.
     #[arg(long, value_name = "M_PER_S", default_value_t = 30.0)]
     pub speed: f64,
+    /// The wheelset's rotation rate about its axle [rad/s], positive rolling forward (default
+    /// speed / radius: free rolling at the nominal radius); another rate is traction or
+    /// braking, as rig tests and benchmarks prescribe it.
+    #[arg(long, value_name = "RAD_S", allow_negative_numbers = true)]
+    pub pitch_velocity: Option<f64>,
     /// Coulomb friction coefficient.
     #[arg(long, value_name = "MU", default_value_t = 0.3)]
     pub friction: f64,
@@ -89,6 +94,11 @@ impl ContactArgs {
             ("--speed", a.speed, true),
             ("--shift", a.shift, a.shift.abs() < 0.05),
             ("--yaw", a.yaw, a.yaw.abs() < 0.1),
+            (
+                "--pitch-velocity",
+                a.pitch_velocity.unwrap_or(0.0),
+                a.pitch_velocity.unwrap_or(0.0).abs() <= MAX_PITCH_VELOCITY_RAD_S,
+            ),
         ] {
             if !(v.is_finite() && ok) {
                 return Err(format!("invalid {name} {v}").into());
@@ -100,7 +110,10 @@ impl ContactArgs {
             friction: a.friction,
             ..Default::default()
         };
-        let mut ws = a.pair.build_with(material, from_vehicle.as_ref())?;
+        let mut ws = a
+            .pair
+            .build_with(material, from_vehicle.as_ref())?
+            .with_pitch_velocity(a.pitch_velocity);
         let zones = a.zones && patches == Patches::AsAsked;
         ws.model = ws
             .model
@@ -162,6 +175,9 @@ pub struct PairArgs {
     #[arg(long, value_name = "I", default_value_t = 1)]
     pub wheelset: usize,
 }
+
+/// The largest `--pitch-velocity` \[rad/s\]: a 0.3 m wheel at 400 km/h turns at 370 rad/s.
+pub const MAX_PITCH_VELOCITY_RAD_S: f64 = 1000.0;
 
 /// A vehicle's wheelset as `--vehicle` takes it.
 #[derive(Clone, Debug)]

@@ -86,6 +86,11 @@ pub struct WheelsetOnRails {
     pub rail_origin_m: [f64; 2],
     /// The contact model.
     pub model: ContactModel,
+    /// The wheelset's rotation rate about its axle \[rad/s\], positive rolling forward, for
+    /// the patches at a forward speed ([`WheelsetOnRails::patches`]); None (the default):
+    /// free rolling at the nominal radius, speed / radius. Traction, braking and the rig
+    /// tests of the benchmarks are a rate other than free rolling.
+    pub pitch_velocity_rad_s: Option<f64>,
 }
 
 /// Rigid contact at one lateral shift.
@@ -177,7 +182,15 @@ impl WheelsetOnRails {
             rails,
             rail_origin_m: origin,
             model,
+            pitch_velocity_rad_s: None,
         })
+    }
+
+    /// The same pair with the wheelset turning at `rad_s` about its axle (see
+    /// [`WheelsetOnRails::pitch_velocity_rad_s`]; None: free rolling).
+    pub fn with_pitch_velocity(mut self, rad_s: Option<f64>) -> Self {
+        self.pitch_velocity_rad_s = rad_s;
+        self
     }
 
     /// The wheel of one side.
@@ -224,12 +237,15 @@ impl WheelsetOnRails {
         Side::BOTH.map(|s| geometry::contact_points(&self.wheel(s), &self.rail(s), pose, opts))
     }
 
-    /// Patches of both wheels for a pose and forward speed (pure rolling at the nominal radius).
+    /// Patches of both wheels for a pose and forward speed, the wheelset turning at
+    /// [`WheelsetOnRails::pitch_velocity_rad_s`] (free rolling at the nominal radius when
+    /// not given).
     pub fn patches(&self, pose: &WheelsetPose, speed_m_s: f64) -> [Vec<Patch>; 2] {
         let r0 = 0.5 * (self.radii_m[0] + self.radii_m[1]);
+        let omega = self.pitch_velocity_rad_s.unwrap_or(speed_m_s / r0);
         let motion = WheelsetMotion {
             velocity_m_s: Vector::new(speed_m_s, 0.0, 0.0),
-            angular_velocity_rad_s: pose.axle * (speed_m_s / r0),
+            angular_velocity_rad_s: pose.axle * omega,
         };
         self.patches_moving(pose, &motion, speed_m_s)
     }
