@@ -303,11 +303,45 @@ pub fn pressure_map(
     s: &crate::contact::normal::half_space::PressureSolution,
 ) -> Result<(), OutputError> {
     let g = &s.grid;
+    let pmax = s.p_max_pa.max(1e-9);
+    let cells = (0..g.nx).flat_map(|ix| (0..g.ny).map(move |iy| (ix, iy)));
+    let coloured = cells.filter_map(|(ix, iy)| {
+        let p = s.pressure_pa[ix * g.ny + iy];
+        (p > 0.0).then(|| grid_cell(g, ix, iy, p / pmax))
+    });
+    grid_map(
+        path,
+        title,
+        g,
+        "lateral, along the contact's tangent [mm]",
+        (pmax * 1e-6, "pressure [MPa]"),
+        |chart| {
+            chart.draw_series(coloured).map_err(|e| e.to_string())?;
+            Ok(())
+        },
+    )
+}
+
+/// The chart of a patch's map: lateral \[mm\] across, the rolling direction \[mm\] up.
+pub(super) type GridChart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A map over a patch's grid into `path`: the axes at equal scales (the plotting area's aspect
+/// the grid's, lateral across, x up, within 400 … 1400 px across for a 700 px high area),
+/// `draw` on them, and the colour scale 0 … `scale.0` labelled `scale.1` beside.
+pub(super) fn grid_map(
+    path: &Path,
+    title: &str,
+    g: &crate::contact::normal::half_space::GapGrid,
+    x_desc: &str,
+    scale: (f64, &str),
+    draw: impl FnOnce(&mut GridChart<'_, '_>) -> Result<(), String>,
+) -> Result<(), OutputError> {
     let (x0, y0) = (g.x0 - 0.5 * g.dx, g.y0 - 0.5 * g.dy);
     let (x1, y1) = (x0 + g.nx as f64 * g.dx, y0 + g.ny as f64 * g.dy);
-    let pmax = s.p_max_pa.max(1e-9);
-    // equal scales: the plotting area's aspect is the grid's (lateral across, x up), within
-    // 400 … 1400 px across for a 700 px high area
     let aspect = ((y1 - y0) / (x1 - x0)).clamp(0.4, 2.0);
     let plot_w = (700.0 * aspect) as u32 + 115;
     let (w, h) = (plot_w.max(580) + 140, 700 + 125);
@@ -325,40 +359,34 @@ pub fn pressure_map(
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("lateral, along the contact's tangent [mm]")
+            .x_desc(x_desc)
             .y_desc("rolling direction [mm]")
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(|e| e.to_string())?;
-        let cells = (0..g.nx).flat_map(|ix| (0..g.ny).map(move |iy| (ix, iy)));
-        chart
-            .draw_series(cells.filter_map(|(ix, iy)| {
-                let p = s.pressure_pa[ix * g.ny + iy];
-                if p <= 0.0 {
-                    return None;
-                }
-                let (x, y) = g.centre(ix, iy);
-                let t = (p / pmax).clamp(0.0, 1.0);
-                let c = HSLColor(0.66 * (1.0 - t), 0.9, 0.5);
-                Some(Rectangle::new(
-                    [
-                        ((y - 0.5 * g.dy) * 1e3, (x - 0.5 * g.dx) * 1e3),
-                        ((y + 0.5 * g.dy) * 1e3, (x + 0.5 * g.dx) * 1e3),
-                    ],
-                    c.filled(),
-                ))
-            }))
-            .map_err(|e| e.to_string())?;
+        draw(&mut chart)?;
         let (bar, _) = right.split_horizontally(140);
-        colour_scale(&bar, pmax * 1e-6)?;
-        Ok(())
+        labelled_scale(&bar, scale.0, scale.1)
     })
 }
 
-/// The colour scale of a pressure map, 0 … `top` MPa, into `bar`.
-fn colour_scale(bar: &DrawingArea<BitMapBackend<'_>, Shift>, top: f64) -> Result<(), String> {
-    labelled_scale(bar, top, "pressure [MPa]")
+/// Element (ix, iy) of `g` filled with the colour of `fraction` (0 … 1) of the scale.
+pub(super) fn grid_cell(
+    g: &crate::contact::normal::half_space::GapGrid,
+    ix: usize,
+    iy: usize,
+    fraction: f64,
+) -> Rectangle<(f64, f64)> {
+    let (x, y) = g.centre(ix, iy);
+    let c = HSLColor(0.66 * (1.0 - fraction.clamp(0.0, 1.0)), 0.9, 0.5);
+    Rectangle::new(
+        [
+            ((y - 0.5 * g.dy) * 1e3, (x - 0.5 * g.dx) * 1e3),
+            ((y + 0.5 * g.dy) * 1e3, (x + 0.5 * g.dx) * 1e3),
+        ],
+        c.filled(),
+    )
 }
 
 /// A colour scale 0 … `top` (blue to red) labelled `label`, into `bar`.

@@ -275,7 +275,10 @@ pub fn solve_with_table(
                 rigid: &rigid,
                 bound: &bound,
             }
-            .solve(options.tolerance, options.max_sweeps),
+            .solve(
+                options.tolerance,
+                fallback_sweeps(options.max_sweeps, at.len()),
+            ),
         ),
     };
     let (solved_by, solved) = solved;
@@ -289,6 +292,17 @@ pub fn solve_with_table(
     let mut solution = assemble(grid, pressure_pa, material, &at, &solved);
     solution.solved_by = solved_by;
     Ok(solution)
+}
+
+/// Gauss–Seidel's work at most, in kernel products (a sweep is (loaded elements)² of them):
+/// about ten seconds; the fallback of a large patch stops there rather than run for minutes.
+const FALLBACK_WORK: f64 = 5e9;
+
+/// The sweeps the fallback may make on `loaded` elements: `max_sweeps`, within
+/// [`FALLBACK_WORK`].
+fn fallback_sweeps(max_sweeps: usize, loaded: usize) -> usize {
+    let per_sweep = (loaded as f64).powi(2).max(1.0);
+    max_sweeps.min((FALLBACK_WORK / per_sweep) as usize).max(1)
 }
 
 fn check(
