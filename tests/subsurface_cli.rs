@@ -178,5 +178,14 @@ fn the_switch_blade_patch_yields_below_the_seeds_smallest_load() {
     assert_ne!(s.shakedown_region, "elastic");
     let png = dir.join("switch_von_mises_12kN.png");
     assert!(png.exists(), "{}", png.display());
+    // the blade's exact tangential solution: bounded by Coulomb, its stick and slip areas the
+    // patch's, its traction map written
+    let t = p
+        .tangential
+        .as_ref()
+        .expect("the exact tangential solution");
+    assert!(t.creep_force_x_n.hypot(t.creep_force_y_n) <= 0.3 * p.normal_force_n * (1.0 + 1e-9));
+    assert!(((t.stick_area_m2 + t.slip_area_m2) / p.area_m2 - 1.0).abs() < 1e-9);
+    assert!(image::open(dir.join("switch_traction_12kN.png")).is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }

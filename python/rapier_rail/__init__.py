@@ -123,6 +123,10 @@ def _patch_rows(case: int, inputs: _Dict[str, float], out: _Dict[str, _Any]):
                 elif isinstance(v, list) and len(v) == 3 and all(isinstance(x, float) for x in v):
                     for axis, x in zip("xyz", v):
                         row[f"{k}_{axis}"] = x
+                elif isinstance(v, dict):
+                    for sub, x in v.items():
+                        if isinstance(x, (int, float, bool, str)) or x is None:
+                            row[f"{k}_{sub}"] = x
             for k, v in out.items():
                 if isinstance(v, (int, float)) and k not in row:
                     row[k] = v
@@ -150,7 +154,8 @@ def contact(
     rail_inclination: _Optional[float] = None, gauge_m: _Optional[float] = None,
     flange_back_m: _Optional[float] = None, radius_m: _Optional[float] = None,
     youngs_pa: _Optional[float] = None, poisson: _Optional[float] = None,
-    friction: _Optional[float] = None, speed_m_s: _Optional[float] = None, zones: bool = False,
+    friction: _Optional[float] = None, speed_m_s: _Optional[float] = None,
+    pitch_velocity_rad_s: _Optional[float] = None, zones: bool = False,
 ) -> _Dict[str, _Any]:
     """One wheelset on two rails under ``load_n`` [N] per wheel: every patch's contact point,
     ellipse (``a_m``, ``b_m``), peak pressure, creepages and creep forces — the dict of
@@ -158,7 +163,9 @@ def contact(
     (positive left), ``yaw_rad`` the yaw angle; profiles are built-in names (S1002, 60E1, UIC60,
     CONE1:20, …) or files. What is not given takes the command line's default (S1002 on 60E1
     at 1:40, gauge 1.435 m, flange-back 1.360 m, radius 0.46 m, E = 2.1e11 Pa, ν = 0.28,
-    μ = 0.3, 30 m/s).
+    μ = 0.3, 30 m/s). ``pitch_velocity_rad_s`` is the wheelset's rotation rate about its axle,
+    positive rolling forward (default speed / radius: free rolling; another rate is traction
+    or braking).
 
     Given arrays for ``load_n``, ``shift_m`` or ``yaw_rad`` (broadcast together, NumPy's
     rules), it solves every case and returns a :class:`Table` with one row per case, wheel and
@@ -166,7 +173,8 @@ def contact(
     kwargs = _given(
         wheel=wheel, rail=rail, rail_inclination=rail_inclination, gauge_m=gauge_m,
         flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
-        poisson=poisson, friction=friction, speed_m_s=speed_m_s)
+        poisson=poisson, friction=friction, speed_m_s=speed_m_s,
+        pitch_velocity_rad_s=pitch_velocity_rad_s)
 
     def one(l: float, s: float, y: float) -> _Dict[str, _Any]:
         return _lists(_rapier_rail.contact(l, s, y, zones=bool(zones), **kwargs))
@@ -212,21 +220,26 @@ def pressure(
     radius_m: _Optional[float] = None, youngs_pa: _Optional[float] = None,
     poisson: _Optional[float] = None, friction: _Optional[float] = None,
     speed_m_s: _Optional[float] = None, zones: bool = False, grid_m: _Optional[float] = None,
+    pitch_velocity_rad_s: _Optional[float] = None, tangential: bool = False,
 ) -> _Dict[str, _Any]:
     """The pressure of every patch on elastic half-spaces (boundary elements of ``grid_m``
     [m], default 0.2 mm): the dict of ``rapier-rail pressure --json``, each patch with, in
     addition, ``pressure_pa`` (a 2-D array, ``[ix, iy]``), ``x_m`` (rolling) and ``y_m``
     (lateral) its element centres in the patch's tangent plane [m]. Parameters not given take
-    the command line's defaults (as :func:`contact`). Given arrays for ``load_n``,
+    the command line's defaults (as :func:`contact`). ``tangential=True`` adds each patch's
+    exact tangential solution (``patch["tangential"]``: creep forces, spin moment, stick and
+    slip areas, largest traction, as ``pressure --tangential``). Given arrays for ``load_n``,
     ``shift_m`` or ``yaw_rad``, a :class:`Table` as :func:`contact`'s (the patches' scalar
-    fields, without the grids)."""
+    fields, a nested dict's as ``<name>_<field>`` columns, without the grids)."""
     kwargs = _given(
         grid_m=grid_m, wheel=wheel, rail=rail, rail_inclination=rail_inclination,
         gauge_m=gauge_m, flange_back_m=flange_back_m, radius_m=radius_m, youngs_pa=youngs_pa,
-        poisson=poisson, friction=friction, speed_m_s=speed_m_s)
+        poisson=poisson, friction=friction, speed_m_s=speed_m_s,
+        pitch_velocity_rad_s=pitch_velocity_rad_s)
 
     def one(l: float, s: float, y: float) -> _Dict[str, _Any]:
-        out, grids = _rapier_rail.pressure(l, s, y, zones=bool(zones), **kwargs)
+        out, grids = _rapier_rail.pressure(
+            l, s, y, zones=bool(zones), tangential=bool(tangential), **kwargs)
         out = _lists(out)
         for wheel_out, wheel_grids in zip(out["wheels"], grids):
             for patch, (x, yy, p) in zip(wheel_out["patches"], wheel_grids):

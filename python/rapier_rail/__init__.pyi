@@ -31,7 +31,8 @@ def contact(
     rail_inclination: Optional[float] = None, gauge_m: Optional[float] = None,
     flange_back_m: Optional[float] = None, radius_m: Optional[float] = None,
     youngs_pa: Optional[float] = None, poisson: Optional[float] = None,
-    friction: Optional[float] = None, speed_m_s: Optional[float] = None, zones: bool = False,
+    friction: Optional[float] = None, speed_m_s: Optional[float] = None,
+    pitch_velocity_rad_s: Optional[float] = None, zones: bool = False,
 ) -> Dict[str, Any] | Table: ...
 def pressure(
     load_n: ArrayLike, shift_m: ArrayLike = 0.0, yaw_rad: ArrayLike = 0.0, *,
@@ -41,6 +42,7 @@ def pressure(
     radius_m: Optional[float] = None, youngs_pa: Optional[float] = None,
     poisson: Optional[float] = None, friction: Optional[float] = None,
     speed_m_s: Optional[float] = None, zones: bool = False, grid_m: Optional[float] = None,
+    pitch_velocity_rad_s: Optional[float] = None, tangential: bool = False,
 ) -> Dict[str, Any] | Table: ...
 def conicity(
     *, wheel: Optional[str] = None, rail: Optional[str] = None,

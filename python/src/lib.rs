@@ -15,7 +15,7 @@ use pyo3::types::{PyDict, PyList};
 
 use rapier_rail::app::cli::{
     climb_output, conicity_output, contact_output, critical_speed_output, modes_output,
-    pressure_output, speed_scan, statics_output, track_output, Cli, ClimbArgs, Command,
+    pressure_output_with, speed_scan, statics_output, track_output, Cli, ClimbArgs, Command,
     ContactArgs, Coordinates, CriticalSpeedRequest, ModesRequest, PairArgs, PRESSURE_GRID_M,
 };
 use rapier_rail::contact::quasi_static::Roll;
@@ -58,6 +58,7 @@ fn python_names(message: &str) -> String {
         ("--shift", "shift_m"),
         ("--yaw", "yaw_rad"),
         ("--speed", "speed_m_s"),
+        ("--pitch-velocity", "pitch_velocity_rad_s"),
         ("--friction", "friction"),
         ("--youngs", "youngs_pa"),
         ("--poisson", "poisson"),
@@ -120,6 +121,7 @@ struct ContactParams {
     poisson: Option<f64>,
     friction: Option<f64>,
     speed_m_s: Option<f64>,
+    pitch_velocity_rad_s: Option<f64>,
     zones: bool,
 }
 
@@ -145,6 +147,7 @@ impl ContactParams {
             friction: self.friction.unwrap_or(d.friction),
             youngs: self.youngs_pa.unwrap_or(d.youngs),
             poisson: self.poisson.unwrap_or(d.poisson),
+            pitch_velocity: self.pitch_velocity_rad_s,
             zones: self.zones,
             ..d
         })
@@ -156,7 +159,7 @@ impl ContactParams {
 #[pyfunction]
 #[pyo3(signature = (load_n, shift_m=0.0, yaw_rad=0.0, *, wheel=None, rail=None,
     rail_inclination=None, gauge_m=None, flange_back_m=None, radius_m=None, youngs_pa=None,
-    poisson=None, friction=None, speed_m_s=None, zones=false))]
+    poisson=None, friction=None, speed_m_s=None, pitch_velocity_rad_s=None, zones=false))]
 #[allow(clippy::too_many_arguments)]
 fn contact(
     py: Python<'_>,
@@ -173,6 +176,7 @@ fn contact(
     poisson: Option<f64>,
     friction: Option<f64>,
     speed_m_s: Option<f64>,
+    pitch_velocity_rad_s: Option<f64>,
     zones: bool,
 ) -> PyResult<PyObject> {
     let args = ContactParams {
@@ -186,6 +190,7 @@ fn contact(
         poisson,
         friction,
         speed_m_s,
+        pitch_velocity_rad_s,
         zones,
     }
     .args(load_n, shift_m, yaw_rad)?;
@@ -204,7 +209,8 @@ type PressureResult = (PyObject, Py<PyList>);
 #[pyfunction]
 #[pyo3(signature = (load_n, shift_m=0.0, yaw_rad=0.0, *, grid_m=None, wheel=None, rail=None,
     rail_inclination=None, gauge_m=None, flange_back_m=None, radius_m=None, youngs_pa=None,
-    poisson=None, friction=None, speed_m_s=None, zones=false))]
+    poisson=None, friction=None, speed_m_s=None, pitch_velocity_rad_s=None, zones=false,
+    tangential=false))]
 #[allow(clippy::too_many_arguments)]
 fn pressure(
     py: Python<'_>,
@@ -222,7 +228,9 @@ fn pressure(
     poisson: Option<f64>,
     friction: Option<f64>,
     speed_m_s: Option<f64>,
+    pitch_velocity_rad_s: Option<f64>,
     zones: bool,
+    tangential: bool,
 ) -> PyResult<PressureResult> {
     let args = ContactParams {
         wheel,
@@ -235,13 +243,15 @@ fn pressure(
         poisson,
         friction,
         speed_m_s,
+        pitch_velocity_rad_s,
         zones,
     }
     .args(load_n, shift_m, yaw_rad)?;
     let grid = grid_m.unwrap_or(PRESSURE_GRID_M);
     let (out, grids) = py
         .allow_threads(|| {
-            pressure_output(&args, grid, None, None).map_err(|e| python_names(&e.to_string()))
+            pressure_output_with(&args, grid, None, None, tangential)
+                .map_err(|e| python_names(&e.to_string()))
         })
         .map_err(InputError::new_err)?;
     let wheels = PyList::empty(py);

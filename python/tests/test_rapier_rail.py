@@ -28,6 +28,8 @@ def untimed(pressure_json):
     for w in pressure_json["wheels"]:
         for p in w["patches"]:
             p.pop("solve_time_s", None)
+            if "tangential" in p:
+                p["tangential"].pop("tangential_solve_time_s", None)
             for k in ("pressure_pa", "x_m", "y_m"):
                 p.pop(k, None)
     return pressure_json
@@ -59,6 +61,23 @@ def test_pressure_equals_the_command_line_and_carries_its_grid():
     assert abs(p.sum() * area / patch["normal_force_n"] - 1.0) < 1e-9
     sh = cli("pressure", "--load", "12000", "--shift", "0.003", "--grid", "0.00025", "--json")
     assert untimed(py) == untimed(sh)
+
+
+@needs_bin
+def test_pressure_tangential_and_the_pitch_velocity_equal_the_command_line():
+    py = rr.pressure(10_000.0, grid_m=4e-4, tangential=True, pitch_velocity_rad_s=65.3)
+    sh = cli("pressure", "--load", "10000", "--grid", "0.0004", "--tangential",
+             "--pitch-velocity", "65.3", "--json")
+    assert untimed(py) == untimed(sh)
+    t = py["wheels"][0]["patches"][0]["tangential"]
+    # faster than free rolling (30 m/s / 0.46 m = 65.2 rad/s): the rail drives the wheel
+    assert t["creep_force_x_n"] > 0.0
+    # a Table flattens the nested solution into columns
+    table = rr.pressure(np.array([8e3, 1e4]), grid_m=4e-4, tangential=True)
+    assert "tangential_creep_force_x_n" in table.columns
+    assert table["tangential_stick_area_m2"].dtype == np.float64
+    with pytest.raises(rr.InputError, match="pitch_velocity_rad_s"):
+        rr.contact(1e4, pitch_velocity_rad_s=5e3)
 
 
 @needs_bin

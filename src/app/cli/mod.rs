@@ -59,12 +59,13 @@ mod subsurface;
 mod track;
 mod vehicle;
 
+pub use crate::app::output::assessment::TangentialPatchOutput;
 pub use args::{ContactArgs, PairArgs, Patches, RailArgs};
 pub use climb::{climb_output, ClimbArgs, ClimbOutput};
 pub use contact::{contact_output, ContactOutput, PatchOutput, WheelOutput};
 pub use pressure::{
     pressure_output, pressure_output_with, PressureGrid, PressureOutput, PressurePatchOutput,
-    PressureWheelOutput, TangentialPatchOutput, WheelGrids, PRESSURE_GRID_M,
+    PressureWheelOutput, WheelGrids, PRESSURE_GRID_M,
 };
 pub use stability::{
     critical_speed_output, speed_scan, CriticalSpeedOutput, CriticalSpeedRequest, RunningArgs,

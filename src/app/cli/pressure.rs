@@ -4,7 +4,9 @@ use std::path::Path;
 
 use super::args::{ContactArgs, Patches};
 use super::{CliResult, Format};
-use crate::app::output::assessment::{subsurface_output, SubsurfacePatchOutput};
+use crate::app::output::assessment::{
+    subsurface_output, tangential_output, SubsurfacePatchOutput, TangentialPatchOutput,
+};
 use crate::contact::normal::half_space::{solve_wheel, PatchPressure, PressureOptions};
 use crate::contact::quasi_static::WheelsetOnRails;
 use crate::contact::subsurface::Steel;
@@ -74,31 +76,6 @@ pub struct PressurePatchOutput {
     /// With `--subsurface`: the stresses below, plasticity and fatigue.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub subsurface: Option<SubsurfacePatchOutput>,
-}
-
-/// A patch's exact tangential solution in `rapier-rail pressure --tangential --json`
-/// (contract: every field): Kalker's steady rolling with the patch's creepages on its
-/// half-space pressure ([`crate::contact::tangential::exact`]); forces on the wheel in the
-/// contact frame, the moment about the grid's origin.
-#[derive(Debug, serde::Serialize)]
-pub struct TangentialPatchOutput {
-    /// Longitudinal creep force \[N\].
-    pub creep_force_x_n: f64,
-    /// Lateral creep force \[N\].
-    pub creep_force_y_n: f64,
-    /// Spin moment about the contact normal \[N·m\].
-    pub spin_moment_nm: f64,
-    /// Area that sticks (adhesion) \[m²\].
-    pub stick_area_m2: f64,
-    /// Area that slips \[m²\].
-    pub slip_area_m2: f64,
-    /// Largest traction magnitude \[Pa\].
-    pub max_traction_pa: f64,
-    /// Wall time of the tangential solve \[s\].
-    pub tangential_solve_time_s: f64,
-    /// The traction / stick–slip map written (with `--out`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub map: Option<String>,
 }
 
 /// One wheel of `rapier-rail pressure --json`.
@@ -228,7 +205,7 @@ pub fn pressure_output_with(
             let (mut o, traction) = patch_output(args, &ws, &c.patches[k], s, grid, map);
             if tangential {
                 let png = out.map(|d| d.join(format!("traction_{name}_{}.png", i + 1)));
-                o.tangential = Some(tangential_output(args, &ws, &c.patches[k], s, png)?);
+                o.tangential = Some(tangential_output(&ws, &c.patches[k], s, png.as_deref())?);
             }
             if let Some(steel) = subsurface {
                 let png = out.map(|d| d.join(format!("von_mises_{name}_{}.png", i + 1)));
@@ -321,59 +298,6 @@ fn patch_output(
         subsurface: None,
     };
     (o, traction)
-}
-
-/// The exact tangential solution of patch `s` (with the creepages of its first Hertz patch,
-/// as FASTSIM's), its map into `png` if given.
-fn tangential_output(
-    args: &ContactArgs,
-    ws: &WheelsetOnRails,
-    hertz: &[Patch],
-    s: &PatchPressure,
-    png: Option<std::path::PathBuf>,
-) -> Result<TangentialPatchOutput, Box<dyn std::error::Error>> {
-    use crate::contact::tangential::exact::{
-        solve_tangential, Motion, TangentialMaterial, TangentialOptions,
-    };
-    let material = TangentialMaterial {
-        shear_pa: ws.model.shear_pa(),
-        poisson: args.poisson,
-        friction: args.friction,
-    };
-    let creepages = hertz[s.patches[0]].creepage;
-    let start = std::time::Instant::now();
-    let t = solve_tangential(
-        &s.solution.grid,
-        &s.solution.pressure_pa,
-        &material,
-        Motion::Rolling(creepages),
-        &TangentialOptions::default(),
-    )?;
-    let time = start.elapsed().as_secs_f64();
-    let map = match png {
-        Some(f) => {
-            let title = format!(
-                "traction: Fx {:.0} N, Fy {:.0} N, stick {:.0} % of {:.1} mm²",
-                t.forces.fx_n,
-                t.forces.fy_n,
-                100.0 * t.stick_area_m2 / (t.stick_area_m2 + t.slip_area_m2).max(1e-300),
-                (t.stick_area_m2 + t.slip_area_m2) * 1e6
-            );
-            crate::app::output::traction_plot::traction_map(&f, &title, &s.solution.grid, &t)?;
-            Some(f.display().to_string())
-        }
-        None => None,
-    };
-    Ok(TangentialPatchOutput {
-        creep_force_x_n: t.forces.fx_n,
-        creep_force_y_n: t.forces.fy_n,
-        spin_moment_nm: t.forces.mz_nm,
-        stick_area_m2: t.stick_area_m2,
-        slip_area_m2: t.slip_area_m2,
-        max_traction_pa: t.max_traction_pa,
-        tangential_solve_time_s: time,
-        map,
-    })
 }
 
 /// The text table of `pressure`.

@@ -4,8 +4,10 @@
 use std::path::Path;
 
 use crate::contact::normal::half_space::PatchPressure;
+use crate::contact::quasi_static::WheelsetOnRails;
 use crate::contact::subsurface::{assess_patch, traction_grid, Steel};
 use crate::contact::tangential::fastsim::Traction;
+use crate::contact::Patch;
 
 /// The fields `--subsurface` adds to a patch of `rapier-rail pressure --json` (contract:
 /// `max_von_mises_pa`, `max_von_mises_depth_m`, `max_orthogonal_shear_pa`,
@@ -110,5 +112,78 @@ pub fn subsurface_output(
         subsurface_time_s: a.time_s,
         stress_field_time_s: a.field_time_s,
         von_mises_map,
+    })
+}
+
+/// A patch's exact tangential solution in `rapier-rail pressure --tangential --json` and the
+/// study's switch-blade contacts (contract: every field): Kalker's steady rolling with the patch's creepages on its
+/// half-space pressure ([`crate::contact::tangential::exact`]); forces on the wheel in the
+/// contact frame, the moment about the grid's origin.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TangentialPatchOutput {
+    /// Longitudinal creep force \[N\].
+    pub creep_force_x_n: f64,
+    /// Lateral creep force \[N\].
+    pub creep_force_y_n: f64,
+    /// Spin moment about the contact normal \[N·m\].
+    pub spin_moment_nm: f64,
+    /// Area that sticks (adhesion) \[m²\].
+    pub stick_area_m2: f64,
+    /// Area that slips \[m²\].
+    pub slip_area_m2: f64,
+    /// Largest traction magnitude \[Pa\].
+    pub max_traction_pa: f64,
+    /// Wall time of the tangential solve \[s\].
+    pub tangential_solve_time_s: f64,
+    /// The traction / stick–slip map written (with `--out`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<String>,
+}
+
+/// The exact tangential solution of patch `s` (of the wheel's Hertz patches `hertz`, with the
+/// creepages of its first, as FASTSIM's) for the pair's material, its map into `png` if given.
+pub fn tangential_output(
+    ws: &WheelsetOnRails,
+    hertz: &[Patch],
+    s: &PatchPressure,
+    png: Option<&Path>,
+) -> Result<TangentialPatchOutput, Box<dyn std::error::Error>> {
+    use crate::contact::tangential::exact::{
+        solve_tangential, Motion, TangentialMaterial, TangentialOptions,
+    };
+    let material = TangentialMaterial::of(ws.model.material());
+    let creepages = hertz[s.patches[0]].creepage;
+    let start = std::time::Instant::now();
+    let t = solve_tangential(
+        &s.solution.grid,
+        &s.solution.pressure_pa,
+        &material,
+        Motion::Rolling(creepages),
+        &TangentialOptions::default(),
+    )?;
+    let time = start.elapsed().as_secs_f64();
+    let map = match png {
+        Some(f) => {
+            let title = format!(
+                "traction: Fx {:.0} N, Fy {:.0} N, stick {:.0} % of {:.1} mm²",
+                t.forces.fx_n,
+                t.forces.fy_n,
+                100.0 * t.stick_area_m2 / (t.stick_area_m2 + t.slip_area_m2).max(1e-300),
+                (t.stick_area_m2 + t.slip_area_m2) * 1e6
+            );
+            super::traction_plot::traction_map(f, &title, &s.solution.grid, &t)?;
+            Some(f.display().to_string())
+        }
+        None => None,
+    };
+    Ok(TangentialPatchOutput {
+        creep_force_x_n: t.forces.fx_n,
+        creep_force_y_n: t.forces.fy_n,
+        spin_moment_nm: t.forces.mz_nm,
+        stick_area_m2: t.stick_area_m2,
+        slip_area_m2: t.slip_area_m2,
+        max_traction_pa: t.max_traction_pa,
+        tangential_solve_time_s: time,
+        map,
     })
 }

@@ -132,7 +132,8 @@ fn ellipse_lines(spec: &EllipseSpec, points: &[EllipsePoint]) -> Vec<(String, Ve
 /// The paper's Figs 12–13: the contact of an S1002 wheel on a switch-blade section (cut from
 /// 60E1 1:40 to `top_width_m`) on elastic half-spaces under each load; writes
 /// `switch_pressure_<load>kN.png` into `dir`, and below the surface (R260 rail steel) the von
-/// Mises section `switch_von_mises_<load>kN.png`.
+/// Mises section `switch_von_mises_<load>kN.png`, and the exact tangential solution's traction
+/// map `switch_traction_<load>kN.png`.
 pub fn switch_pressure(
     spec: &SwitchPressureSpec,
     dir: &Path,
@@ -188,6 +189,15 @@ pub fn switch_pressure(
         )?;
         let sub = blade_subsurface(&ws, &c.patches[0], s, dir, load)
             .map_err(|e| bad(format!("subsurface stresses at {load} N: {e}")))?;
+        let traction = format!("switch_traction_{:.0}kN.png", load / 1e3);
+        let mut tangential = crate::app::output::assessment::tangential_output(
+            &ws,
+            &c.patches[0],
+            s,
+            Some(&dir.join(&traction)),
+        )
+        .map_err(|e| bad(format!("the exact tangential solution at {load} N: {e}")))?;
+        tangential.map = Some(format!("contact_ellipse/{traction}"));
         out.push(SwitchPressurePoint {
             load_n: load,
             normal_force_n: s.solution.normal_force_n,
@@ -197,6 +207,7 @@ pub fn switch_pressure(
             hertz_area_m2: s.hertz_area_m2,
             map: format!("contact_ellipse/{name}"),
             subsurface: Some(sub),
+            tangential: Some(tangential),
         });
     }
     Ok(out)

@@ -85,6 +85,10 @@ pub struct SwitchPressurePoint {
     /// section's PNG.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub subsurface: Option<crate::app::output::assessment::SubsurfacePatchOutput>,
+    /// The exact tangential solution of the blade's patch (Kalker's steady rolling with its
+    /// creepages at 30 m/s, free rolling), its traction map's PNG.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tangential: Option<crate::app::output::assessment::TangentialPatchOutput>,
 }
 
 /// One point of the ellipse sweep.
