@@ -44,6 +44,7 @@ fn solve_with(
     };
     let options = TangentialOptions {
         solver,
+        tolerance: 1e-6,
         ..Default::default()
     };
     solve_tangential(grid, p, &m, motion, &options).expect("converges")

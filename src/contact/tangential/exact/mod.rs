@@ -132,8 +132,10 @@ pub enum TangentialSolver {
 pub struct TangentialOptions {
     /// The iteration.
     pub solver: TangentialSolver,
-    /// Largest change of an element's traction in the last sweep, relative to the largest
-    /// traction, at which the sweeps stop (default 1e-6).
+    /// Largest change of an element's traction in the last update (an outer iteration, a
+    /// sweep or a step of the march), relative to the largest traction, at which the
+    /// iteration stops (default 1e-4: on the benchmark patch the creep forces are then those
+    /// at 1e-6 to six digits, in 11 updates instead of 17).
     pub tolerance: f64,
     /// Sweep limit, over all the steps of a march (default 20 000).
     pub max_sweeps: usize,
@@ -143,7 +145,7 @@ impl Default for TangentialOptions {
     fn default() -> Self {
         Self {
             solver: TangentialSolver::ActiveSet,
-            tolerance: 1e-6,
+            tolerance: 1e-4,
             max_sweeps: 20_000,
         }
     }
