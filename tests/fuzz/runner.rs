@@ -11,10 +11,12 @@ use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, Test
 use super::alloc::peak_of;
 use super::mutate::{apply_all, case};
 
-/// The most CPU time one case may take (release build; the slowest valid input, a turnout
-/// track tabulating its blade sections, takes about 50 ms; the largest profile accepted,
-/// 50 000 points, about 0.2 s).
-pub const CASE_TIME: Duration = Duration::from_secs(3);
+/// The most CPU time one case may take (release build): twice the slowest valid input's, the
+/// 30 000-link chain of the size cases, measured at 2.3–3.0 s here (the same before and after
+/// the change that first met the old 3 s bound); a turnout track tabulating its blade sections
+/// takes about 50 ms, the largest profile accepted, 50 000 points, about 0.2 s. What the bound
+/// catches is a hang or a quadratic reading: minutes.
+pub const CASE_TIME: Duration = Duration::from_secs(6);
 
 /// The most heap one case may hold at once \[bytes\].
 pub const CASE_MEMORY: usize = 1 << 30;
