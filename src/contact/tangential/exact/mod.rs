@@ -21,17 +21,23 @@
 //!   or slip (`p = −μ p_n S/|S|`).
 //!
 //! ## Solution
-//! Gauss–Seidel over the loaded elements from the leading edge to the trailing edge: each
-//! element's traction from its own problem (the others held; sticking when that is within the
-//! bound, else sliding at the bound against its slip — a one-dimensional root), every loaded
-//! element's slip updated after each change, until no traction changes by more than the
-//! tolerance of the largest traction (Vollebregt's ConvexGS: the problem of a shift is convex,
-//! A symmetric positive definite). Steady rolling is the limit of the transient problem
-//! marched one element's travel per step, each step such a convex problem warm-started from
-//! the last, until no traction changes from one step to the next by more than the
-//! tolerance: the steady state's own discrete equations then hold (Gauss–Seidel on them
-//! directly does not converge: see `solver`). A sweep costs (loaded elements)² kernel
-//! products.
+//! [`TangentialSolver::ActiveSet`] (default): with the split of the loaded elements into stick
+//! and slip and the slip tractions held, the stick tractions solve `S = 0` — a linear system,
+//! by restarted GMRES on the FFT convolution, preconditioned by the rolling problem's local form
+//! (each strip's traction the sum of its increments from the leading edge, FASTSIM's
+//! structure) and solved only as accurately as the outer iteration is far from converged;
+//! then each element's own problem (the others held: sticking when that is within the bound,
+//! else sliding at the bound against its slip, a one-dimensional root) gives the new split and
+//! slip directions, Anderson's mixing of the last updates accelerating the iteration, until no
+//! traction changes by more than the tolerance of the largest. A product costs four FFTs.
+//!
+//! [`TangentialSolver::GaussSeidel`] (the fallback and the cross-check): the same element
+//! problem element by element, every loaded element's slip updated after each change
+//! (Vollebregt's ConvexGS: the problem of a shift is convex, A symmetric positive definite).
+//! Steady rolling is the limit of the transient problem marched one element's travel per step,
+//! each step such a convex problem warm-started from the last (Gauss–Seidel on the steady
+//! equations directly does not converge: see `solver`). A sweep costs (loaded elements)²
+//! kernel products; the fallback's work is bounded.
 //!
 //! The forces are on the wheel in the contact frame with the sign convention of
 //! [`super::kalker`] (`F_x = −G a b C₁₁ ξ` at small creepage).
