@@ -46,7 +46,7 @@ pyo3::create_exception!(
 
 /// The command line's option names in a message, as the Python parameters are named.
 fn python_names(message: &str) -> String {
-    const NAMES: [(&str, &str); 21] = [
+    const NAMES: [(&str, &str); 22] = [
         ("--max-force", "max_force_n"),
         ("--speed-kmh", "speed_kmh"),
         ("--from-kmh", "from_kmh"),
